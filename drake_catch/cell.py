@@ -1,0 +1,231 @@
+"""build_cell(): the whole catching cell as one Drake Diagram, wired in one place.
+
+    MultibodyPlant + SceneGraph  (Panda + basket, Piglet, floor and walls)
+      | body poses, velocities           ^ applied spatial forces   ^ Panda actuation
+      v                                  |                          |
+    OraclePredictor --intercept--> VelocityController --V_WC--> DifferentialIkCommander
+      (any predictor)      |              (1 kHz)                    | desired [q; v]
+                           |                                         v
+    AirDrag ---------------+--> CatchJudge           InverseDynamicsController -> Saturation
+    MeshcatVisualizer + PlaybackMarkers (optional)
+
+A predictor is any system with an `intercept` output of `InterceptEstimate | NoEstimate`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.geometry import (
+    CollisionFilterDeclaration,
+    Meshcat,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    Role,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import InverseDynamicsController
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Saturation
+
+from drake_catch.control.diff_ik import DifferentialIkCommander
+from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solve_home_posture
+from drake_catch.control.velocity_controller import VelocityController
+from drake_catch.frames import X_WP, paper_to_world_vector
+from drake_catch.judge import CatchJudge, ThrowOutcome
+from drake_catch.playback import PlaybackMarkers, add_interception_plane, clear_markers
+from drake_catch.prediction.oracle import OraclePredictor
+from drake_catch.scenario import Scenario
+from drake_catch.world.aerodynamics import drag_constant_per_m
+from drake_catch.world.air_drag import AirDrag
+from drake_catch.world.models import BASKET_CENTER_FRAME, add_cell, add_piglet, add_robot
+from drake_catch.world.thrower import Throw, sample_throw
+
+
+@dataclass
+class CatchCell:
+    """The built diagram and handles to the parts a caller needs."""
+
+    scenario: Scenario
+    diagram: Diagram
+    plant: MultibodyPlant
+    judge: CatchJudge
+    predictor: object
+    controller: VelocityController
+    q_home: np.ndarray
+    drag_constant_per_m: float
+    meshcat: Meshcat | None = None
+    visualizer: MeshcatVisualizer | None = None
+    _simulator: Simulator | None = field(default=None, repr=False)
+
+    @property
+    def piglet(self):
+        return self.plant.GetBodyByName("piglet")
+
+    def sample_throw(self, distance_m: float, seed: int) -> Throw:
+        """A throw of this scenario's thrower, reproducible from `seed`."""
+        return sample_throw(self.scenario.throw, distance_m,
+                            np.asarray(self.scenario.robot.home_xy_m),
+                            self.drag_constant_per_m, seed)
+
+    def simulator(self) -> Simulator:
+        if self._simulator is None:
+            self._simulator = Simulator(self.diagram)
+            self._simulator.set_monitor(self.judge.monitor)
+        return self._simulator
+
+    def reset(self, throw: Throw) -> None:
+        """Puts the arm at home and Piglet at its release state, at t = 0."""
+        simulator = self.simulator()
+        context = simulator.get_mutable_context()
+        self.diagram.SetDefaultContext(context)
+        context.SetTime(0.0)
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        X_PB = RigidTransform(_quaternion(throw.orientation_wxyz), throw.position_m)
+        self.plant.SetFreeBodyPose(plant_context, self.piglet, X_WP @ X_PB)
+        self.plant.SetFreeBodySpatialVelocity(
+            plant_context, self.piglet,
+            SpatialVelocity(w=paper_to_world_vector(throw.angular_velocity_rad_s),
+                            v=paper_to_world_vector(throw.velocity_m_s)))
+
+    def simulate(self, throw: Throw, record: bool = False) -> ThrowOutcome:
+        """Runs one throw until the judge decides; records to Meshcat if asked."""
+        self.reset(throw)
+        simulator = self.simulator()
+        if record:
+            if self.meshcat is None:
+                raise ValueError("this cell was built without Meshcat; pass meshcat=")
+            clear_markers(self.meshcat)
+            self.visualizer.DeleteRecording()
+            self.visualizer.StartRecording(False)
+        simulator.Initialize()
+        simulator.AdvanceTo(self.scenario.judge.timeout_s + 0.01)
+        if record:
+            self.visualizer.StopRecording()
+            self.visualizer.PublishRecording()
+        return self.judge.outcome(self.judge.GetMyContextFromRoot(simulator.get_context()))
+
+
+def _quaternion(wxyz: np.ndarray) -> Quaternion:
+    return Quaternion(np.asarray(wxyz, dtype=float))
+
+
+def _exclude_robot_collisions(plant: MultibodyPlant, scene_graph, robot_instances,
+                              cell_instance) -> None:
+    """The arm's self-contact and its contact with the pedestal are not modelled."""
+    robot_bodies = []
+    for instance in (robot_instances.panda, robot_instances.basket):
+        robot_bodies += [plant.get_body(i) for i in plant.GetBodyIndices(instance)]
+    cell_bodies = [plant.get_body(i) for i in plant.GetBodyIndices(cell_instance)]
+    robot = plant.CollectRegisteredGeometries(robot_bodies)
+    cell = plant.CollectRegisteredGeometries(cell_bodies)
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeWithin(robot).ExcludeBetween(robot, cell))
+
+
+def build_cell(scenario: Scenario, meshcat: Meshcat | None = None) -> CatchCell:
+    """Adds every system of the catching cell and makes every connection."""
+    builder = DiagramBuilder()
+
+    # The physical world.
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(
+            time_step=scenario.simulation.time_step_s,
+            discrete_contact_approximation=scenario.simulation.contact_approximation,
+            # Outputs computed from the current state, not sampled at the last step:
+            # a throw set into the context must not see the previous throw's contacts.
+            use_sampled_output_ports=False),
+        builder)
+    plant.set_name("plant")
+    robot = add_robot(plant)
+    piglet_instance = add_piglet(plant)
+    cell_instance = add_cell(plant)
+    plant.Finalize()
+    _exclude_robot_collisions(plant, scene_graph, robot, cell_instance)
+    piglet = plant.GetBodyByName("piglet", piglet_instance)
+    basket = plant.GetBodyByName("basket", robot.basket)
+    X_BC = plant.GetFrameByName(BASKET_CENTER_FRAME).GetFixedPoseInBodyFrame()
+
+    # Home posture from IK; the plant starts there.
+    home_xy = np.asarray(scenario.robot.home_xy_m, dtype=float)
+    q_home = np.array(solve_home_posture(float(home_xy[0]), float(home_xy[1]),
+                                         scenario.robot.basket_tilt_deg))
+    plant.SetDefaultPositions(robot.panda, q_home)
+    robot_plant, _ = make_robot_plant()
+    R_WC_home = basket_pose_at(robot_plant, q_home).rotation()
+
+    # Air drag on Piglet.
+    k_drag = drag_constant_per_m(scenario.aerodynamics, piglet.default_mass())
+    drag = builder.AddNamedSystem("air_drag", AirDrag(piglet, scenario.aerodynamics))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(), drag.get_input_port())
+    builder.Connect(drag.get_output_port(), plant.get_applied_spatial_force_input_port())
+
+    # The predictor publishes the interception point.
+    predictor = builder.AddNamedSystem(
+        f"{scenario.predictor.name}_predictor",
+        OraclePredictor(scenario.predictor, piglet.index(), k_drag))
+    builder.Connect(plant.get_body_poses_output_port(), predictor.GetInputPort("body_poses"))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                    predictor.GetInputPort("body_spatial_velocities"))
+    builder.Connect(plant.get_contact_results_output_port(),
+                    predictor.GetInputPort("contact_results"))
+
+    # The paper's velocity controller, Drake's diff IK, and the joint controller.
+    controller = builder.AddNamedSystem("velocity_controller", VelocityController(
+        scenario.controller, basket.index(), X_BC, home_xy, R_WC_home))
+    builder.Connect(predictor.GetOutputPort("intercept"), controller.GetInputPort("intercept"))
+    builder.Connect(plant.get_body_poses_output_port(), controller.GetInputPort("body_poses"))
+    diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIkCommander(
+        robot_plant, BASKET_CENTER_FRAME, scenario.diff_ik, q_home, scenario.controller.rate_hz))
+    builder.Connect(controller.GetOutputPort("V_WC_desired"), diff_ik.GetInputPort("V_WC_desired"))
+    wn, zeta = scenario.joint_control.natural_frequency_rad_s, scenario.joint_control.damping_ratio
+    n = robot_plant.num_positions()
+    joint_controller = builder.AddNamedSystem("joint_controller", InverseDynamicsController(
+        robot_plant, kp=np.full(n, wn * wn), ki=np.zeros(n), kd=np.full(n, 2 * zeta * wn),
+        has_reference_acceleration=False))
+    effort = np.array([plant.get_joint_actuator(i).effort_limit()
+                       for i in plant.GetJointActuatorIndices(robot.panda)])
+    torque_limit = builder.AddNamedSystem("torque_limits", Saturation(-effort, effort))
+    builder.Connect(plant.get_state_output_port(robot.panda),
+                    joint_controller.get_input_port_estimated_state())
+    builder.Connect(diff_ik.GetOutputPort("desired_state"),
+                    joint_controller.get_input_port_desired_state())
+    builder.Connect(joint_controller.get_output_port_control(), torque_limit.get_input_port())
+    builder.Connect(torque_limit.get_output_port(), plant.get_actuation_input_port(robot.panda))
+
+    # The catch judge.
+    judge = builder.AddNamedSystem("catch_judge", CatchJudge(
+        scenario.judge, piglet.index(), basket.index(), X_BC,
+        robot_plant.GetVelocityUpperLimits(), scenario.simulation.time_step_s, k_drag))
+    builder.Connect(plant.get_body_poses_output_port(), judge.GetInputPort("body_poses"))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                    judge.GetInputPort("body_spatial_velocities"))
+    builder.Connect(plant.get_state_output_port(robot.panda), judge.GetInputPort("panda_state"))
+    builder.Connect(predictor.GetOutputPort("intercept"), judge.GetInputPort("intercept"))
+    builder.Connect(plant.get_contact_results_output_port(),
+                    judge.GetInputPort("contact_results"))
+
+    # Playback.
+    visualizer = None
+    if meshcat is not None:
+        meshcat.Delete()
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat,
+            MeshcatVisualizerParams(publish_period=1.0 / scenario.playback.frames_per_second,
+                                    role=Role.kIllustration))
+        markers = builder.AddNamedSystem("playback_markers", PlaybackMarkers(
+            meshcat, piglet.index(), scenario.playback.trace_hz))
+        builder.Connect(plant.get_body_poses_output_port(), markers.GetInputPort("body_poses"))
+        builder.Connect(predictor.GetOutputPort("intercept"), markers.GetInputPort("intercept"))
+        add_interception_plane(meshcat, home_xy)
+
+    diagram = builder.Build()
+    diagram.set_name("catching_cell")
+    return CatchCell(scenario=scenario, diagram=diagram, plant=plant, judge=judge,
+                     predictor=predictor, controller=controller, q_home=q_home,
+                     drag_constant_per_m=k_drag, meshcat=meshcat, visualizer=visualizer)

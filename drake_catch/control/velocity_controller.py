@@ -1,0 +1,82 @@
+"""VelocityController: the paper's 1 kHz controller, from goal to Cartesian velocity.
+
+Each period it measures the basket centre, takes the per-axis distance to the goal on
+the interception plane (the latest published interception point, or home when there
+is none), and turns it into a velocity command: proportional per axis, saturated per
+axis and in norm at Franka's 1.7 m/s, and rate-limited at its 13 m/s^2. The depth axis
+is held on the plane and the basket's orientation at home.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import LeafSystem
+
+from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.frames import (
+    INTERCEPTION_PLANE_Z_M,
+    paper_to_world_vector,
+    world_to_paper_point,
+)
+from drake_catch.scenario import ControllerConfig
+
+
+def clip_norm(vector: np.ndarray, limit: float) -> np.ndarray:
+    """Scales `vector` down so its norm is at most `limit`, keeping its direction."""
+    norm = float(np.linalg.norm(vector))
+    return vector if norm <= limit else vector * (limit / norm)
+
+
+def plane_velocity_command(p_P: np.ndarray, goal_xy_m: np.ndarray,
+                           config: ControllerConfig) -> np.ndarray:
+    """Per-axis saturated proportional command toward (goal X, goal Y, plane Z) [m/s]."""
+    goal = np.array([goal_xy_m[0], goal_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    per_axis = np.clip(config.gain_per_s * (goal - p_P), -config.max_speed_m_s,
+                       config.max_speed_m_s)
+    return clip_norm(per_axis, config.max_speed_m_s)
+
+
+class VelocityController(LeafSystem):
+    """Goal and basket pose in, desired basket spatial velocity V_WC = [w; v] out."""
+
+    def __init__(self, config: ControllerConfig, basket_body_index, X_BC: RigidTransform,
+                 home_xy_m: np.ndarray, R_WC_home: RotationMatrix):
+        super().__init__()
+        self._config = config
+        self._body = int(basket_body_index)
+        self._X_BC = X_BC
+        self._home_xy = np.asarray(home_xy_m, dtype=float)
+        self._R_WC_home = R_WC_home
+        self._period_s = 1.0 / config.rate_hz
+        self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._command = self.DeclareDiscreteState(6)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period_s, 0.0, self._update)
+        self.DeclareStateOutputPort("V_WC_desired", self._command)
+
+    def goal_xy(self, context) -> np.ndarray:
+        """The goal on the plane: the published interception point, else home."""
+        estimate = self._intercept.Eval(context)
+        if isinstance(estimate, InterceptEstimate):
+            return np.asarray(estimate.point_m, dtype=float)
+        return self._home_xy
+
+    def _update(self, context, discrete_state) -> None:
+        X_WC = self._poses.Eval(context)[self._body] @ self._X_BC
+        v_P = plane_velocity_command(world_to_paper_point(X_WC.translation()),
+                                     self.goal_xy(context), self._config)
+        rotation_error = (self._R_WC_home @ X_WC.rotation().inverse()).ToAngleAxis()
+        w_W = clip_norm(self._config.orientation_gain_per_s * rotation_error.angle()
+                        * rotation_error.axis(), self._config.max_angular_speed_rad_s)
+        desired = np.concatenate([w_W, paper_to_world_vector(v_P)])
+        previous = context.get_discrete_state(self._command).get_value()
+        # Franka's Cartesian acceleration limit, on the translational part.
+        step = desired - previous
+        step[3:] = clip_norm(step[3:], self._config.max_acceleration_m_s2 * self._period_s)
+        discrete_state.set_value(self._command, previous + step)
+
+
+

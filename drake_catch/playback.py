@@ -1,0 +1,87 @@
+"""Meshcat playback: Piglet's trace, the predicted intercept, the plane; HTML export.
+
+PlaybackMarkers publishes into the same Meshcat recording as the MeshcatVisualizer,
+keyed on simulation time, so the saved page replays them with the robot.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import Box, Cylinder, Meshcat, Rgba, Sphere
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.frames import X_WP, plane_point_to_world
+
+ROOT = "/drake_catch"
+TRACE_PATH = f"{ROOT}/piglet_trace"
+INTERCEPT_PATH = f"{ROOT}/predicted_intercept"
+PLANE_PATH = f"{ROOT}/interception_plane"
+
+TRACE_COLOUR = Rgba(0.75, 0.2, 0.5, 0.9)
+INTERCEPT_COLOUR = Rgba(0.1, 0.75, 0.3, 0.8)
+PLANE_COLOUR = Rgba(0.3, 0.55, 0.9, 0.12)
+
+# Shapes whose local z is paper Z (world x): a box or disc lying in the plane.
+_R_W_PLANE = X_WP.rotation()
+
+
+def add_interception_plane(meshcat: Meshcat, home_xy_m: np.ndarray) -> None:
+    """A faint 1.2 m x 1.0 m panel on Z = -0.4 m, centred on the basket's home."""
+    meshcat.SetObject(PLANE_PATH, Box(1.2, 1.0, 0.002), PLANE_COLOUR)
+    meshcat.SetTransform(PLANE_PATH, RigidTransform(_R_W_PLANE, plane_point_to_world(home_xy_m)))
+
+
+class PlaybackMarkers(LeafSystem):
+    """Draws breadcrumbs of Piglet's path and the current predicted interception point."""
+
+    def __init__(self, meshcat: Meshcat, piglet_body_index, trace_hz: float):
+        super().__init__()
+        self._meshcat = meshcat
+        self._body = int(piglet_body_index)
+        self._trace_hz = trace_hz
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
+        self.DeclarePeriodicPublishEvent(1.0 / trace_hz, 0.0, self._publish)
+        meshcat.SetObject(INTERCEPT_PATH, Cylinder(0.075, 0.004), INTERCEPT_COLOUR)
+
+    def _publish(self, context) -> None:
+        t = context.get_time()
+        index = int(round(t * self._trace_hz))
+        path = f"{TRACE_PATH}/{index:05d}"
+        p_W = self._poses.Eval(context)[self._body].translation()
+        self._meshcat.SetObject(path, Sphere(0.01), TRACE_COLOUR)
+        self._meshcat.SetTransform(path, RigidTransform(p_W))
+        self._meshcat.SetProperty(path, "visible", False, 0.0)
+        self._meshcat.SetProperty(path, "visible", True, t)
+        estimate = self._intercept.Eval(context)
+        valid = isinstance(estimate, InterceptEstimate)
+        if valid:
+            X = RigidTransform(_R_W_PLANE, plane_point_to_world(estimate.point_m))
+            self._meshcat.SetTransform(INTERCEPT_PATH, X, t)
+        self._meshcat.SetProperty(INTERCEPT_PATH, "visible", valid, t)
+
+
+def clear_markers(meshcat: Meshcat) -> None:
+    """Removes the previous throw's trace before the next one is recorded."""
+    meshcat.Delete(TRACE_PATH)
+
+
+def write_html_atomically(html: str, path: Path) -> None:
+    """Writes `html` to `path` through a temporary file, so no half-written page remains."""
+    path = Path(path)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(html)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise

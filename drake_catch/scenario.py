@@ -1,0 +1,297 @@
+"""The scenario: every parameter of a catching experiment, as a dataclass tree.
+
+Loaded from YAML with `pydrake.common.yaml.yaml_load_typed`; every key has a default,
+so an empty file is the paper's set-up. Positions are in the paper frame
+(drake_catch.frames), all units SI. Each default names its source (FACTS.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+
+class ScenarioError(ValueError):
+    """A scenario file or value that cannot be used; the message is one line."""
+
+
+@dataclass
+class FlightTimeQuantiles:
+    """The paper's Table I: measured times of flight at one throwing distance."""
+
+    distance_m: float
+    min_s: float
+    median_s: float
+    max_s: float
+
+
+def _paper_flight_times() -> list[FlightTimeQuantiles]:
+    return [
+        FlightTimeQuantiles(distance_m=5.12, min_s=0.815, median_s=0.974, max_s=1.062),
+        FlightTimeQuantiles(distance_m=6.70, min_s=1.135, median_s=1.206, max_s=1.292),
+    ]
+
+
+@dataclass
+class ThrowConfig:
+    """How a person aiming at the basket releases Piglet.
+
+    distance_m is the depth from the release point to the interception plane. The
+    thrower picks a time of flight from `flight_times` and an aim point scattered
+    around the basket's home, then launches the velocity that reaches that point at
+    that time under gravity and drag.
+    """
+
+    # The paper's two throwing distances [m].
+    distances_m: list[float] = field(default_factory=lambda: [5.12, 6.70])
+    # Release height in the paper frame (Y; 1.50 m above the floor) and its spread.
+    release_y_m: float = 0.40
+    release_y_std_m: float = 0.05
+    # Lateral release position (X) spread of a person standing on a mark [m].
+    release_x_std_m: float = 0.05
+    # Aim scatter of the plane crossings around the basket's home [m]. 2 sigma = 20 cm,
+    # the travel the paper gives the arm in a 5.12 m throw; truncated at 2.5 sigma.
+    aim_x_std_m: float = 0.10
+    aim_y_std_m: float = 0.08
+    aim_truncation_sigma: float = 2.5
+    # Tumbling of a thrown plush toy: log-normal rate, median about 1.6 rev/s.
+    spin_median_rad_s: float = 10.0
+    spin_log_std: float = 0.5
+    flight_times: list[FlightTimeQuantiles] = field(default_factory=_paper_flight_times)
+
+
+@dataclass
+class AerodynamicsConfig:
+    """Quadratic drag F = -1/2 rho Cd A |v| v (FACTS.md, "A thrown plush toy")."""
+
+    # Air at 20 C, sea level [kg/m^3].
+    air_density_kg_m3: float = 1.2
+    # Fuzzy tumbling body: 0.8-1.2 is plausible (sphere 0.45, flat plate 1.28).
+    drag_coefficient: float = 1.0
+    # Mean projected area of the tumbling toy [m^2] (FACTS.md calc uses 0.015).
+    reference_area_m2: float = 0.015
+
+
+@dataclass
+class RobotConfig:
+    """Where the basket waits, and how it faces the throw."""
+
+    # Basket centre at home, on the interception plane (X, Y) [m].
+    home_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.30])
+    # Basket axis tilted from vertical toward the thrower [deg]. A basket that opens
+    # horizontally lets the toy fall out after the hit (feasibility trial: ~35 deg).
+    basket_tilt_deg: float = 35.0
+
+
+@dataclass
+class ControllerConfig:
+    """The paper's per-axis velocity controller, with Franka's Cartesian limits."""
+
+    # The paper's controller period (1000 Hz) [Hz].
+    rate_hz: float = 1000.0
+    # Per-axis proportional gain from distance to velocity [1/s]. 7.6/s is where a
+    # 1.7 m/s command can still stop at 13 m/s^2; 8/s keeps the approach brisk.
+    gain_per_s: float = 8.0
+    # Franka Cartesian limits: 1.7 m/s, 13 m/s^2, 2.5 rad/s.
+    max_speed_m_s: float = 1.7
+    max_acceleration_m_s2: float = 13.0
+    max_angular_speed_rad_s: float = 2.5
+    # Holds the basket's home orientation [1/s].
+    orientation_gain_per_s: float = 5.0
+
+
+@dataclass
+class DiffIkConfig:
+    """Drake's differential inverse kinematics, within the Panda's joint limits."""
+
+    # Pull toward the home posture in the null space [1/s].
+    joint_centering_gain_per_s: float = 1.0
+    # Keep this far inside the published joint position limits [rad].
+    position_margin_rad: float = 0.05
+
+
+@dataclass
+class JointControlConfig:
+    """Inverse-dynamics joint controller that tracks the commanded joint trajectory."""
+
+    natural_frequency_rad_s: float = 30.0
+    damping_ratio: float = 1.0
+
+
+@dataclass
+class PredictorConfig:
+    """Which predictor publishes the interception point, how often, how late."""
+
+    name: str = "oracle"
+    # At 1 kHz and 0 latency the oracle is the physical limit of every pipeline.
+    rate_hz: float = 1000.0
+    latency_s: float = 0.0
+
+
+@dataclass
+class JudgeConfig:
+    """When a throw counts as caught or missed."""
+
+    # Caught: at rest in the basket for this long [s].
+    rest_duration_s: float = 0.3
+    # "At rest": speed relative to the basket below this [m/s].
+    rest_speed_m_s: float = 0.15
+    # The basket "reached the goal" within this in-plane distance [m].
+    goal_tolerance_m: float = 0.01
+    # Missed: the centre of mass came this close to the floor [m].
+    floor_height_m: float = 0.15
+    # Missed if undecided this long after release [s].
+    timeout_s: float = 4.0
+
+
+@dataclass
+class SimulationConfig:
+    """The plant's discrete solver."""
+
+    # 1 ms: the Panda's control period, and SAP holds the toy at this step.
+    time_step_s: float = 0.001
+    # Drake's discrete contact approximation: sap, lagged, similar or tamsi.
+    contact_approximation: str = "lagged"
+
+
+@dataclass
+class PlaybackConfig:
+    """The Meshcat recording."""
+
+    frames_per_second: float = 60.0
+    # Breadcrumbs of Piglet's trace per second.
+    trace_hz: float = 40.0
+
+
+@dataclass
+class Scenario:
+    """A whole catching experiment. An empty YAML file gives the paper's set-up."""
+
+    seed: int = 0
+    throw: ThrowConfig = field(default_factory=ThrowConfig)
+    aerodynamics: AerodynamicsConfig = field(default_factory=AerodynamicsConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    diff_ik: DiffIkConfig = field(default_factory=DiffIkConfig)
+    joint_control: JointControlConfig = field(default_factory=JointControlConfig)
+    predictor: PredictorConfig = field(default_factory=PredictorConfig)
+    judge: JudgeConfig = field(default_factory=JudgeConfig)
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    playback: PlaybackConfig = field(default_factory=PlaybackConfig)
+
+
+# Throwing distances the 9 m cell can hold [m] (release point to interception plane).
+MIN_DISTANCE_M = 1.5
+MAX_DISTANCE_M = 7.0
+PREDICTORS = ("oracle",)
+CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
+
+
+def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = None) -> Scenario:
+    """Reads a scenario from a YAML file (or text), over the built-in defaults."""
+    where = "scenario" if path is None else str(path)
+    try:
+        if path is not None:
+            if not Path(path).is_file():
+                raise ScenarioError(f"{path}: no such scenario file")
+            scenario = yaml_load_typed(schema=Scenario, filename=str(path), defaults=Scenario())
+        elif yaml_text is not None and yaml_text.strip():
+            scenario = yaml_load_typed(schema=Scenario, data=yaml_text, defaults=Scenario())
+        else:
+            scenario = Scenario()
+    except ScenarioError:
+        raise
+    except Exception as error:  # yaml_load_typed reports type and key errors this way.
+        raise ScenarioError(f"{where}: {_first_line(error)}") from None
+    validate_scenario(scenario, where)
+    return scenario
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    """The scenario as YAML, to echo it into results."""
+    return yaml_dump_typed(scenario)
+
+
+def scenario_as_dict(scenario: Scenario) -> dict:
+    return dataclasses.asdict(scenario)
+
+
+def _first_line(error: Exception) -> str:
+    text = str(error).strip().splitlines()
+    return text[0] if text else type(error).__name__
+
+
+def _require(condition: bool, where: str, key: str, expected: str, value) -> None:
+    if not condition:
+        raise ScenarioError(f"{where}: {key} = {value!r}, expected {expected}")
+
+
+def validate_distance(distance_m: float, where: str, key: str) -> None:
+    _require(
+        math.isfinite(distance_m) and MIN_DISTANCE_M <= distance_m <= MAX_DISTANCE_M,
+        where, key, f"a distance from {MIN_DISTANCE_M} to {MAX_DISTANCE_M} m "
+        "(the cell is 9 m long)", distance_m)
+
+
+def validate_scenario(s: Scenario, where: str = "scenario") -> None:
+    """Checks ranges the YAML types cannot express; raises ScenarioError."""
+    _require(s.seed >= 0, where, "seed", "a non-negative integer", s.seed)
+    _require(len(s.throw.distances_m) > 0, where, "throw.distances_m",
+             "at least one distance", s.throw.distances_m)
+    for d in s.throw.distances_m:
+        validate_distance(d, where, "throw.distances_m")
+    positive = {
+        "aerodynamics.air_density_kg_m3": s.aerodynamics.air_density_kg_m3,
+        "aerodynamics.reference_area_m2": s.aerodynamics.reference_area_m2,
+        "controller.rate_hz": s.controller.rate_hz,
+        "controller.gain_per_s": s.controller.gain_per_s,
+        "controller.max_speed_m_s": s.controller.max_speed_m_s,
+        "controller.max_acceleration_m_s2": s.controller.max_acceleration_m_s2,
+        "controller.max_angular_speed_rad_s": s.controller.max_angular_speed_rad_s,
+        "joint_control.natural_frequency_rad_s": s.joint_control.natural_frequency_rad_s,
+        "predictor.rate_hz": s.predictor.rate_hz,
+        "judge.rest_duration_s": s.judge.rest_duration_s,
+        "judge.timeout_s": s.judge.timeout_s,
+        "simulation.time_step_s": s.simulation.time_step_s,
+        "playback.frames_per_second": s.playback.frames_per_second,
+        "playback.trace_hz": s.playback.trace_hz,
+    }
+    for key, value in positive.items():
+        _require(math.isfinite(value) and value > 0, where, key, "a positive number", value)
+    non_negative = {
+        "aerodynamics.drag_coefficient": s.aerodynamics.drag_coefficient,
+        "predictor.latency_s": s.predictor.latency_s,
+        "throw.release_y_std_m": s.throw.release_y_std_m,
+        "throw.release_x_std_m": s.throw.release_x_std_m,
+        "throw.aim_x_std_m": s.throw.aim_x_std_m,
+        "throw.aim_y_std_m": s.throw.aim_y_std_m,
+        "throw.spin_median_rad_s": s.throw.spin_median_rad_s,
+        "throw.spin_log_std": s.throw.spin_log_std,
+    }
+    for key, value in non_negative.items():
+        _require(math.isfinite(value) and value >= 0, where, key, "a number >= 0", value)
+    _require(s.controller.max_speed_m_s <= 1.7, where, "controller.max_speed_m_s",
+             "at most Franka's Cartesian limit of 1.7 m/s", s.controller.max_speed_m_s)
+    _require(s.simulation.time_step_s <= 0.002, where, "simulation.time_step_s",
+             "at most 0.002 s (contact with the basket needs a short step)",
+             s.simulation.time_step_s)
+    _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
+             s.robot.home_xy_m)
+    _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",
+             "0 to 80 degrees from vertical", s.robot.basket_tilt_deg)
+    _require(s.predictor.name in PREDICTORS, where, "predictor.name",
+             f"one of {', '.join(PREDICTORS)}", s.predictor.name)
+    _require(s.simulation.contact_approximation in CONTACT_APPROXIMATIONS, where,
+             "simulation.contact_approximation", f"one of {', '.join(CONTACT_APPROXIMATIONS)}",
+             s.simulation.contact_approximation)
+    _require(s.throw.aim_truncation_sigma > 0, where, "throw.aim_truncation_sigma",
+             "a positive number", s.throw.aim_truncation_sigma)
+    _require(len(s.throw.flight_times) > 0, where, "throw.flight_times",
+             "at least one row", s.throw.flight_times)
+    for row in s.throw.flight_times:
+        _require(0 < row.min_s <= row.median_s <= row.max_s, where, "throw.flight_times",
+                 "0 < min_s <= median_s <= max_s", dataclasses.asdict(row))
