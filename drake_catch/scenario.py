@@ -5,13 +5,14 @@ so an empty file is the paper's set-up. Positions are in the paper frame
 (drake_catch.frames), all units SI. Each default names its source (FACTS.md).
 """
 
-from __future__ import annotations
 
 import dataclasses
 import math
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 
@@ -23,10 +24,10 @@ class ScenarioError(ValueError):
 class FlightTimeQuantiles:
     """The paper's Table I: measured times of flight at one throwing distance."""
 
-    distance_m: float
-    min_s: float
-    median_s: float
-    max_s: float
+    distance_m: float = 0.0
+    min_s: float = 0.0
+    median_s: float = 0.0
+    max_s: float = 0.0
 
 
 def _paper_flight_times() -> list[FlightTimeQuantiles]:
@@ -112,6 +113,9 @@ class DiffIkConfig:
     joint_centering_gain_per_s: float = 1.0
     # Keep this far inside the published joint position limits [rad].
     position_margin_rad: float = 0.05
+    # Command at most this fraction of the published joint velocity limits, so that
+    # the joint controller's tracking overshoot stays within them.
+    velocity_limit_fraction: float = 0.9
 
 
 @dataclass
@@ -194,21 +198,67 @@ CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = None) -> Scenario:
     """Reads a scenario from a YAML file (or text), over the built-in defaults."""
     where = "scenario" if path is None else str(path)
-    try:
-        if path is not None:
-            if not Path(path).is_file():
-                raise ScenarioError(f"{path}: no such scenario file")
-            scenario = yaml_load_typed(schema=Scenario, filename=str(path), defaults=Scenario())
-        elif yaml_text is not None and yaml_text.strip():
+    if path is not None:
+        if not Path(path).is_file():
+            raise ScenarioError(f"{path}: no such scenario file")
+        try:
+            yaml_text = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as error:
+            raise ScenarioError(f"{path}: cannot read: {_first_line(error)}") from None
+    if yaml_text is None or not yaml_text.strip():
+        scenario = Scenario()
+    else:
+        try:
+            raw = yaml.safe_load(yaml_text)
+        except yaml.YAMLError as error:
+            raise ScenarioError(f"{where}: not valid YAML: {' '.join(str(error).split())}") from None
+        if raw is not None:
+            check_schema(raw, Scenario, where, "")
+        try:
             scenario = yaml_load_typed(schema=Scenario, data=yaml_text, defaults=Scenario())
-        else:
-            scenario = Scenario()
-    except ScenarioError:
-        raise
-    except Exception as error:  # yaml_load_typed reports type and key errors this way.
-        raise ScenarioError(f"{where}: {_first_line(error)}") from None
+        except Exception as error:  # Anything check_schema did not foresee.
+            raise ScenarioError(f"{where}: {_first_line(error)}") from None
     validate_scenario(scenario, where)
     return scenario
+
+
+_TYPE_NAMES = {float: "a number", int: "a whole number", str: "a string", bool: "true or false"}
+
+
+def check_schema(raw, schema, where: str, prefix: str) -> None:
+    """Checks raw YAML data against a dataclass schema, naming the first bad key."""
+    label = prefix or "the top level"
+    hints = typing.get_type_hints(schema)
+    if not isinstance(raw, dict):
+        raise ScenarioError(f"{where}: {label} must be a mapping with keys "
+                            f"{', '.join(hints)}, got {raw!r}")
+    for key, value in raw.items():
+        name = f"{prefix}.{key}" if prefix else str(key)
+        if key not in hints:
+            raise ScenarioError(f"{where}: unknown key {name!r}; {label} takes "
+                                f"{', '.join(hints)}")
+        _check_value(value, hints[key], where, name)
+
+
+def _check_value(value, expected, where: str, name: str) -> None:
+    origin = typing.get_origin(expected)
+    if dataclasses.is_dataclass(expected):
+        check_schema(value, expected, where, name)
+    elif origin is list:
+        (item_type,) = typing.get_args(expected)
+        if not isinstance(value, list):
+            raise ScenarioError(f"{where}: {name} = {value!r}, expected a list")
+        for i, item in enumerate(value):
+            _check_value(item, item_type, where, f"{name}[{i}]")
+    else:
+        ok = {
+            float: isinstance(value, (int, float)) and not isinstance(value, bool),
+            int: isinstance(value, int) and not isinstance(value, bool),
+            str: isinstance(value, str),
+            bool: isinstance(value, bool),
+        }[expected]
+        if not ok:
+            raise ScenarioError(f"{where}: {name} = {value!r}, expected {_TYPE_NAMES[expected]}")
 
 
 def dump_scenario(scenario: Scenario) -> str:
@@ -272,6 +322,9 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         "throw.spin_median_rad_s": s.throw.spin_median_rad_s,
         "throw.spin_log_std": s.throw.spin_log_std,
     }
+    _require(0 < s.diff_ik.velocity_limit_fraction <= 1, where,
+             "diff_ik.velocity_limit_fraction", "a fraction in (0, 1]",
+             s.diff_ik.velocity_limit_fraction)
     for key, value in non_negative.items():
         _require(math.isfinite(value) and value >= 0, where, key, "a number >= 0", value)
     _require(s.controller.max_speed_m_s <= 1.7, where, "controller.max_speed_m_s",

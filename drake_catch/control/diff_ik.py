@@ -34,8 +34,9 @@ def make_diff_ik_parameters(plant: MultibodyPlant, config: DiffIkConfig, q_home:
     margin = config.position_margin_rad
     params.set_joint_position_limits((plant.GetPositionLowerLimits() + margin,
                                       plant.GetPositionUpperLimits() - margin))
-    params.set_joint_velocity_limits((plant.GetVelocityLowerLimits(),
-                                      plant.GetVelocityUpperLimits()))
+    fraction = config.velocity_limit_fraction
+    params.set_joint_velocity_limits((fraction * plant.GetVelocityLowerLimits(),
+                                      fraction * plant.GetVelocityUpperLimits()))
     params.set_joint_acceleration_limits((-PANDA_ACCELERATION_LIMITS_RAD_S2,
                                           PANDA_ACCELERATION_LIMITS_RAD_S2))
     params.set_nominal_joint_position(np.asarray(q_home))

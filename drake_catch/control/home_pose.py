@@ -19,6 +19,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import Solve
 
+from drake_catch.scenario import ScenarioError
 from drake_catch.frames import paper_to_world_vector, plane_point_to_world
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_robot
 
@@ -76,7 +77,7 @@ def solve_home_posture(home_x_m: float, home_y_m: float, tilt_deg: float) -> tup
         if cost < best_cost:
             best, best_cost = solution, cost
     if best is None:
-        raise ValueError(
+        raise ScenarioError(
             f"robot.home_xy_m = [{home_x_m}, {home_y_m}] with basket_tilt_deg = {tilt_deg}: "
             "the Panda cannot reach that home while keeping 0.3 rad from its joint limits")
     return tuple(float(v) for v in best)

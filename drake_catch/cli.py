@@ -1,0 +1,242 @@
+"""The `drake-catch` command: simulate throws, write playback, draw the diagram.
+
+Bad input gets one line on stderr naming what was wrong and what is allowed, and exit
+code 2; nothing is simulated before the input has been checked.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from drake_catch.scenario import (
+    MAX_DISTANCE_M,
+    MIN_DISTANCE_M,
+    PREDICTORS,
+    Scenario,
+    ScenarioError,
+    load_scenario,
+    validate_distance,
+)
+
+EXIT_BAD_INPUT = 2
+
+
+class UsageError(Exception):
+    """Bad input from the command line; the message is one line."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports errors in one line instead of usage plus error."""
+
+    def error(self, message: str) -> None:  # noqa: D102
+        raise UsageError(message)
+
+
+def _positive_int(name: str):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"expected a positive whole number, got {value}")
+        return value
+    parse.__name__ = name
+    return parse
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {value}")
+    return value
+
+
+def _distance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected metres, got {text!r}") from None
+    try:
+        validate_distance(value, "--distance", "distance")
+    except ScenarioError:
+        raise argparse.ArgumentTypeError(
+            f"expected {MIN_DISTANCE_M} to {MAX_DISTANCE_M} m (the cell is 9 m long), "
+            f"got {text}") from None
+    return value
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="drake-catch", description=(
+        "Simulate a Franka Panda catching a thrown Piglet (Catal et al.) in Drake."))
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    simulate = commands.add_parser("simulate", help="simulate throws and judge the catches")
+    simulate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    simulate.add_argument("--distance", type=_distance, help=(
+        "throwing distance in metres, release point to interception plane "
+        "(default: the scenario's, 5.12 and 6.70 m in turn)"))
+    simulate.add_argument("--seed", type=_non_negative_int, help=(
+        "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
+    simulate.add_argument("--throws", type=_positive_int("throws"), default=1,
+                          help="number of throws (default 1)")
+    simulate.add_argument("--predictor", choices=PREDICTORS, help="interception predictor")
+    simulate.add_argument("--html", type=Path, help=(
+        "write a self-contained Meshcat playback here; with several throws, one file "
+        "per throw named <stem>_seed<N>.html"))
+    simulate.add_argument("--json", action="store_true", help="print one JSON object")
+
+    diagram = commands.add_parser("diagram", help="write the diagram as Graphviz .dot and .svg")
+    diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    diagram.add_argument("--out", type=Path, default=Path("diagrams"),
+                         help="output folder (default diagrams/)")
+    return parser
+
+
+def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
+    if len(seeds) == 1:
+        return [html]
+    return [html.with_name(f"{html.stem}_seed{seed}{html.suffix or '.html'}") for seed in seeds]
+
+
+def _check_writable_file(path: Path, flag: str) -> None:
+    if path.exists() and path.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder, expected a file path")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"{flag} {path}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise UsageError(f"{flag} {path}: not writable")
+
+
+def _finite_or_none(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return [_finite_or_none(v) for v in value]
+    return value
+
+
+def _throw_record(throw, outcome, predictor: str) -> dict:
+    speed = float(np.linalg.norm(throw.velocity_m_s))
+    horizontal = math.hypot(throw.velocity_m_s[0], throw.velocity_m_s[2])
+    record = {
+        "seed": throw.seed,
+        "distance_m": throw.distance_m,
+        "predictor": predictor,
+        **asdict(outcome),
+        "release_position_m": throw.position_m.tolist(),
+        "release_speed_m_s": speed,
+        "release_angle_deg": math.degrees(math.atan2(throw.velocity_m_s[1], horizontal)),
+        "spin_rad_s": float(np.linalg.norm(throw.angular_velocity_rad_s)),
+        "aim_xy_m": throw.aim_xy_m.tolist(),
+        "intended_flight_time_s": throw.intended_flight_time_s,
+    }
+    return {key: _finite_or_none(value) for key, value in record.items()}
+
+
+def _summary_line(index: int, total: int, record: dict) -> str:
+    def ms(value):
+        return "  n/a " if value is None else f"{1000 * value:5.0f}"
+    miss = record["miss_distance_m"]
+    peak = max(record["peak_joint_speed_ratio_in_flight"])
+    return (
+        f"throw {index + 1}/{total}  seed {record['seed']:<4d} {record['distance_m']:.2f} m  "
+        f"{'CAUGHT' if record['caught'] else 'missed'} ({record['outcome']})  "
+        f"miss {'n/a' if miss is None else f'{100 * miss:.1f} cm'}  "
+        f"flight {ms(record['time_of_flight_s'])} ms  "
+        f"goal reached {ms(record['time_to_goal_s'])} ms  "
+        f"peak joint speed {100 * peak:.0f} % of limit")
+
+
+def run_simulate(args) -> int:
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    if args.predictor:
+        scenario.predictor.name = args.predictor
+    first_seed = scenario.seed if args.seed is None else args.seed
+    seeds = [first_seed + i for i in range(args.throws)]
+    html_paths = _html_paths(args.html, seeds) if args.html else []
+    for path in html_paths:
+        _check_writable_file(path, "--html")
+
+    # Imported here so that `--help` and bad input answer without loading Drake's plant.
+    from pydrake.geometry import Meshcat
+
+    from drake_catch.cell import build_cell
+    from drake_catch.playback import write_html_atomically
+
+    meshcat = Meshcat() if html_paths else None
+    cell = build_cell(scenario, meshcat=meshcat)
+    distances = scenario.throw.distances_m
+    records = []
+    for i, seed in enumerate(seeds):
+        distance = args.distance if args.distance is not None else distances[seed % len(distances)]
+        throw = cell.sample_throw(distance, seed)
+        outcome = cell.simulate(throw, record=bool(html_paths))
+        record = _throw_record(throw, outcome, scenario.predictor.name)
+        records.append(record)
+        if html_paths:
+            write_html_atomically(meshcat.StaticHtml(), html_paths[i])
+        if not args.json:
+            print(_summary_line(i, len(seeds), record), flush=True)
+    caught = sum(r["caught"] for r in records)
+    rate = caught / len(records)
+    if args.json:
+        print(json.dumps({"catch_rate": rate, "throws": records,
+                          "scenario": asdict(scenario)}))
+    else:
+        print(f"catch rate: {caught}/{len(records)} ({100 * rate:.0f} %)")
+        for path in html_paths:
+            print(f"playback: {path}")
+    return 0
+
+
+def run_diagram(args) -> int:
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    out = args.out
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: is a file, expected a folder")
+    dot = shutil.which("dot")
+    if dot is None:
+        raise UsageError("Graphviz 'dot' not found: install it (apt-get install graphviz)")
+    from drake_catch.cell import build_cell
+
+    cell = build_cell(scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    dot_path = out / "catching_cell.dot"
+    svg_path = out / "catching_cell.svg"
+    dot_path.write_text(cell.diagram.GetGraphvizString(max_depth=1))
+    subprocess.run([dot, "-Tsvg", str(dot_path), "-o", str(svg_path)], check=True)
+    print(f"wrote {dot_path} and {svg_path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = make_parser().parse_args(argv)
+        if args.command == "simulate":
+            return run_simulate(args)
+        return run_diagram(args)
+    except (UsageError, ScenarioError) as error:
+        print(f"drake-catch: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("drake-catch: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
