@@ -38,7 +38,7 @@ from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solv
 from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge, ThrowOutcome
-from drake_catch.playback import PlaybackMarkers, add_interception_plane, clear_markers
+from drake_catch.playback import PlaybackMarkers, clear_markers, set_up_scene
 from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m
@@ -222,7 +222,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None) -> CatchCell:
             meshcat, piglet.index(), scenario.playback.trace_hz))
         builder.Connect(plant.get_body_poses_output_port(), markers.GetInputPort("body_poses"))
         builder.Connect(predictor.GetOutputPort("intercept"), markers.GetInputPort("intercept"))
-        add_interception_plane(meshcat, home_xy)
+        set_up_scene(meshcat, home_xy)
 
     diagram = builder.Build()
     diagram.set_name("catching_cell")

@@ -32,8 +32,15 @@ PLANE_COLOUR = Rgba(0.3, 0.55, 0.9, 0.12)
 _R_W_PLANE = X_WP.rotation()
 
 
-def add_interception_plane(meshcat: Meshcat, home_xy_m: np.ndarray) -> None:
-    """A faint 1.2 m x 1.0 m panel on Z = -0.4 m, centred on the basket's home."""
+# A view from inside the cell, beside the throw, that holds the robot and the flight.
+CAMERA_IN_WORLD_M = np.array([4.2, -1.9, 2.2])
+CAMERA_TARGET_IN_WORLD_M = np.array([1.6, 0.0, 1.3])
+
+
+def set_up_scene(meshcat: Meshcat, home_xy_m: np.ndarray) -> None:
+    """The camera view, and a faint 1.2 m x 1.0 m panel on the plane Z = -0.4 m."""
+    meshcat.SetCameraPose(CAMERA_IN_WORLD_M, CAMERA_TARGET_IN_WORLD_M)
+    meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetObject(PLANE_PATH, Box(1.2, 1.0, 0.002), PLANE_COLOUR)
     meshcat.SetTransform(PLANE_PATH, RigidTransform(_R_W_PLANE, plane_point_to_world(home_xy_m)))
 
@@ -81,6 +88,9 @@ def write_html_atomically(html: str, path: Path) -> None:
     try:
         with os.fdopen(handle, "w", encoding="utf-8") as stream:
             stream.write(html)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)

@@ -134,6 +134,9 @@ class PredictorConfig:
     # At 1 kHz and 0 latency the oracle is the physical limit of every pipeline.
     rate_hz: float = 1000.0
     latency_s: float = 0.0
+    # A systematic error added to every published point (X, Y) [m], e.g. to study a
+    # calibration error, or to miss on purpose.
+    bias_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
 
 
 @dataclass
@@ -332,6 +335,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     _require(s.simulation.time_step_s <= 0.002, where, "simulation.time_step_s",
              "at most 0.002 s (contact with the basket needs a short step)",
              s.simulation.time_step_s)
+    _require(len(s.predictor.bias_xy_m) == 2, where, "predictor.bias_xy_m",
+             "two numbers [X, Y]", s.predictor.bias_xy_m)
     _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
              s.robot.home_xy_m)
     _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",

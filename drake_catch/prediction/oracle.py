@@ -71,7 +71,8 @@ class OraclePredictor(LeafSystem):
             predictor=NAME,
             computed_time_s=time_s,
             available_time_s=time_s + self._config.latency_s,
-            point_m=(float(crossing.position_m[0]), float(crossing.position_m[1])),
+            point_m=(float(crossing.position_m[0] + self._config.bias_xy_m[0]),
+                     float(crossing.position_m[1] + self._config.bias_xy_m[1])),
             arrival_time_s=time_s + crossing.time_to_cross_s,
         )
 

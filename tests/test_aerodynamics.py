@@ -1,0 +1,83 @@
+"""Quadratic drag: the force law, the AirDrag system, and the flight integrator."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.multibody.plant import MultibodyPlant
+
+from drake_catch.scenario import AerodynamicsConfig
+from drake_catch.world.aerodynamics import (
+    drag_constant_per_m,
+    drag_force_N,
+    propagate,
+    propagate_to_plane,
+    solve_launch_velocity,
+)
+from drake_catch.world.air_drag import AirDrag
+from drake_catch.world.models import add_piglet
+
+CONFIG = AerodynamicsConfig()
+
+
+def test_drag_force_formula():
+    v = np.array([3.0, -4.0, 12.0])  # |v| = 13 m/s
+    expected_magnitude = 0.5 * 1.2 * 1.0 * 0.015 * 13.0**2
+    force = drag_force_N(v, CONFIG)
+    assert np.linalg.norm(force) == pytest.approx(expected_magnitude)
+    assert np.allclose(force / np.linalg.norm(force), -v / 13.0)
+    assert np.allclose(drag_force_N(np.zeros(3), CONFIG), 0.0)
+
+
+def test_air_drag_system_output():
+    plant = MultibodyPlant(0.001)
+    add_piglet(plant)
+    plant.Finalize()
+    piglet = plant.GetBodyByName("piglet")
+    drag = AirDrag(piglet, CONFIG)
+    context = drag.CreateDefaultContext()
+    velocities = [SpatialVelocity() for _ in range(plant.num_bodies())]
+    velocities[int(piglet.index())] = SpatialVelocity(w=[5, 0, 0], v=[-8.0, 0.0, 6.0])
+    drag.get_input_port().FixValue(context, velocities)
+    (force,) = drag.get_output_port().Eval(context)
+    assert force.body_index == piglet.index()
+    assert np.allclose(force.F_Bq_W.translational(), -0.5 * 1.2 * 0.015 * 10.0 * np.array(
+        [-8.0, 0.0, 6.0]))
+    assert np.allclose(force.F_Bq_W.rotational(), 0.0)
+
+
+def test_drag_free_flight_is_a_parabola():
+    p0, v0, t = np.array([0.1, 0.4, 6.3]), np.array([0.2, 5.0, -7.0]), 1.1
+    p, v = propagate(p0, v0, 0.0, t)
+    assert np.allclose(p, p0 + v0 * t + 0.5 * np.array([0, -9.81, 0]) * t * t, atol=1e-9)
+    assert np.allclose(v, v0 + np.array([0, -9.81 * t, 0]), atol=1e-9)
+
+
+def test_plane_crossing_drag_free_matches_analytic():
+    p0, v0 = np.array([0.1, 0.4, 6.3]), np.array([0.2, 5.0, -7.0])
+    crossing = propagate_to_plane(p0, v0, 0.0, -0.4)
+    t = (6.3 + 0.4) / 7.0
+    assert crossing.time_to_cross_s == pytest.approx(t, abs=1e-9)
+    assert crossing.position_m[1] == pytest.approx(0.4 + 5.0 * t - 4.905 * t * t, abs=1e-9)
+    assert propagate_to_plane(p0, -v0, 0.0, -0.4) is None  # flying away
+
+
+def test_terminal_velocity():
+    k = drag_constant_per_m(CONFIG, 0.15)
+    _, v = propagate([0, 100, 10], [0, 0, 0], k, 20.0)
+    assert -v[1] == pytest.approx(math.sqrt(9.81 / k), rel=1e-6)
+
+
+@pytest.mark.parametrize("distance, flight_time, speed, angle", [
+    # FACTS.md "with drag (calc), Cd 1.0, 0.15 kg, A 0.015 m^2", equal heights.
+    (5.12, 0.974, 8.09, 39.2),
+    (6.70, 1.206, 9.61, 42.7),
+])
+def test_launch_solution_matches_facts(distance, flight_time, speed, angle):
+    k = drag_constant_per_m(CONFIG, 0.15)
+    v = solve_launch_velocity([0, 0, distance], [0, 0, 0], flight_time, k)
+    assert np.linalg.norm(v) == pytest.approx(speed, abs=0.01)
+    assert math.degrees(math.atan2(v[1], -v[2])) == pytest.approx(angle, abs=0.1)
+    p, _ = propagate([0, 0, distance], v, k, flight_time)
+    assert np.allclose(p, 0.0, atol=1e-6)

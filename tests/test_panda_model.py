@@ -1,0 +1,97 @@
+"""The Panda model against Franka's published DH table, limits and inertials."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import MultibodyPlant
+
+from drake_catch.world.models import PANDA_JOINTS, PANDA_URDF
+from pydrake.multibody.parsing import Parser
+
+# Franka's datasheet, written out here independently of models/tools/make_models.py.
+DH_A = [0, 0, 0, 0.0825, -0.0825, 0, 0.088]
+DH_D = [0.333, 0, 0.316, 0, 0.384, 0, 0]
+DH_ALPHA = [0, -math.pi / 2, math.pi / 2, math.pi / 2, -math.pi / 2, math.pi / 2, math.pi / 2]
+FLANGE_D = 0.107
+Q_MIN = [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
+Q_MAX = [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]
+V_MAX = [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
+TAU_MAX = [87, 87, 87, 87, 12, 12, 12]
+# Gaz et al. 2019 link masses [kg].
+MASSES = [4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522]
+
+
+def craig_transform(a, d, alpha, theta):
+    """Modified DH: RotX(alpha) TransX(a) RotZ(theta) TransZ(d)."""
+    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
+    return np.array([
+        [ct, -st, 0, a],
+        [st * ca, ct * ca, -sa, -d * sa],
+        [st * sa, ct * sa, ca, d * ca],
+        [0, 0, 0, 1],
+    ])
+
+
+def dh_forward_kinematics(q):
+    T = np.eye(4)
+    for i in range(7):
+        T = T @ craig_transform(DH_A[i], DH_D[i], DH_ALPHA[i], q[i])
+    return T @ craig_transform(0, FLANGE_D, 0, 0)
+
+
+@pytest.fixture(scope="module")
+def panda():
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModels(str(PANDA_URDF))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("panda_link0"))
+    plant.Finalize()
+    return plant
+
+
+def test_frames_and_joints_follow_franka_names(panda):
+    for i in range(9):
+        assert panda.HasBodyNamed(f"panda_link{i}")
+    for name in PANDA_JOINTS:
+        assert panda.HasJointNamed(name)
+    assert panda.num_positions() == 7 and panda.num_actuators() == 7
+
+
+def test_forward_kinematics_matches_dh_table(panda):
+    rng = np.random.default_rng(42)
+    context = panda.CreateDefaultContext()
+    link8 = panda.GetFrameByName("panda_link8")
+    for _ in range(50):
+        q = rng.uniform(Q_MIN, Q_MAX)
+        panda.SetPositions(context, q)
+        X = link8.CalcPoseInWorld(context).GetAsMatrix4()
+        T = dh_forward_kinematics(q)
+        assert np.linalg.norm(X[:3, 3] - T[:3, 3]) < 1e-3
+        assert np.allclose(X[:3, :3], T[:3, :3], atol=1e-6)
+
+
+def test_home_reach_of_zero_configuration(panda):
+    # At q = 0 the flange sits 0.088 m forward and 0.333+0.316+0.384-0.107 m up.
+    context = panda.CreateDefaultContext()
+    p = panda.GetFrameByName("panda_link8").CalcPoseInWorld(context).translation()
+    assert np.allclose(p, [0.088, 0, 0.333 + 0.316 + 0.384 - 0.107], atol=1e-9)
+
+
+def test_joint_limits_as_published(panda):
+    assert np.allclose(panda.GetPositionLowerLimits(), Q_MIN)
+    assert np.allclose(panda.GetPositionUpperLimits(), Q_MAX)
+    assert np.allclose(panda.GetVelocityUpperLimits(), V_MAX)
+    assert np.allclose(panda.GetVelocityLowerLimits(), -np.array(V_MAX))
+    efforts = [panda.get_joint_actuator(i).effort_limit()
+               for i in panda.GetJointActuatorIndices()]
+    assert np.allclose(efforts, TAU_MAX)
+
+
+def test_link_masses_from_dynamic_identification(panda):
+    masses = [panda.GetBodyByName(f"panda_link{i}").default_mass() for i in range(1, 8)]
+    assert np.allclose(masses, MASSES)
+    # Every identified inertia is physically valid (Drake checks on parse, too).
+    context = panda.CreateDefaultContext()
+    for i in range(1, 8):
+        body = panda.GetBodyByName(f"panda_link{i}")
+        assert body.CalcSpatialInertiaInBodyFrame(context).IsPhysicallyValid()
