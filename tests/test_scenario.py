@@ -1,0 +1,54 @@
+"""Scenario loading and validation."""
+
+import pytest
+
+from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+
+
+def test_defaults_are_the_paper_set_up():
+    s = load_scenario(yaml_text="")
+    assert s == Scenario()
+    assert s.throw.distances_m == [5.12, 6.70]
+    assert s.controller.rate_hz == 1000.0 and s.controller.max_speed_m_s == 1.7
+    assert s.robot.basket_tilt_deg == 35.0
+
+
+def test_yaml_overrides_and_round_trip(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("seed: 7\nthrow:\n  distances_m: [4.0]\npredictor:\n  latency_s: 0.15\n")
+    s = load_scenario(path)
+    assert (s.seed, s.throw.distances_m, s.predictor.latency_s) == (7, [4.0], 0.15)
+    assert s.throw.release_y_m == Scenario().throw.release_y_m  # untouched default
+    again = tmp_path / "again.yaml"
+    again.write_text(dump_scenario(s))
+    assert load_scenario(again) == s
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("bogus: 1\n", "unknown key 'bogus'"),
+    ("throw:\n  bogus: 1\n", "unknown key 'throw.bogus'"),
+    ("seed: 1.5\n", "seed = 1.5, expected a whole number"),
+    ("throw:\n  release_y_m: abc\n", "throw.release_y_m = 'abc', expected a number"),
+    ("throw:\n  distances_m: 3\n", "throw.distances_m = 3, expected a list"),
+    ("throw: 5\n", "throw must be a mapping"),
+    ("throw:\n  distances_m: [-2]\n", "throw.distances_m = -2.0, expected a distance"),
+    ("throw:\n  distances_m: [100]\n", "expected a distance from 1.5 to 7.0 m"),
+    ("predictor:\n  name: magic\n", "predictor.name = 'magic', expected one of oracle"),
+    ("controller:\n  max_speed_m_s: 3\n", "at most Franka's Cartesian limit"),
+    ("simulation:\n  time_step_s: 0.01\n", "simulation.time_step_s"),
+    ("a: [\n", "not valid YAML"),
+])
+def test_bad_scenarios_name_the_key(tmp_path, text, fragment):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ScenarioError) as error:
+        load_scenario(path)
+    message = str(error.value)
+    assert fragment in message
+    assert str(path) in message
+    assert "\n" not in message
+
+
+def test_missing_file():
+    with pytest.raises(ScenarioError, match="no such scenario file"):
+        load_scenario("/nonexistent/scenario.yaml")
