@@ -1,0 +1,73 @@
+"""The Meshcat recording written as a self-contained HTML page."""
+
+import base64
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from PIL import Image
+from pydrake.geometry import Meshcat
+
+from drake_catch.cell import build_cell
+from drake_catch.playback import INTERCEPT_PATH, PLANE_PATH, TRACE_PATH, write_html_atomically
+from drake_catch.scenario import Scenario
+
+
+def decoded_commands(html: str) -> bytes:
+    """The msgpack commands the page replays, concatenated (base64 data URLs)."""
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    return b"".join(base64.b64decode(blob) for blob in blobs)
+
+
+@pytest.fixture(scope="module")
+def recorded_html(tmp_path_factory):
+    meshcat = Meshcat()
+    cell = build_cell(Scenario(), meshcat=meshcat)
+    outcome = cell.simulate(cell.sample_throw(5.12, 0), record=True)
+    path = tmp_path_factory.mktemp("playback") / "throw.html"
+    write_html_atomically(meshcat.StaticHtml(), path)
+    return path, outcome
+
+
+def test_html_holds_the_recording(recorded_html):
+    path, outcome = recorded_html
+    html = path.read_text()
+    assert "<html" in html and "MeshCat" in html  # the viewer itself is inlined
+    commands = decoded_commands(html)
+    assert b"set_animation" in commands
+    assert PLANE_PATH.encode() in commands
+    assert INTERCEPT_PATH.encode() in commands
+    # One breadcrumb per trace period until the throw was decided.
+    crumbs = set(re.findall(rb"piglet_trace/(\d{5})", commands))
+    assert len(crumbs) >= int(0.9 * outcome.decided_time_s * Scenario().playback.trace_hz)
+    assert TRACE_PATH.encode() in commands
+    assert b"/drake/visualizer/piglet" in commands  # the bodies are animated
+
+
+def test_html_is_written_atomically(tmp_path):
+    target = tmp_path / "page.html"
+    write_html_atomically("<html>one</html>", target)
+    write_html_atomically("<html>two</html>", target)
+    assert target.read_text() == "<html>two</html>"
+    assert [p.name for p in tmp_path.iterdir()] == ["page.html"]
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
+def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
+    path, _ = recorded_html
+    shot = tmp_path / "shot.png"
+    subprocess.run(
+        ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--no-first-run", "--disable-dev-shm-usage", f"--user-data-dir={tmp_path / 'profile'}",
+         "--enable-unsafe-swiftshader", "--window-size=640,480", "--virtual-time-budget=4000",
+         f"--screenshot={shot}", path.as_uri()],
+        check=True, capture_output=True, timeout=120)
+    pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=float) / 255.0
+    assert pixels.std() > 0.05, "the page rendered blank"
+    hsv = np.asarray(Image.open(shot).convert("HSV"), dtype=float) / 255.0
+    pink = (hsv[..., 0] > 0.85) & (hsv[..., 0] < 0.97) & (hsv[..., 1] > 0.3) & (hsv[..., 2] > 0.3)
+    assert pink.sum() > 20, "Piglet and its trace are not in view"
