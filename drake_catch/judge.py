@@ -232,7 +232,9 @@ class CatchJudge(LeafSystem):
         relative_speed = float(np.linalg.norm(
             velocities[self._piglet].translational() - v_basket_at_piglet))
         resting = inside and relative_speed <= self._config.rest_speed_m_s
-        rest_since = (s.at_rest_since_s if s.at_rest_since_s is not None else t) if resting else None
+        rest_since = None
+        if resting:
+            rest_since = s.at_rest_since_s if s.at_rest_since_s is not None else t
         changes.update(at_rest_since_s=rest_since, entered_basket=s.entered_basket or inside)
         outcome = None
         if rest_since is not None and t - rest_since >= self._config.rest_duration_s:

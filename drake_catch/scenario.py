@@ -214,7 +214,8 @@ def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = Non
         try:
             raw = yaml.safe_load(yaml_text)
         except yaml.YAMLError as error:
-            raise ScenarioError(f"{where}: not valid YAML: {' '.join(str(error).split())}") from None
+            detail = " ".join(str(error).split())
+            raise ScenarioError(f"{where}: not valid YAML: {detail}") from None
         if raw is not None:
             check_schema(raw, Scenario, where, "")
         try:

@@ -88,4 +88,5 @@ def test_commander_tracks_a_feasible_velocity_and_respects_limits(robot):
         assert np.all(np.abs(v - previous) <= PANDA_ACCELERATION_LIMITS_RAD_S2 * 0.001 + 1e-6)
         previous = v
     q = commander.get_output_port().Eval(context)[:7]
-    assert np.all(q >= robot.GetPositionLowerLimits()) and np.all(q <= robot.GetPositionUpperLimits())
+    assert np.all(q >= robot.GetPositionLowerLimits())
+    assert np.all(q <= robot.GetPositionUpperLimits())

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from drake_catch.world.models import PANDA_JOINTS, PANDA_URDF
-from pydrake.multibody.parsing import Parser
 
 # Franka's datasheet, written out here independently of models/tools/make_models.py.
 DH_A = [0, 0, 0, 0.0825, -0.0825, 0, 0.088]

@@ -19,8 +19,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import Solve
 
-from drake_catch.scenario import ScenarioError
 from drake_catch.frames import paper_to_world_vector, plane_point_to_world
+from drake_catch.scenario import ScenarioError
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_robot
 
 # Keep this far from every joint limit at home [rad].

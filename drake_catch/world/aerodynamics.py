@@ -25,7 +25,7 @@ def drag_force_N(velocity_m_s: np.ndarray, config: AerodynamicsConfig) -> np.nda
 
 
 def drag_constant_per_m(config: AerodynamicsConfig, mass_kg: float) -> float:
-    """k = rho Cd A / (2 m), so that the drag deceleration is k |v| v [1/m]."""
+    """K = rho Cd A / (2 m), so that the drag deceleration is k |v| v [1/m]."""
     return (
         0.5 * config.air_density_kg_m3 * config.drag_coefficient
         * config.reference_area_m2 / mass_kg

@@ -1,0 +1,132 @@
+"""The drake-catch command, run as a user runs it."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from drake_catch.judge import ThrowOutcome
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "drake_catch.cli", *args],
+                          capture_output=True, text=True, cwd=cwd, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def two_throws_json():
+    result = run_cli("simulate", "--throws", "2", "--seed", "3", "--json")
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def test_json_output_schema(two_throws_json):
+    data = two_throws_json
+    assert set(data) >= {"catch_rate", "throws", "scenario"}
+    assert [t["seed"] for t in data["throws"]] == [3, 4]
+    # Seeds alternate between the paper's two distances.
+    assert [t["distance_m"] for t in data["throws"]] == [6.70, 5.12]
+    for throw in data["throws"]:
+        assert isinstance(throw["caught"], bool)
+        assert isinstance(throw["miss_distance_m"], float)
+        assert isinstance(throw["time_of_flight_s"], float)
+        assert set(ThrowOutcome.__dataclass_fields__) <= set(throw)
+    assert data["catch_rate"] == sum(t["caught"] for t in data["throws"]) / 2
+
+
+def test_a_seed_reproduces_a_throw_of_a_batch(two_throws_json):
+    result = run_cli("simulate", "--seed", "4", "--json")
+    single = json.loads(result.stdout)["throws"][0]
+    assert single == two_throws_json["throws"][1]
+
+
+def test_human_summary_and_distance(tmp_path):
+    html = tmp_path / "throw.html"
+    result = run_cli("simulate", "--distance", "4.5", "--seed", "2", "--predictor", "oracle",
+                     "--html", str(html))
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.strip().splitlines()
+    assert lines[0].startswith("throw 1/1  seed 2") and "4.50 m" in lines[0]
+    assert lines[1].startswith("catch rate: ")
+    assert html.stat().st_size > 100_000
+
+
+def test_several_throws_write_one_page_each(tmp_path):
+    result = run_cli("simulate", "--throws", "2", "--html", str(tmp_path / "run.html"))
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run_seed0.html", "run_seed1.html"]
+
+
+def test_scenario_file(tmp_path):
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("seed: 9\nthrow:\n  distances_m: [3.0]\n")
+    result = run_cli("simulate", "--scenario", str(scenario), "--json")
+    throw = json.loads(result.stdout)["throws"][0]
+    assert (throw["seed"], throw["distance_m"]) == (9, 3.0)
+    assert json.loads(result.stdout)["scenario"]["throw"]["distances_m"] == [3.0]
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["simulate", "--throws", "0"], "--throws: expected a positive whole number, got 0"),
+    (["simulate", "--throws", "many"], "--throws: expected a whole number"),
+    (["simulate", "--distance", "-3"], "--distance: expected 1.5 to 7.0 m"),
+    (["simulate", "--distance", "1000"], "--distance: expected 1.5 to 7.0 m"),
+    (["simulate", "--distance", "nan"], "--distance: expected 1.5 to 7.0 m"),
+    (["simulate", "--seed", "-1"], "--seed: expected a whole number >= 0"),
+    (["simulate", "--predictor", "crystal-ball"], "invalid choice: 'crystal-ball'"),
+    (["simulate", "--scenario", "/nonexistent.yaml"], "/nonexistent.yaml: no such scenario"),
+    (["simulate", "--html", "/nonexistent/dir/out.html"], "folder /nonexistent/dir does not"),
+    (["simulate", "--bogus"], "unrecognized arguments: --bogus"),
+    ([], "the following arguments are required"),
+])
+def test_bad_input_gets_one_line_and_exit_2(args, fragment):
+    result = run_cli(*args)
+    assert result.returncode == 2
+    assert fragment in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in result.stderr
+    assert result.stdout == ""
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("bogus_key: 1\n", "unknown key 'bogus_key'"),
+    ("throw:\n  release_y_m: high\n", "throw.release_y_m = 'high', expected a number"),
+])
+def test_bad_scenario_file_gets_one_line(tmp_path, text, fragment):
+    scenario = tmp_path / "bad.yaml"
+    scenario.write_text(text)
+    result = run_cli("simulate", "--scenario", str(scenario))
+    assert result.returncode == 2
+    assert fragment in result.stderr and str(scenario) in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_unwritable_html_path(tmp_path):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):  # root ignores permissions: use a folder path instead
+            result = run_cli("simulate", "--html", str(tmp_path))
+            assert "is a folder, expected a file path" in result.stderr
+        else:
+            result = run_cli("simulate", "--html", str(locked / "out.html"))
+            assert "not writable" in result.stderr
+        assert result.returncode == 2
+        assert len(result.stderr.strip().splitlines()) == 1
+    finally:
+        locked.chmod(0o700)
+
+
+def test_diagram_writes_dot_and_svg(tmp_path):
+    result = run_cli("diagram", "--out", str(tmp_path))
+    if "Graphviz 'dot' not found" in result.stderr:
+        pytest.fail("graphviz is part of the set-up (.ci/run installs it)")
+    assert result.returncode == 0, result.stderr
+    dot = (tmp_path / "catching_cell.dot").read_text()
+    for name in ("plant", "oracle_predictor", "velocity_controller", "differential_ik",
+                 "joint_controller", "air_drag", "catch_judge"):
+        assert name in dot
+    assert (tmp_path / "catching_cell.svg").read_text().lstrip().startswith("<?xml")
