@@ -59,13 +59,18 @@ def test_html_is_written_atomically(tmp_path):
 def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     path, _ = recorded_html
     shot = tmp_path / "shot.png"
-    subprocess.run(
-        ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--no-first-run", "--disable-dev-shm-usage", f"--user-data-dir={tmp_path / 'profile'}",
-         "--enable-unsafe-swiftshader", "--window-size=640,480", "--virtual-time-budget=4000",
-         f"--screenshot={shot}", path.as_uri()],
-        check=True, capture_output=True, timeout=120)
+    log = tmp_path / "chromium.log"
+    # Output to a file, not a pipe: Chromium's helper processes can outlive it and
+    # would hold a pipe open.
+    with log.open("w") as stream:
+        subprocess.run(
+            ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             "--no-first-run", "--disable-dev-shm-usage",
+             f"--user-data-dir={tmp_path / 'profile'}", "--enable-unsafe-swiftshader",
+             "--window-size=640,480", "--virtual-time-budget=4000", f"--screenshot={shot}",
+             path.as_uri()],
+            check=True, stdout=stream, stderr=subprocess.STDOUT, timeout=120)
     pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=float) / 255.0
     assert pixels.std() > 0.05, "the page rendered blank"
     hsv = np.asarray(Image.open(shot).convert("HSV"), dtype=float) / 255.0

@@ -2,7 +2,9 @@
 
 Each period, DoDifferentialInverseKinematics finds the joint velocities that best give
 the commanded basket velocity within the Panda's joint position, velocity and
-acceleration limits, pulled toward the home posture in the null space. The commanded
+acceleration limits, pulled toward the home posture in the null space. Its solution
+satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
+command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
 joint positions are integrated from them (as DifferentialInverseKinematicsIntegrator
 does), and [q; v] is the desired state of the joint controller.
 """
