@@ -71,6 +71,10 @@ class JudgeState:
     outcome: str | None = None
     decided_time_s: float | None = None
 
+    def __deepcopy__(self, memo) -> JudgeState:
+        # Frozen and made of immutable values: Drake's state copies can share it.
+        return self
+
 
 @dataclass(frozen=True)
 class ThrowOutcome:

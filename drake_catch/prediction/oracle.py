@@ -34,6 +34,10 @@ class _PredictorState:
     pending: tuple[InterceptEstimate, ...] = ()
     flight_ended: bool = False
 
+    def __deepcopy__(self, memo) -> _PredictorState:
+        # Frozen and made of immutable values: Drake's state copies can share it.
+        return self
+
 
 def latest_available(pending: tuple[InterceptEstimate, ...], time_s: float) -> InterceptPortValue:
     """The newest estimate whose available_time_s has passed, else NoEstimate."""

@@ -35,20 +35,33 @@ def drag_constant_per_m(config: AerodynamicsConfig, mass_kg: float) -> float:
 State = tuple[float, float, float, float, float, float]
 
 
-def _derivative(s: State, k: float) -> State:
-    x, y, z, vx, vy, vz = s
-    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-    return (vx, vy, vz, -k * speed * vx, -GRAVITY_M_S2 - k * speed * vy, -k * speed * vz)
+def _acceleration(vx: float, vy: float, vz: float, k: float) -> tuple[float, float, float]:
+    c = k * math.sqrt(vx * vx + vy * vy + vz * vz)
+    return -c * vx, -GRAVITY_M_S2 - c * vy, -c * vz
 
 
 def _rk4_step(s: State, k: float, h: float) -> State:
-    k1 = _derivative(s, k)
-    k2 = _derivative(tuple(a + 0.5 * h * b for a, b in zip(s, k1)), k)
-    k3 = _derivative(tuple(a + 0.5 * h * b for a, b in zip(s, k2)), k)
-    k4 = _derivative(tuple(a + h * b for a, b in zip(s, k3)), k)
-    return tuple(
-        a + h / 6.0 * (b1 + 2 * b2 + 2 * b3 + b4)
-        for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4)
+    """One classical RK4 step, in scalars because the oracle runs it at 1 kHz.
+
+    The acceleration depends on the velocity only, so each stage needs only velocities.
+    """
+    x, y, z, vx, vy, vz = s
+    h2 = 0.5 * h
+    ax1, ay1, az1 = _acceleration(vx, vy, vz, k)
+    vx2, vy2, vz2 = vx + h2 * ax1, vy + h2 * ay1, vz + h2 * az1
+    ax2, ay2, az2 = _acceleration(vx2, vy2, vz2, k)
+    vx3, vy3, vz3 = vx + h2 * ax2, vy + h2 * ay2, vz + h2 * az2
+    ax3, ay3, az3 = _acceleration(vx3, vy3, vz3, k)
+    vx4, vy4, vz4 = vx + h * ax3, vy + h * ay3, vz + h * az3
+    ax4, ay4, az4 = _acceleration(vx4, vy4, vz4, k)
+    h6 = h / 6.0
+    return (
+        x + h6 * (vx + 2 * vx2 + 2 * vx3 + vx4),
+        y + h6 * (vy + 2 * vy2 + 2 * vy3 + vy4),
+        z + h6 * (vz + 2 * vz2 + 2 * vz3 + vz4),
+        vx + h6 * (ax1 + 2 * ax2 + 2 * ax3 + ax4),
+        vy + h6 * (ay1 + 2 * ay2 + 2 * ay3 + ay4),
+        vz + h6 * (az1 + 2 * az2 + 2 * az3 + az4),
     )
 
 
