@@ -41,6 +41,7 @@ from drake_catch.judge import CatchJudge, ThrowOutcome
 from drake_catch.playback import PlaybackMarkers, clear_markers, set_up_scene
 from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.scenario import Scenario
+from drake_catch.seeding import SeededSystem
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_cell, add_piglet, add_robot
@@ -85,6 +86,9 @@ class CatchCell:
         context = simulator.get_mutable_context()
         self.diagram.SetDefaultContext(context)
         context.SetTime(0.0)
+        for system in self.diagram.GetSystems():
+            if isinstance(system, SeededSystem):
+                system.set_seed(system.GetMyMutableContextFromRoot(context), throw.seed)
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         X_PB = RigidTransform(_quaternion(throw.orientation_wxyz), throw.position_m)
         self.plant.SetFreeBodyPose(plant_context, self.piglet, X_WP @ X_PB)

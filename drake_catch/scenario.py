@@ -49,8 +49,8 @@ class ThrowConfig:
 
     # The paper's two throwing distances [m].
     distances_m: list[float] = field(default_factory=lambda: [5.12, 6.70])
-    # Release height in the paper frame (Y; 1.50 m above the floor) and its spread.
-    release_y_m: float = 0.40
+    # Underarm release height in the paper frame (Y; 1.05 m above the floor), spread.
+    release_y_m: float = -0.05
     release_y_std_m: float = 0.05
     # Lateral release position (X) spread of a person standing on a mark [m].
     release_x_std_m: float = 0.05
@@ -127,16 +127,154 @@ class JointControlConfig:
 
 
 @dataclass
+class LatencyConfig:
+    """Processing latency from sensor input to a published interception point.
+
+    preset "paper": each estimate takes a time drawn uniformly from 128-176 ms (the
+    paper's measurement), and the pipeline works on one estimate at a time: inputs that
+    arrive while it is busy wait for the next cycle. preset "fixed": every estimate
+    takes `fixed_s`, and estimates overlap. "fixed" with 0 is the physical limit.
+    """
+
+    preset: str = "paper"
+    fixed_s: float = 0.0
+    paper_min_s: float = 0.128
+    paper_max_s: float = 0.176
+
+
+@dataclass
+class EkfConfig:
+    """The drag-aware extended Kalman filter (state: position, velocity, drag constant)."""
+
+    # White-noise acceleration of the tumbling toy, beyond the drag model [m/s^2/sqrt(Hz)].
+    process_acceleration_psd: float = 1.0
+    # Prior on k = rho Cd A / (2 m): the nominal toy's value, +-50 % (1 sigma).
+    drag_prior_relative_std: float = 0.5
+    # Random walk of k [1/m/sqrt(s)].
+    drag_random_walk: float = 0.01
+    # Mahalanobis gate: chi-square with 3 dof at 99.9 %.
+    gate_chi2: float = 16.27
+    # Initial velocity uncertainty [m/s].
+    initial_velocity_std_m_s: float = 4.0
+
+
+@dataclass
 class PredictorConfig:
     """Which predictor publishes the interception point, how often, how late."""
 
+    # oracle (ground truth), ballistic (the paper's baseline) or ekf (ours).
     name: str = "oracle"
-    # At 1 kHz and 0 latency the oracle is the physical limit of every pipeline.
+    # The oracle's update rate; track predictors update on every new detection.
     rate_hz: float = 1000.0
-    latency_s: float = 0.0
+    latency: LatencyConfig = field(default_factory=LatencyConfig)
+    # Track predictors publish nothing until they have this many detections.
+    min_points: int = 4
+    ekf: EkfConfig = field(default_factory=EkfConfig)
     # A systematic error added to every published point (X, Y) [m], e.g. to study a
     # calibration error, or to miss on purpose.
     bias_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+
+@dataclass
+class CalibrationErrorConfig:
+    """Believed minus true sensor mounting: perception uses the believed pose."""
+
+    # In the paper frame [m], and roll-pitch-yaw about the sensor's own axes [deg].
+    translation_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    rotation_deg: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+def _camera_calibration_error() -> CalibrationErrorConfig:
+    return CalibrationErrorConfig(translation_m=[0.012, -0.008, 0.015],
+                                  rotation_deg=[0.6, -0.8, 0.4])
+
+
+def _radar_calibration_error() -> CalibrationErrorConfig:
+    return CalibrationErrorConfig(translation_m=[-0.010, 0.015, 0.008],
+                                  rotation_deg=[-0.5, 0.7, -0.9])
+
+
+@dataclass
+class CameraConfig:
+    """Intel RealSense D435 at 640x480 (FACTS.md), depth aligned to colour."""
+
+    fps: float = 30.0
+    width: int = 640
+    height: int = 480
+    # Colour stream at 640x480: fx ~ fy ~ 606-612 px, cx ~ 314-327, cy ~ 238-240.
+    focal_px: float = 610.0
+    cx_px: float = 320.0
+    cy_px: float = 240.0
+    # Mounted at the paper origin, looking along +Z, tilted up to keep the lob in view.
+    position_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    pitch_deg: float = 20.0
+    # Depth range about 0.11 m to 10 m.
+    min_depth_m: float = 0.11
+    max_depth_m: float = 10.0
+    # RMS depth error z^2 * subpixel / (f * B), f of the depth stream, B = 50 mm.
+    depth_noise: bool = True
+    depth_subpixel: float = 0.08
+    depth_focal_px: float = 385.0
+    baseline_m: float = 0.05
+    # Invalid (0) depth beyond the range and where depth jumps (object edges).
+    invalid_depth: bool = True
+    edge_jump_m: float = 0.1
+    # Gaussian colour noise, in 8-bit levels.
+    colour_noise: bool = True
+    colour_noise_std: float = 2.0
+    # Motion blur over the colour exposure (manual exposure up to about 10 ms).
+    motion_blur: bool = True
+    exposure_s: float = 0.010
+    # Capture-to-host latency (reports: ~9 ms to 60-140 ms).
+    latency: bool = True
+    capture_latency_s: float = 0.030
+    calibration_error: CalibrationErrorConfig = field(default_factory=_camera_calibration_error)
+
+
+@dataclass
+class RadarConfig:
+    """TI IWR1443 detected-object output with the short-chirp configuration (FACTS.md)."""
+
+    fps: float = 30.0
+    # Beside the camera; its boresight along +Z, tilted up.
+    position_m: list[float] = field(default_factory=lambda: [0.08, -0.05, 0.0])
+    pitch_deg: float = 10.0
+    # Chirp (calc): 7 + 33 us, 60 MHz/us, 128 samples at 5 Msps, 32 loops, 3 TX.
+    max_range_m: float = 11.3
+    range_resolution_m: float = 0.098
+    max_velocity_m_s: float = 8.1
+    velocity_resolution_m_s: float = 0.51
+    # Field of view of the detections [deg], half angles.
+    azimuth_half_fov_deg: float = 60.0
+    elevation_half_fov_deg: float = 40.0
+    # Noise: range, azimuth 1-3 deg after calibration, elevation far worse.
+    range_noise_m: float = 0.03
+    azimuth_noise_deg: float = 1.5
+    elevation_noise_deg: float = 6.0
+    velocity_noise_m_s: float = 0.1
+    # A weak plush reflector: SNR falls as R^-4; detections above a CFAR threshold.
+    piglet_snr_at_1m_db: float = 38.0
+    detection_threshold_db: float = 10.0
+    max_detection_probability: float = 0.85
+    # Static clutter points per frame, and mean ghost points near the sensor.
+    static_clutter_points: int = 6
+    ghost_points_mean: float = 1.5
+    calibration_error: CalibrationErrorConfig = field(default_factory=_radar_calibration_error)
+
+
+@dataclass
+class PerceptionConfig:
+    """Localisers and the track."""
+
+    # colour (the paper's HSV filter) or none; auto: colour for track predictors.
+    localizer: str = "auto"
+    radar: bool = True
+    # OpenCV HSV range of Piglet's pink (H in 0-180): hue 331 deg -> H 165.
+    hsv_lower: list[int] = field(default_factory=lambda: [155, 80, 50])
+    hsv_upper: list[int] = field(default_factory=lambda: [179, 255, 255])
+    # The track starts anew after a gap this long without detections [s].
+    new_track_gap_s: float = 0.5
+    track_rate_hz: float = 200.0
 
 
 @dataclass
@@ -186,6 +324,9 @@ class Scenario:
     diff_ik: DiffIkConfig = field(default_factory=DiffIkConfig)
     joint_control: JointControlConfig = field(default_factory=JointControlConfig)
     predictor: PredictorConfig = field(default_factory=PredictorConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    radar: RadarConfig = field(default_factory=RadarConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     judge: JudgeConfig = field(default_factory=JudgeConfig)
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     playback: PlaybackConfig = field(default_factory=PlaybackConfig)
@@ -194,7 +335,10 @@ class Scenario:
 # Throwing distances the 9 m cell can hold [m] (release point to interception plane).
 MIN_DISTANCE_M = 1.5
 MAX_DISTANCE_M = 7.0
-PREDICTORS = ("oracle",)
+PREDICTORS = ("oracle", "ballistic", "ekf")
+TRACK_PREDICTORS = ("ballistic", "ekf")
+LOCALIZERS = ("auto", "colour", "none")
+LATENCY_PRESETS = ("paper", "fixed")
 CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
 
@@ -318,7 +462,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         _require(math.isfinite(value) and value > 0, where, key, "a positive number", value)
     non_negative = {
         "aerodynamics.drag_coefficient": s.aerodynamics.drag_coefficient,
-        "predictor.latency_s": s.predictor.latency_s,
+        "predictor.latency.fixed_s": s.predictor.latency.fixed_s,
         "throw.release_y_std_m": s.throw.release_y_std_m,
         "throw.release_x_std_m": s.throw.release_x_std_m,
         "throw.aim_x_std_m": s.throw.aim_x_std_m,
@@ -344,6 +488,34 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              "0 to 80 degrees from vertical", s.robot.basket_tilt_deg)
     _require(s.predictor.name in PREDICTORS, where, "predictor.name",
              f"one of {', '.join(PREDICTORS)}", s.predictor.name)
+    _require(s.predictor.latency.preset in LATENCY_PRESETS, where, "predictor.latency.preset",
+             f"one of {', '.join(LATENCY_PRESETS)}", s.predictor.latency.preset)
+    _require(0 <= s.predictor.latency.paper_min_s <= s.predictor.latency.paper_max_s, where,
+             "predictor.latency", "0 <= paper_min_s <= paper_max_s",
+             [s.predictor.latency.paper_min_s, s.predictor.latency.paper_max_s])
+    _require(s.predictor.min_points >= 2, where, "predictor.min_points", "at least 2",
+             s.predictor.min_points)
+    _require(s.perception.localizer in LOCALIZERS, where, "perception.localizer",
+             f"one of {', '.join(LOCALIZERS)}", s.perception.localizer)
+    for name, sensor in (("camera", s.camera), ("radar", s.radar)):
+        _require(math.isfinite(sensor.fps) and 0 < sensor.fps <= 1000, where, f"{name}.fps",
+                 "a frame rate in (0, 1000] Hz", sensor.fps)
+        _require(len(sensor.position_m) == 3, where, f"{name}.position_m",
+                 "three numbers [X, Y, Z]", sensor.position_m)
+        for key in ("translation_m", "rotation_deg"):
+            value = getattr(sensor.calibration_error, key)
+            _require(len(value) == 3, where, f"{name}.calibration_error.{key}",
+                     "three numbers", value)
+    _require(16 <= s.camera.width <= 4096 and 16 <= s.camera.height <= 4096, where,
+             "camera.width/height", "16 to 4096 pixels", [s.camera.width, s.camera.height])
+    _require(0 < s.camera.min_depth_m < s.camera.max_depth_m, where, "camera.max_depth_m",
+             "greater than camera.min_depth_m > 0", s.camera.max_depth_m)
+    _require(s.camera.exposure_s >= 0 and s.camera.capture_latency_s >= 0, where,
+             "camera.exposure_s/capture_latency_s", "numbers >= 0",
+             [s.camera.exposure_s, s.camera.capture_latency_s])
+    _require(len(s.perception.hsv_lower) == 3 and len(s.perception.hsv_upper) == 3, where,
+             "perception.hsv_lower/hsv_upper", "three integers each (H 0-179, S, V 0-255)",
+             [s.perception.hsv_lower, s.perception.hsv_upper])
     _require(s.simulation.contact_approximation in CONTACT_APPROXIMATIONS, where,
              "simulation.contact_approximation", f"one of {', '.join(CONTACT_APPROXIMATIONS)}",
              s.simulation.contact_approximation)

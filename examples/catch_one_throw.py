@@ -14,7 +14,9 @@ from drake_catch.scenario import load_scenario
 
 def main() -> None:
     scenario = load_scenario(sys.argv[1] if len(sys.argv) > 1 else None)
-    scenario.predictor.latency_s = 0.15  # e.g. the middle of the paper's 128-176 ms
+    # The default latency is the paper's preset (128-176 ms per estimate, one at a
+    # time); a fixed 0 gives the physical limit.
+    scenario.predictor.latency.preset = "paper"
     cell = build_cell(scenario)
 
     throw = cell.sample_throw(distance_m=6.70, seed=42)

@@ -9,8 +9,11 @@ from pydrake.systems.analysis import Simulator
 
 from drake_catch.contracts import InterceptEstimate, NoEstimate
 from drake_catch.frames import X_WP, paper_to_world_vector
-from drake_catch.prediction.oracle import OraclePredictor, latest_available
-from drake_catch.scenario import PredictorConfig
+from drake_catch.prediction.oracle import OraclePredictor
+from drake_catch.prediction.publisher import latest_available
+from drake_catch.scenario import LatencyConfig, PredictorConfig
+
+INSTANT = LatencyConfig(preset="fixed", fixed_s=0.0)
 
 BODY = 1  # index of the flying body in the fixed input lists
 
@@ -30,7 +33,7 @@ def _run(config, p_P, v_P, k=0.0, until_s=0.0015):
 
 def test_drag_free_intercept_is_analytic():
     p0, v0 = np.array([0.05, 0.4, 6.3]), np.array([0.1, 5.5, -7.2])
-    oracle, context = _run(PredictorConfig(), p0, v0)
+    oracle, context = _run(PredictorConfig(latency=INSTANT), p0, v0)
     estimate = oracle.GetOutputPort("intercept").Eval(context)
     assert isinstance(estimate, InterceptEstimate)
     # The inputs are fixed, so every update sees the same state, computed at t = 0.001.
@@ -42,7 +45,7 @@ def test_drag_free_intercept_is_analytic():
 
 
 def test_latency_delays_availability():
-    config = PredictorConfig(latency_s=0.05, rate_hz=100.0)
+    config = PredictorConfig(latency=LatencyConfig(preset="fixed", fixed_s=0.05), rate_hz=100.0)
     p0, v0 = np.array([0.0, 0.4, 6.3]), np.array([0.0, 5.5, -7.2])
     oracle, context = _run(config, p0, v0, until_s=0.049)
     assert isinstance(oracle.GetOutputPort("intercept").Eval(context), NoEstimate)
@@ -57,17 +60,17 @@ def test_latency_delays_availability():
 
 def test_bias_offsets_the_point():
     p0, v0 = np.array([0.0, 0.4, 6.3]), np.array([0.0, 5.5, -7.2])
-    plain = _run(PredictorConfig(), p0, v0)
-    biased = _run(PredictorConfig(bias_xy_m=[0.2, -0.1]), p0, v0)
+    plain = _run(PredictorConfig(latency=INSTANT), p0, v0)
+    biased = _run(PredictorConfig(latency=INSTANT, bias_xy_m=[0.2, -0.1]), p0, v0)
     a = plain[0].GetOutputPort("intercept").Eval(plain[1]).point_m
     b = biased[0].GetOutputPort("intercept").Eval(biased[1]).point_m
     assert np.allclose(np.subtract(b, a), [0.2, -0.1])
 
 
 def test_no_estimate_when_flying_away_or_past_the_plane():
-    oracle, context = _run(PredictorConfig(), [0, 0.4, 6.3], [0, 5, 7.0])
+    oracle, context = _run(PredictorConfig(latency=INSTANT), [0, 0.4, 6.3], [0, 5, 7.0])
     assert isinstance(oracle.GetOutputPort("intercept").Eval(context), NoEstimate)
-    oracle, context = _run(PredictorConfig(), [0, 0.4, -0.5], [0, 0, -7.0])
+    oracle, context = _run(PredictorConfig(latency=INSTANT), [0, 0.4, -0.5], [0, 0, -7.0])
     assert isinstance(oracle.GetOutputPort("intercept").Eval(context), NoEstimate)
 
 
@@ -77,3 +80,14 @@ def test_latest_available_picks_the_newest_arrived():
     pending = (estimate(0.0, 0.1), estimate(0.05, 0.1), estimate(0.1, 0.1))
     assert isinstance(latest_available(pending, 0.09), NoEstimate)
     assert latest_available(pending, 0.16).computed_time_s == 0.05
+
+
+def test_paper_latency_keeps_one_estimate_in_flight():
+    config = PredictorConfig(rate_hz=1000.0)  # default latency: the paper's preset
+    p0, v0 = np.array([0.0, 0.4, 6.3]), np.array([0.0, 5.5, -7.2])
+    oracle, context = _run(config, p0, v0, until_s=0.6)
+    state = oracle.publisher_state(context)
+    # At 1 kHz with 128-176 ms per estimate, one at a time: 4 to 5 estimates in 0.6 s.
+    assert 4 <= state.cycles <= 5
+    latencies = [e.available_time_s - e.computed_time_s for e in state.pending]
+    assert all(0.128 <= x <= 0.176 for x in latencies)

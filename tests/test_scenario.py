@@ -15,9 +15,9 @@ def test_defaults_are_the_paper_set_up():
 
 def test_yaml_overrides_and_round_trip(tmp_path):
     path = tmp_path / "s.yaml"
-    path.write_text("seed: 7\nthrow:\n  distances_m: [4.0]\npredictor:\n  latency_s: 0.15\n")
+    path.write_text("seed: 7\nthrow:\n  distances_m: [4.0]\npredictor:\n  latency:\n    preset: fixed\n    fixed_s: 0.15\n")
     s = load_scenario(path)
-    assert (s.seed, s.throw.distances_m, s.predictor.latency_s) == (7, [4.0], 0.15)
+    assert (s.seed, s.throw.distances_m, s.predictor.latency.fixed_s) == (7, [4.0], 0.15)
     assert s.throw.release_y_m == Scenario().throw.release_y_m  # untouched default
     again = tmp_path / "again.yaml"
     again.write_text(dump_scenario(s))
@@ -34,6 +34,7 @@ def test_yaml_overrides_and_round_trip(tmp_path):
     ("throw:\n  distances_m: [-2]\n", "throw.distances_m = -2.0, expected a distance"),
     ("throw:\n  distances_m: [100]\n", "expected a distance from 1.5 to 7.0 m"),
     ("predictor:\n  name: magic\n", "predictor.name = 'magic', expected one of oracle"),
+    ("predictor:\n  latency:\n    preset: slow\n", "predictor.latency.preset = 'slow'"),
     ("controller:\n  max_speed_m_s: 3\n", "at most Franka's Cartesian limit"),
     ("simulation:\n  time_step_s: 0.01\n", "simulation.time_step_s"),
     ("a: [\n", "not valid YAML"),
