@@ -15,7 +15,8 @@ def test_defaults_are_the_paper_set_up():
 
 def test_yaml_overrides_and_round_trip(tmp_path):
     path = tmp_path / "s.yaml"
-    path.write_text("seed: 7\nthrow:\n  distances_m: [4.0]\npredictor:\n  latency:\n    preset: fixed\n    fixed_s: 0.15\n")
+    path.write_text("seed: 7\nthrow:\n  distances_m: [4.0]\n"
+                    "predictor:\n  latency:\n    preset: fixed\n    fixed_s: 0.15\n")
     s = load_scenario(path)
     assert (s.seed, s.throw.distances_m, s.predictor.latency.fixed_s) == (7, [4.0], 0.15)
     assert s.throw.release_y_m == Scenario().throw.release_y_m  # untouched default

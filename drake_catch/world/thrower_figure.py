@@ -109,12 +109,11 @@ class ThrowerFigure(LeafSystem):
         # Body geometry in the body frame B: origin at the shoulder, axes as world's,
         # for a person with shoulders 1.50 m above the floor.
         shoulder_height = 1.50
+        legs_m = shoulder_height - 0.57
         parts = [
             ("torso", Box(0.25, 0.40, 0.62), [0.0, -0.2, -0.26], SHIRT),
             ("head", Sphere(0.11), [0.0, -0.2, 0.2], SKIN),
-            ("legs", Box(0.22, 0.34, shoulder_height - 0.57), [0.0, -0.2,
-                                                               -0.57 - (shoulder_height - 0.57) / 2],
-             TROUSERS),
+            ("legs", Box(0.22, 0.34, legs_m), [0.0, -0.2, -0.57 - legs_m / 2], TROUSERS),
         ]
         for name, shape, xyz, colour in parts:
             self._add(scene_graph, self._body_frame, name, shape, RigidTransform(xyz), colour)
