@@ -15,6 +15,7 @@ A predictor is any system with an `intercept` output of `InterceptEstimate | NoE
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
@@ -33,19 +34,32 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Saturation
 
+from drake_catch.contracts import Sensor, Track
 from drake_catch.control.diff_ik import DifferentialIkCommander
 from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solve_home_posture
 from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
-from drake_catch.judge import CatchJudge, ThrowOutcome
-from drake_catch.playback import PlaybackMarkers, clear_markers, set_up_scene
+from drake_catch.judge import CatchJudge
+from drake_catch.perception.colour_filter import ColourFilterLocalizer
+from drake_catch.perception.frame_writer import FrameWriter
+from drake_catch.perception.radar_filter import RadarFilter
+from drake_catch.perception.track import TrackCollector
+from drake_catch.playback import PlaybackMarkers, add_detections, clear_markers, set_up_scene
+from drake_catch.prediction.ballistic import make_ballistic_predictor
+from drake_catch.prediction.ekf import make_ekf_predictor
 from drake_catch.prediction.oracle import OraclePredictor
-from drake_catch.scenario import Scenario
+from drake_catch.results import ThrowResult, summarise_perception
+from drake_catch.scenario import TRACK_PREDICTORS, Scenario, ScenarioError
 from drake_catch.seeding import SeededSystem
+from drake_catch.sensors.camera import add_rgbd_sensor
+from drake_catch.sensors.camera_model import CameraModel
+from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
+from drake_catch.sensors.radar import RadarModel
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_cell, add_piglet, add_robot
 from drake_catch.world.thrower import Throw, sample_throw
+from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
 
 @dataclass
@@ -60,6 +74,9 @@ class CatchCell:
     controller: VelocityController
     q_home: np.ndarray
     drag_constant_per_m: float
+    figure: ThrowerFigure
+    track: TrackCollector | None = None
+    camera_model: CameraModel | None = None
     meshcat: Meshcat | None = None
     visualizer: MeshcatVisualizer | None = None
     _simulator: Simulator | None = field(default=None, repr=False)
@@ -89,6 +106,8 @@ class CatchCell:
         for system in self.diagram.GetSystems():
             if isinstance(system, SeededSystem):
                 system.set_seed(system.GetMyMutableContextFromRoot(context), throw.seed)
+        self.figure.set_release(self.figure.GetMyMutableContextFromRoot(context),
+                                ReleaseState(tuple(throw.position_m), tuple(throw.velocity_m_s)))
         plant_context = self.plant.GetMyMutableContextFromRoot(context)
         X_PB = RigidTransform(_quaternion(throw.orientation_wxyz), throw.position_m)
         self.plant.SetFreeBodyPose(plant_context, self.piglet, X_WP @ X_PB)
@@ -97,7 +116,7 @@ class CatchCell:
             SpatialVelocity(w=paper_to_world_vector(throw.angular_velocity_rad_s),
                             v=paper_to_world_vector(throw.velocity_m_s)))
 
-    def simulate(self, throw: Throw, record: bool = False) -> ThrowOutcome:
+    def simulate(self, throw: Throw, record: bool = False) -> ThrowResult:
         """Runs one throw until the judge decides; records to Meshcat if asked."""
         self.reset(throw)
         simulator = self.simulator()
@@ -109,10 +128,25 @@ class CatchCell:
             self.visualizer.StartRecording(False)
         simulator.Initialize()
         simulator.AdvanceTo(self.scenario.judge.timeout_s + 0.01)
+        root = simulator.get_context()
         if record:
+            add_detections(self.meshcat, self.final_track(root))
             self.visualizer.StopRecording()
             self.visualizer.PublishRecording()
-        return self.judge.outcome(self.judge.GetMyContextFromRoot(simulator.get_context()))
+        return ThrowResult(
+            outcome=self.judge.outcome(self.judge.GetMyContextFromRoot(root)),
+            perception=summarise_perception(self.final_track(root), self.final_estimate(root),
+                                            self.judge.judge_state(
+                                                self.judge.GetMyContextFromRoot(root))))
+
+    def final_track(self, root_context) -> Track:
+        if self.track is None:
+            return Track()
+        return self.track.GetOutputPort("track").Eval(self.track.GetMyContextFromRoot(root_context))
+
+    def final_estimate(self, root_context):
+        return self.predictor.GetOutputPort("intercept").Eval(
+            self.predictor.GetMyContextFromRoot(root_context))
 
 
 def _quaternion(wxyz: np.ndarray) -> Quaternion:
@@ -132,7 +166,27 @@ def _exclude_robot_collisions(plant: MultibodyPlant, scene_graph, robot_instance
         CollisionFilterDeclaration().ExcludeWithin(robot).ExcludeBetween(robot, cell))
 
 
-def build_cell(scenario: Scenario, meshcat: Meshcat | None = None) -> CatchCell:
+def resolve_localizer(scenario: Scenario) -> str:
+    """perception.localizer, with "auto" resolved: colour for track predictors."""
+    if scenario.perception.localizer != "auto":
+        return scenario.perception.localizer
+    return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
+
+
+def piglet_render_label(plant: MultibodyPlant, piglet) -> int:
+    """The render label MultibodyPlant gives Piglet's geometry (its body index)."""
+    return int(piglet.index())
+
+
+def _connect_kinematics(builder: DiagramBuilder, plant: MultibodyPlant, system) -> None:
+    """Connects the plant's body poses and velocities to the same-named inputs."""
+    builder.Connect(plant.get_body_poses_output_port(), system.GetInputPort("body_poses"))
+    builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                    system.GetInputPort("body_spatial_velocities"))
+
+
+def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
+               frames_dir: Path | None = None) -> CatchCell:
     """Adds every system of the catching cell and makes every connection."""
     builder = DiagramBuilder()
 
@@ -169,15 +223,68 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None) -> CatchCell:
     builder.Connect(plant.get_body_spatial_velocities_output_port(), drag.get_input_port())
     builder.Connect(drag.get_output_port(), plant.get_applied_spatial_force_input_port())
 
+    # The thrower, seen by the sensors (geometry only).
+    figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(scene_graph))
+    builder.Connect(figure.GetOutputPort("geometry_pose"),
+                    scene_graph.get_source_pose_port(figure.source_id))
+
+    # Sensors and localisers publish time-stamped detections into the track.
+    localizer = resolve_localizer(scenario)
+    detection_ports = []
+    camera_model = None
+    if localizer == "colour":
+        rgbd = add_rgbd_sensor(builder, scene_graph, scenario.camera)
+        X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+        camera_model = builder.AddNamedSystem("camera_model", CameraModel(
+            scenario.camera, X_WP @ X_PC, piglet.index(), piglet_render_label(plant, piglet)))
+        builder.Connect(rgbd.color_image_output_port(), camera_model.GetInputPort("color_image"))
+        builder.Connect(rgbd.depth_image_32F_output_port(),
+                        camera_model.GetInputPort("depth_image_32f"))
+        builder.Connect(rgbd.label_image_output_port(), camera_model.GetInputPort("label_image"))
+        _connect_kinematics(builder, plant, camera_model)
+        colour_filter = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
+            scenario.perception, scenario.camera,
+            believed_pose(X_PC, scenario.camera.calibration_error)))
+        builder.Connect(camera_model.GetOutputPort("frame"), colour_filter.GetInputPort("frame"))
+        detection_ports.append((Sensor.CAMERA, colour_filter.GetOutputPort("detection")))
+        if frames_dir is not None:
+            writer = builder.AddNamedSystem("frame_writer", FrameWriter(
+                frames_dir, scenario.camera, scenario.perception, colour_filter))
+            builder.Connect(camera_model.GetOutputPort("frame"), writer.GetInputPort("frame"))
+    if localizer != "none" and scenario.perception.radar:
+        X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
+        radar = builder.AddNamedSystem("radar", RadarModel(
+            scenario.radar, X_WP @ X_PR, piglet.index()))
+        _connect_kinematics(builder, plant, radar)
+        builder.Connect(figure.GetOutputPort("reflectors"), radar.GetInputPort("reflectors"))
+        radar_filter = builder.AddNamedSystem("radar_filter", RadarFilter(
+            scenario.radar, believed_pose(X_PR, scenario.radar.calibration_error)))
+        builder.Connect(radar.GetOutputPort("radar_frame"),
+                        radar_filter.GetInputPort("radar_frame"))
+        detection_ports.append((Sensor.RADAR, radar_filter.GetOutputPort("detection")))
+    track = None
+    if detection_ports:
+        track = builder.AddNamedSystem("track", TrackCollector(
+            [sensor for sensor, _ in detection_ports], scenario.perception))
+        for sensor, port in detection_ports:
+            builder.Connect(port, track.GetInputPort(f"{sensor.value}_detection"))
+
     # The predictor publishes the interception point.
-    predictor = builder.AddNamedSystem(
-        f"{scenario.predictor.name}_predictor",
-        OraclePredictor(scenario.predictor, piglet.index(), k_drag))
-    builder.Connect(plant.get_body_poses_output_port(), predictor.GetInputPort("body_poses"))
-    builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                    predictor.GetInputPort("body_spatial_velocities"))
-    builder.Connect(plant.get_contact_results_output_port(),
-                    predictor.GetInputPort("contact_results"))
+    name = scenario.predictor.name
+    if name == "oracle":
+        predictor = builder.AddNamedSystem("oracle_predictor", OraclePredictor(
+            scenario.predictor, piglet.index(), k_drag))
+        _connect_kinematics(builder, plant, predictor)
+        builder.Connect(plant.get_contact_results_output_port(),
+                        predictor.GetInputPort("contact_results"))
+    else:
+        if track is None:
+            raise ScenarioError(f"predictor.name = {name!r} needs a localiser; "
+                                "perception.localizer = 'none' gives it no track")
+        factory = {"ballistic": lambda: make_ballistic_predictor(scenario.predictor),
+                   "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag)}[name]
+        predictor = builder.AddNamedSystem(f"{name}_predictor", factory())
+        builder.Connect(track.GetOutputPort("track"), predictor.GetInputPort("track"))
 
     # The paper's velocity controller, Drake's diff IK, and the joint controller.
     controller = builder.AddNamedSystem("velocity_controller", VelocityController(
@@ -232,4 +339,5 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None) -> CatchCell:
     diagram.set_name("catching_cell")
     return CatchCell(scenario=scenario, diagram=diagram, plant=plant, judge=judge,
                      predictor=predictor, controller=controller, q_home=q_home,
-                     drag_constant_per_m=k_drag, meshcat=meshcat, visualizer=visualizer)
+                     drag_constant_per_m=k_drag, figure=figure, track=track,
+                     camera_model=camera_model, meshcat=meshcat, visualizer=visualizer)

@@ -16,17 +16,20 @@ from pydrake.geometry import Box, Cylinder, Meshcat, Rgba, Sphere
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.contracts import InterceptEstimate, Sensor, Track, intercept_model_value
 from drake_catch.frames import X_WP, plane_point_to_world
 
 ROOT = "/drake_catch"
 TRACE_PATH = f"{ROOT}/piglet_trace"
 INTERCEPT_PATH = f"{ROOT}/predicted_intercept"
 PLANE_PATH = f"{ROOT}/interception_plane"
+DETECTIONS_PATH = f"{ROOT}/detections"
 
 TRACE_COLOUR = Rgba(0.75, 0.2, 0.5, 0.9)
 INTERCEPT_COLOUR = Rgba(0.1, 0.75, 0.3, 0.8)
 PLANE_COLOUR = Rgba(0.3, 0.55, 0.9, 0.12)
+CAMERA_COLOUR = Rgba(1.0, 0.6, 0.0, 0.9)
+RADAR_COLOUR = Rgba(0.0, 0.8, 0.9, 0.9)
 
 # Shapes whose local z is paper Z (world x): a box or disc lying in the plane.
 _R_W_PLANE = X_WP.rotation()
@@ -77,8 +80,20 @@ class PlaybackMarkers(LeafSystem):
 
 
 def clear_markers(meshcat: Meshcat) -> None:
-    """Removes the previous throw's trace before the next one is recorded."""
+    """Removes the previous throw's trace and detections before the next recording."""
     meshcat.Delete(TRACE_PATH)
+    meshcat.Delete(DETECTIONS_PATH)
+
+
+def add_detections(meshcat: Meshcat, track: Track) -> None:
+    """Each detection of the track as a small marker, shown from its capture time."""
+    for i, detection in enumerate(track.detections):
+        path = f"{DETECTIONS_PATH}/{detection.sensor.value}/{i:04d}"
+        colour = CAMERA_COLOUR if detection.sensor == Sensor.CAMERA else RADAR_COLOUR
+        meshcat.SetObject(path, Sphere(0.015), colour)
+        meshcat.SetTransform(path, RigidTransform(X_WP @ np.asarray(detection.position_m)))
+        meshcat.SetProperty(path, "visible", False, 0.0)
+        meshcat.SetProperty(path, "visible", True, detection.capture_time_s)
 
 
 def write_html_atomically(html: str, path: Path) -> None:

@@ -103,6 +103,10 @@ class ControllerConfig:
     max_angular_speed_rad_s: float = 2.5
     # Holds the basket's home orientation [1/s].
     orientation_gain_per_s: float = 5.0
+    # Goals are clamped to this window around home, half-widths in X and Y [m]: the
+    # reach the paper's arm uses (about 60 cm of travel in a 6.70 m throw), well inside
+    # the Panda's workspace, so a wild estimate cannot drive the arm into its limits.
+    workspace_half_extent_m: list[float] = field(default_factory=lambda: [0.35, 0.30])
 
 
 @dataclass
@@ -147,15 +151,24 @@ class EkfConfig:
     """The drag-aware extended Kalman filter (state: position, velocity, drag constant)."""
 
     # White-noise acceleration of the tumbling toy, beyond the drag model [m/s^2/sqrt(Hz)].
-    process_acceleration_psd: float = 1.0
-    # Prior on k = rho Cd A / (2 m): the nominal toy's value, +-50 % (1 sigma).
-    drag_prior_relative_std: float = 0.5
+    process_acceleration_psd: float = 0.3
+    # Prior on k = rho Cd A / (2 m): the nominal toy's value, +-25 % (1 sigma), the
+    # spread of Cd 0.8-1.2 (FACTS.md).
+    drag_prior_relative_std: float = 0.25
     # Random walk of k [1/m/sqrt(s)].
     drag_random_walk: float = 0.01
-    # Mahalanobis gate: chi-square with 3 dof at 99.9 %.
+    # Mahalanobis gate: chi-square with 3 dof at 99.9 %, after this many updates (the
+    # robust start makes gating safe from the first one).
     gate_chi2: float = 16.27
+    gate_after_updates: int = 0
+    # Radar covariances are scaled by this: the detected-object list hides range-bin
+    # quantisation, multipath and calibration errors that its noise model does not.
+    radar_covariance_scale: float = 4.0
     # Initial velocity uncertainty [m/s].
-    initial_velocity_std_m_s: float = 4.0
+    initial_velocity_std_m_s: float = 2.0
+    # Publish only once the predicted intercept is known this well (1 sigma, worst
+    # axis) [m]: earlier estimates would send the arm astray.
+    publish_intercept_std_m: float = 0.10
 
 
 @dataclass
@@ -205,9 +218,11 @@ class CameraConfig:
     focal_px: float = 610.0
     cx_px: float = 320.0
     cy_px: float = 240.0
-    # Mounted at the paper origin, looking along +Z, tilted up to keep the lob in view.
+    # Mounted at the paper origin, looking along +Z, tilted up 30 deg: with its 43 deg
+    # vertical field of view it sees the lob from ~0.15 s after release to ~0.25 s
+    # before the catch (the toy passes above it at the end).
     position_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    pitch_deg: float = 20.0
+    pitch_deg: float = 30.0
     # Depth range about 0.11 m to 10 m.
     min_depth_m: float = 0.11
     max_depth_m: float = 10.0
@@ -222,9 +237,11 @@ class CameraConfig:
     # Gaussian colour noise, in 8-bit levels.
     colour_noise: bool = True
     colour_noise_std: float = 2.0
-    # Motion blur over the colour exposure (manual exposure up to about 10 ms).
+    # Motion blur over the colour exposure (manual exposure up to about 10 ms), and
+    # the depth imagers' shorter global-shutter exposure (under 6 ms in office light).
     motion_blur: bool = True
     exposure_s: float = 0.010
+    depth_exposure_s: float = 0.004
     # Capture-to-host latency (reports: ~9 ms to 60-140 ms).
     latency: bool = True
     capture_latency_s: float = 0.030
@@ -238,7 +255,7 @@ class RadarConfig:
     fps: float = 30.0
     # Beside the camera; its boresight along +Z, tilted up.
     position_m: list[float] = field(default_factory=lambda: [0.08, -0.05, 0.0])
-    pitch_deg: float = 10.0
+    pitch_deg: float = 25.0
     # Chirp (calc): 7 + 33 us, 60 MHz/us, 128 samples at 5 Msps, 32 loops, 3 TX.
     max_range_m: float = 11.3
     range_resolution_m: float = 0.098
@@ -482,6 +499,10 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.simulation.time_step_s)
     _require(len(s.predictor.bias_xy_m) == 2, where, "predictor.bias_xy_m",
              "two numbers [X, Y]", s.predictor.bias_xy_m)
+    _require(len(s.controller.workspace_half_extent_m) == 2
+             and min(s.controller.workspace_half_extent_m) > 0, where,
+             "controller.workspace_half_extent_m", "two positive numbers [X, Y]",
+             s.controller.workspace_half_extent_m)
     _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
              s.robot.home_xy_m)
     _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",

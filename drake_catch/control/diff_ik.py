@@ -74,10 +74,13 @@ class DifferentialIkCommander(LeafSystem):
             self._scratch, JacobianWrtVariable.kV, self._frame, [0.0, 0.0, 0.0],
             self._plant.world_frame(), self._plant.world_frame())
         result = DoDifferentialInverseKinematics(q, v, self._V.Eval(context), J, self._params)
-        if result.status == DifferentialInverseKinematicsStatus.kSolutionFound:
+        if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+            # kStuck only means the command was scaled down a lot (for example, a new
+            # direction from rest under the acceleration limits): the velocities are
+            # still feasible, and following them gets the arm moving.
             v_next = np.asarray(result.joint_velocities).reshape(-1)
         else:
-            # Stuck or infeasible: stop, as fast as the acceleration limits allow.
+            # Infeasible: stop, as fast as the acceleration limits allow.
             limit = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
             v_next = v - np.clip(v, -limit, limit)
         discrete_state.set_value(self._state,

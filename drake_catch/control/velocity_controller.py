@@ -4,7 +4,8 @@ Each period it measures the basket centre, takes the per-axis distance to the go
 the interception plane (the latest published interception point, or home when there
 is none), and turns it into a velocity command: proportional per axis, saturated per
 axis and in norm at Franka's 1.7 m/s, and rate-limited at its 13 m/s^2. The depth axis
-is held on the plane and the basket's orientation at home.
+is held on the plane and the basket's orientation at home. Goals are clamped to a
+window around home (`workspace_half_extent_m`).
 """
 
 from __future__ import annotations
@@ -58,10 +59,12 @@ class VelocityController(LeafSystem):
         self.DeclareStateOutputPort("V_WC_desired", self._command)
 
     def goal_xy(self, context) -> np.ndarray:
-        """The goal on the plane: the published interception point, else home."""
+        """The goal on the plane: the published point clamped to the window, else home."""
         estimate = self._intercept.Eval(context)
         if isinstance(estimate, InterceptEstimate):
-            return np.asarray(estimate.point_m, dtype=float)
+            extent = np.asarray(self._config.workspace_half_extent_m)
+            return np.clip(np.asarray(estimate.point_m, dtype=float),
+                           self._home_xy - extent, self._home_xy + extent)
         return self._home_xy
 
     def _update(self, context, discrete_state) -> None:

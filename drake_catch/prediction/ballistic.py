@@ -29,6 +29,31 @@ def fit_ballistic(track: Track) -> tuple[np.ndarray, np.ndarray, float] | None:
     return coefficients[0], coefficients[1], t0
 
 
+def robust_ballistic_fit(track: Track, rounds: int = 3, floor_m: float = 0.25):
+    """fit_ballistic over the inliers only: points whose residual exceeds three times the
+    median residual (at least `floor_m`) are dropped and the fit repeated. Returns the
+    fit and the inlier mask; None if too few points remain. (Ours, not the paper's.)
+    """
+    keep = np.ones(len(track.detections), bool)
+    fit = None
+    for _ in range(rounds):
+        inliers = Track(tuple(d for d, k in zip(track.detections, keep) if k))
+        if len(inliers.detections) < 3:
+            return None
+        fit = fit_ballistic(inliers)
+        if fit is None:
+            return None
+        p0, v0, t0 = fit
+        t = np.array([d.capture_time_s - t0 for d in track.detections])
+        model = (p0[None, :] + t[:, None] * v0[None, :]
+                 - 0.5 * GRAVITY_M_S2 * np.outer(t * t, [0.0, 1.0, 0.0]))
+        residual = np.linalg.norm(np.array([d.position_m for d in track.detections]) - model,
+                                  axis=1)
+        threshold = max(3.0 * float(np.median(residual[keep])), floor_m)
+        keep = residual <= threshold
+    return fit, keep
+
+
 def ballistic_intercept(track: Track) -> tuple[tuple[float, float], float] | None:
     fit = fit_ballistic(track)
     if fit is None:

@@ -39,5 +39,6 @@ class TrackPredictor(InterceptPublisher):
             return
         state.get_mutable_abstract_state(self._used).set_value(n)
         result = self.estimate(track)
-        if result is not None:
+        # A crossing predicted in the past says nothing about this flight any more.
+        if result is not None and result[1] > context.get_time():
             self.publish(context, state, result[0], result[1])

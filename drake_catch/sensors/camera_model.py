@@ -1,0 +1,204 @@
+"""CameraModel: the D435's imperfections on top of RgbdSensor's ideal render.
+
+At each frame (default 30 fps) it captures the rendered colour, depth and label images
+and applies, each switchable in CameraConfig:
+- motion blur: Piglet's image-plane velocity (from its true motion) times the colour
+  exposure gives a line kernel; Piglet is smeared over the background behind it
+  (inpainted), I = K * (M I) + (1 - K * M) B. Where the depth imagers' shorter
+  exposure smears it partially, stereo matching fails and depth is invalid;
+- depth noise: Gaussian with the D435 RMS model sigma = z^2 * subpixel / (f * B);
+- invalid depth (0) outside 0.11-10 m and where depth jumps (object edges);
+- colour noise: Gaussian, in 8-bit levels;
+- capture latency: a frame becomes available `capture_latency_s` after capture.
+Every draw comes from the throw's seed and the frame number.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.sensors import ImageDepth32F, ImageLabel16I, ImageRgba8U
+
+from drake_catch.scenario import CameraConfig
+from drake_catch.seeding import SeededSystem
+
+
+@dataclass(frozen=True)
+class CameraFrame:
+    """One processed frame: RGB uint8 (H, W, 3), depth float32 metres (0 = invalid)."""
+
+    capture_time_s: float
+    index: int
+    colour: np.ndarray
+    depth_m: np.ndarray
+
+    def __deepcopy__(self, memo) -> CameraFrame:
+        # Read-only arrays in a frozen record: Drake's state copies can share it.
+        return self
+
+
+@dataclass(frozen=True)
+class NoFrame:
+    """Nothing captured yet (or still in transit)."""
+
+    reason: str = "no frame yet"
+
+
+@dataclass(frozen=True)
+class _CameraState:
+    frames: tuple[CameraFrame, ...] = ()
+
+    def __deepcopy__(self, memo) -> _CameraState:
+        return self
+
+
+def depth_rms_m(depth_m: np.ndarray, config: CameraConfig) -> np.ndarray:
+    """The D435's RMS depth error at each depth (FACTS.md)."""
+    return depth_m**2 * config.depth_subpixel / (config.depth_focal_px * config.baseline_m)
+
+
+def blur_kernel(blur_px: np.ndarray) -> np.ndarray | None:
+    """A normalised line kernel along the image-plane displacement, or None if < 1 px."""
+    length = float(np.hypot(*blur_px))
+    if length < 1.0:
+        return None
+    size = int(math.ceil(length)) | 1
+    kernel = np.zeros((size, size), np.float32)
+    c = size // 2
+    dx, dy = blur_px / 2.0
+    cv2.line(kernel, (int(round(c - dx)), int(round(c - dy))),
+             (int(round(c + dx)), int(round(c + dy))), 1.0, 1, cv2.LINE_AA)
+    return kernel / kernel.sum()
+
+
+def apply_motion_blur(colour: np.ndarray, depth: np.ndarray, mask: np.ndarray,
+                      blur_px: np.ndarray, depth_blur_px: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """Smears the masked object along blur_px over its inpainted background; depth
+    becomes invalid where the (shorter) depth exposure smears it partially.
+    """
+    kernel = blur_kernel(blur_px)
+    if kernel is None or not mask.any():
+        return colour, depth
+    pad = kernel.shape[0] + 2
+    rows, cols = np.nonzero(mask)
+    r0, r1 = max(rows.min() - pad, 0), min(rows.max() + pad + 1, mask.shape[0])
+    c0, c1 = max(cols.min() - pad, 0), min(cols.max() + pad + 1, mask.shape[1])
+    roi = colour[r0:r1, c0:c1]
+    m = mask[r0:r1, c0:c1].astype(np.float32)
+    background = cv2.inpaint(roi, mask[r0:r1, c0:c1].astype(np.uint8), 3, cv2.INPAINT_TELEA)
+    alpha = cv2.filter2D(m, -1, kernel)[..., None]
+    foreground = cv2.filter2D(roi.astype(np.float32) * m[..., None], -1, kernel)
+    blurred = foreground + (1.0 - alpha) * background.astype(np.float32)
+    colour = colour.copy()
+    colour[r0:r1, c0:c1] = np.clip(blurred + 0.5, 0, 255).astype(np.uint8)
+    depth_kernel = blur_kernel(depth_blur_px)
+    if depth_kernel is not None:
+        depth_alpha = cv2.filter2D(m, -1, depth_kernel)
+        depth = depth.copy()
+        depth[r0:r1, c0:c1][(depth_alpha > 0.05) & (depth_alpha < 0.95)] = 0.0
+    return colour, depth
+
+
+def invalidate_depth(depth: np.ndarray, config: CameraConfig) -> np.ndarray:
+    """0 outside the range and at depth discontinuities (the D435 drops both)."""
+    depth = np.where(np.isfinite(depth), depth, 0.0).astype(np.float32)
+    depth[(depth < config.min_depth_m) | (depth > config.max_depth_m)] = 0.0
+    kernel = np.ones((3, 3), np.uint8)
+    jump = cv2.dilate(depth, kernel) - cv2.erode(np.where(depth > 0, depth, np.inf).astype(
+        np.float32), kernel)
+    depth[jump > config.edge_jump_m] = 0.0
+    return depth
+
+
+class CameraModel(SeededSystem):
+    """Rendered images in; `frame` (CameraFrame | NoFrame) out, at the camera's rate."""
+
+    def __init__(self, config: CameraConfig, X_WC: RigidTransform, piglet_body_index,
+                 piglet_label: int):
+        super().__init__(salt="camera")
+        self._config = config
+        self._X_CW = X_WC.inverse()
+        self._body = int(piglet_body_index)
+        self._label = int(piglet_label)
+        self._colour = self.DeclareAbstractInputPort(
+            "color_image", AbstractValue.Make(ImageRgba8U()))
+        self._depth = self.DeclareAbstractInputPort(
+            "depth_image_32f", AbstractValue.Make(ImageDepth32F()))
+        self._labels = self.DeclareAbstractInputPort(
+            "label_image", AbstractValue.Make(ImageLabel16I()))
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._state = self.DeclareAbstractState(AbstractValue.Make(_CameraState()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(1.0 / config.fps, 0.0, self._capture)
+        self.DeclareAbstractOutputPort(
+            "frame", lambda: AbstractValue.Make(NoFrame()), self._calc_frame)
+
+    @property
+    def latency_s(self) -> float:
+        return self._config.capture_latency_s if self._config.latency else 0.0
+
+    def image_plane_velocity(self, context) -> np.ndarray:
+        """Piglet's centre's velocity in the image [px/s]."""
+        p_C = self._X_CW @ self._poses.Eval(context)[self._body].translation()
+        v_C = self._X_CW.rotation() @ self._velocities.Eval(context)[self._body].translational()
+        if p_C[2] <= 0.05:
+            return np.zeros(2)
+        f = self._config.focal_px
+        return f * np.array([(v_C[0] * p_C[2] - p_C[0] * v_C[2]) / p_C[2] ** 2,
+                             (v_C[1] * p_C[2] - p_C[1] * v_C[2]) / p_C[2] ** 2])
+
+    def process(self, context, colour: np.ndarray, depth: np.ndarray, labels: np.ndarray,
+                index: int) -> tuple[np.ndarray, np.ndarray]:
+        """The configured imperfections, applied to one ideal frame."""
+        c = self._config
+        rng = self.generator(context, index)
+        if c.motion_blur and c.exposure_s > 0:
+            velocity = self.image_plane_velocity(context)
+            colour, depth = apply_motion_blur(colour, depth, labels == self._label,
+                                              velocity * c.exposure_s,
+                                              velocity * c.depth_exposure_s)
+        depth = np.where(np.isfinite(depth), depth, 0.0).astype(np.float32)
+        if c.depth_noise:
+            valid = depth > 0
+            noise = rng.standard_normal(depth.shape).astype(np.float32)
+            depth = np.where(valid, depth + noise * depth_rms_m(depth, c), 0.0).astype(np.float32)
+        if c.invalid_depth:
+            depth = invalidate_depth(depth, c)
+        if c.colour_noise and c.colour_noise_std > 0:
+            noisy = colour.astype(np.float32) + rng.normal(0.0, c.colour_noise_std, colour.shape)
+            colour = np.clip(noisy + 0.5, 0, 255).astype(np.uint8)
+        return colour, depth
+
+    def _capture(self, context, state) -> None:
+        t = context.get_time()
+        index = int(round(t * self._config.fps))
+        colour = np.array(self._colour.Eval(context).data[:, :, :3])
+        depth = np.array(self._depth.Eval(context).data[:, :, 0], dtype=np.float32)
+        labels = np.array(self._labels.Eval(context).data[:, :, 0])
+        colour, depth = self.process(context, colour, depth, labels, index)
+        colour.setflags(write=False)
+        depth.setflags(write=False)
+        frame = CameraFrame(capture_time_s=t, index=index, colour=colour, depth_m=depth)
+        previous = context.get_abstract_state(self._state).get_value().frames
+        # Keep what may still be in transit plus the newest delivered frame.
+        kept = tuple(f for f in previous if f.capture_time_s + self.latency_s > t)
+        delivered = [f for f in previous if f.capture_time_s + self.latency_s <= t]
+        state.get_mutable_abstract_state(self._state).set_value(
+            _CameraState(frames=(*delivered[-1:], *kept, frame)))
+
+    def _calc_frame(self, context, output) -> None:
+        now = context.get_time()
+        for frame in reversed(context.get_abstract_state(self._state).get_value().frames):
+            if frame.capture_time_s + self.latency_s <= now + 1e-12:
+                output.set_value(frame)
+                return
+        output.set_value(NoFrame())
