@@ -19,9 +19,11 @@ from pathlib import Path
 import numpy as np
 
 from drake_catch.scenario import (
+    LOCALIZERS,
     MAX_DISTANCE_M,
     MIN_DISTANCE_M,
     PREDICTORS,
+    TRACK_PREDICTORS,
     Scenario,
     ScenarioError,
     load_scenario,
@@ -93,7 +95,16 @@ def make_parser() -> argparse.ArgumentParser:
         "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
     simulate.add_argument("--throws", type=_positive_int("throws"), default=1,
                           help="number of throws (default 1)")
-    simulate.add_argument("--predictor", choices=PREDICTORS, help="interception predictor")
+    simulate.add_argument("--predictor", choices=PREDICTORS, help=(
+        "interception predictor: oracle (ground truth), ballistic (the paper's "
+        "least-squares fit) or ekf (drag-aware Kalman filter); default: the scenario's"))
+    simulate.add_argument("--localizer", choices=LOCALIZERS, help=(
+        "camera localiser: colour (the paper's HSV filter) or none; auto picks colour "
+        "for track predictors (the radar filter runs with it; see the scenario's "
+        "camera, radar and perception sections)"))
+    simulate.add_argument("--frames", type=Path, help=(
+        "write what the camera saw, per throw in <DIR>/seed<N>/: colour, false-colour "
+        "depth, and the colour filter's mask with its detection"))
     simulate.add_argument("--html", type=Path, help=(
         "write a self-contained Meshcat playback here; with several throws, one file "
         "per throw named <stem>_seed<N>.html"))
@@ -122,6 +133,17 @@ def _check_writable_file(path: Path, flag: str) -> None:
         raise UsageError(f"{flag} {path}: not writable")
 
 
+def _check_writable_folder(path: Path, flag: str) -> None:
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{flag} {path}: is a file, expected a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"{flag} {path}: cannot create the folder ({error.strerror})") from None
+    if not os.access(path, os.W_OK):
+        raise UsageError(f"{flag} {path}: not writable")
+
+
 def _finite_or_none(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
@@ -130,14 +152,17 @@ def _finite_or_none(value):
     return value
 
 
-def _throw_record(throw, outcome, predictor: str) -> dict:
+def _throw_record(throw, result, scenario) -> dict:
     speed = float(np.linalg.norm(throw.velocity_m_s))
     horizontal = math.hypot(throw.velocity_m_s[0], throw.velocity_m_s[2])
+    from drake_catch.cell import resolve_localizer
+
     record = {
         "seed": throw.seed,
         "distance_m": throw.distance_m,
-        "predictor": predictor,
-        **asdict(outcome),
+        "predictor": scenario.predictor.name,
+        "localizer": resolve_localizer(scenario),
+        **result.as_dict(),
         "release_position_m": throw.position_m.tolist(),
         "release_speed_m_s": speed,
         "release_angle_deg": math.degrees(math.atan2(throw.velocity_m_s[1], horizontal)),
@@ -153,19 +178,36 @@ def _summary_line(index: int, total: int, record: dict) -> str:
         return "  n/a " if value is None else f"{1000 * value:5.0f}"
     miss = record["miss_distance_m"]
     peak = max(record["peak_joint_speed_ratio_in_flight"])
-    return (
+    line = (
         f"throw {index + 1}/{total}  seed {record['seed']:<4d} {record['distance_m']:.2f} m  "
         f"{'CAUGHT' if record['caught'] else 'missed'} ({record['outcome']})  "
         f"miss {'n/a' if miss is None else f'{100 * miss:.1f} cm'}  "
         f"flight {ms(record['time_of_flight_s'])} ms  "
         f"goal reached {ms(record['time_to_goal_s'])} ms  "
         f"peak joint speed {100 * peak:.0f} % of limit")
+    if record["localizer"] != "none":
+        error = record["final_intercept_error_m"]
+        line += (f"  detections camera {record['detections_camera']} radar "
+                 f"{record['detections_radar']}  final estimate off by "
+                 f"{'n/a' if error is None else f'{100 * error:.1f} cm'}")
+    return line
 
 
 def run_simulate(args) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     if args.predictor:
         scenario.predictor.name = args.predictor
+    if args.localizer:
+        scenario.perception.localizer = args.localizer
+    from drake_catch.cell import resolve_localizer
+
+    if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
+        raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
+                         "use --localizer colour")
+    if args.frames is not None:
+        if resolve_localizer(scenario) != "colour":
+            raise UsageError("--frames needs the camera: use --localizer colour")
+        _check_writable_folder(args.frames, "--frames")
     first_seed = scenario.seed if args.seed is None else args.seed
     seeds = [first_seed + i for i in range(args.throws)]
     html_paths = _html_paths(args.html, seeds) if args.html else []
@@ -179,14 +221,14 @@ def run_simulate(args) -> int:
     from drake_catch.playback import write_html_atomically
 
     meshcat = Meshcat() if html_paths else None
-    cell = build_cell(scenario, meshcat=meshcat)
+    cell = build_cell(scenario, meshcat=meshcat, frames_dir=args.frames)
     distances = scenario.throw.distances_m
     records = []
     for i, seed in enumerate(seeds):
         distance = args.distance if args.distance is not None else distances[seed % len(distances)]
         throw = cell.sample_throw(distance, seed)
-        outcome = cell.simulate(throw, record=bool(html_paths))
-        record = _throw_record(throw, outcome, scenario.predictor.name)
+        result = cell.simulate(throw, record=bool(html_paths))
+        record = _throw_record(throw, result, scenario)
         records.append(record)
         if html_paths:
             write_html_atomically(meshcat.StaticHtml(), html_paths[i])

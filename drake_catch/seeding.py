@@ -25,6 +25,8 @@ class SeededSystem(LeafSystem):
     def set_seed(self, context, seed: int) -> None:
         context.get_mutable_abstract_parameter(int(self._seed_index)).set_value(int(seed))
 
+    def seed(self, context) -> int:
+        return context.get_abstract_parameter(int(self._seed_index)).get_value()
+
     def generator(self, context, event_index: int) -> np.random.Generator:
-        seed = context.get_abstract_parameter(int(self._seed_index)).get_value()
-        return np.random.default_rng([self._salt, int(seed), int(event_index)])
+        return np.random.default_rng([self._salt, self.seed(context), int(event_index)])

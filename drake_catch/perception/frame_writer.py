@@ -1,6 +1,7 @@
 """FrameWriter: what the camera saw, frame by frame, as PNG files (`--frames DIR`).
 
-For every delivered frame it writes `<index>_colour.png`, `<index>_depth.png` (false
+For every delivered frame it writes, into `<folder>/seed<N>/` for the throw's seed,
+`<index>_colour.png`, `<index>_depth.png` (false
 colour, black where invalid) and `<index>_mask.png` (the colour filter's mask, with its
 detection drawn as a circle where it projects into the image). A user looks at these to
 see why a throw was missed. Files are named by frame index, so the writer keeps no state.
@@ -13,11 +14,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import Detection
 from drake_catch.perception.colour_filter import ColourFilterLocalizer, colour_mask
 from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.seeding import SeededSystem
 from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 
@@ -29,12 +30,14 @@ def false_colour_depth(depth_m: np.ndarray, max_depth_m: float) -> np.ndarray:
     return image
 
 
-class FrameWriter(LeafSystem):
-    """Input `frame`; writes PNGs into a folder at each new frame."""
+class FrameWriter(SeededSystem):
+    """Input `frame`; writes PNGs into the throw's folder at each new frame.
+
+    It draws no random numbers: the per-throw seed parameter names the folder."""
 
     def __init__(self, folder: Path, camera: CameraConfig, perception: PerceptionConfig,
                  localizer: ColourFilterLocalizer):
-        super().__init__()
+        super().__init__(salt="frames")
         self._folder = Path(folder)
         self._camera = camera
         self._perception = perception
@@ -46,7 +49,9 @@ class FrameWriter(LeafSystem):
         frame = self._frame.Eval(context)
         if not isinstance(frame, CameraFrame):
             return
-        stem = self._folder / f"{frame.index:04d}"
+        folder = self._folder / f"seed{self.seed(context)}"
+        folder.mkdir(parents=True, exist_ok=True)
+        stem = folder / f"{frame.index:04d}"
         colour_path = stem.with_name(stem.name + "_colour.png")
         if colour_path.exists():
             return

@@ -30,9 +30,11 @@ def fit_ballistic(track: Track) -> tuple[np.ndarray, np.ndarray, float] | None:
 
 
 def robust_ballistic_fit(track: Track, rounds: int = 3, floor_m: float = 0.25):
-    """fit_ballistic over the inliers only: points whose residual exceeds three times the
-    median residual (at least `floor_m`) are dropped and the fit repeated. Returns the
-    fit and the inlier mask; None if too few points remain. (Ours, not the paper's.)
+    """fit_ballistic over the inliers only (ours, not the paper's).
+
+    Points whose residual exceeds three times the median residual (at least `floor_m`)
+    are dropped and the fit repeated. Returns the fit and the inlier mask; None if too
+    few points remain.
     """
     keep = np.ones(len(track.detections), bool)
     fit = None

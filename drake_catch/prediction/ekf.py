@@ -169,8 +169,9 @@ class DragEkf:
         return propagate_to_plane(x[:3], x[3:6], float(max(x[6], 0.0)), INTERCEPTION_PLANE_Z_M)
 
     def intercept_std_m(self, result: FilterResult) -> float:
-        """1-sigma of the predicted (X, Y) on the plane, worst axis: J P J^T with the
-        Jacobian of the crossing point by finite differences over the state.
+        """1-sigma of the predicted (X, Y) on the plane, worst axis.
+
+        J P J^T, with J the Jacobian of the crossing point by finite differences.
         """
         base = self._crossing(result.x)
         J = np.zeros((2, 7))

@@ -6,8 +6,9 @@ and applies, each switchable in CameraConfig:
   exposure gives a line kernel; Piglet is smeared over the background behind it
   (inpainted), I = K * (M I) + (1 - K * M) B. Where the depth imagers' shorter
   exposure smears it partially, stereo matching fails and depth is invalid;
+- invalid depth (0) outside 0.11-10 m and where the scene's depth jumps (object
+  edges);
 - depth noise: Gaussian with the D435 RMS model sigma = z^2 * subpixel / (f * B);
-- invalid depth (0) outside 0.11-10 m and where depth jumps (object edges);
 - colour noise: Gaussian, in 8-bit levels;
 - capture latency: a frame becomes available `capture_latency_s` after capture.
 Every draw comes from the throw's seed and the frame number.
@@ -80,8 +81,9 @@ def blur_kernel(blur_px: np.ndarray) -> np.ndarray | None:
 def apply_motion_blur(colour: np.ndarray, depth: np.ndarray, mask: np.ndarray,
                       blur_px: np.ndarray, depth_blur_px: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
-    """Smears the masked object along blur_px over its inpainted background; depth
-    becomes invalid where the (shorter) depth exposure smears it partially.
+    """Smears the masked object along blur_px over its inpainted background.
+
+    Depth becomes invalid where the (shorter) depth exposure smears it partially.
     """
     kernel = blur_kernel(blur_px)
     if kernel is None or not mask.any():
@@ -167,12 +169,13 @@ class CameraModel(SeededSystem):
                                               velocity * c.exposure_s,
                                               velocity * c.depth_exposure_s)
         depth = np.where(np.isfinite(depth), depth, 0.0).astype(np.float32)
+        # The D435 drops depth at true discontinuities and out of range: decide where
+        # from the scene itself, then add the (per-pixel) noise to what remains.
+        invalid = invalidate_depth(depth, c) <= 0 if c.invalid_depth else depth <= 0
         if c.depth_noise:
-            valid = depth > 0
             noise = rng.standard_normal(depth.shape).astype(np.float32)
-            depth = np.where(valid, depth + noise * depth_rms_m(depth, c), 0.0).astype(np.float32)
-        if c.invalid_depth:
-            depth = invalidate_depth(depth, c)
+            depth = depth + noise * depth_rms_m(depth, c)
+        depth = np.where(invalid, 0.0, depth).astype(np.float32)
         if c.colour_noise and c.colour_noise_std > 0:
             noisy = colour.astype(np.float32) + rng.normal(0.0, c.colour_noise_std, colour.shape)
             colour = np.clip(noisy + 0.5, 0, 255).astype(np.uint8)
