@@ -28,7 +28,7 @@ def _run(job):
         _cell = build_cell(load_scenario(scenario_path) if scenario_path else Scenario())
     distances = _cell.scenario.throw.distances_m
     distance = distances[seed % len(distances)]
-    outcome = _cell.simulate(_cell.sample_throw(distance, seed))
+    outcome = _cell.simulate(_cell.sample_throw(distance, seed)).outcome
     return distance, seed, outcome
 
 

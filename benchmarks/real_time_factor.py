@@ -21,7 +21,7 @@ def measure(cell, throws: int, record: bool) -> list[float]:
     for seed in range(throws):
         throw = cell.sample_throw((5.12, 6.70)[seed % 2], seed)
         start = time.perf_counter()
-        outcome = cell.simulate(throw, record=record)
+        outcome = cell.simulate(throw, record=record).outcome
         wall = time.perf_counter() - start
         factors.append(outcome.decided_time_s / wall)
     return factors

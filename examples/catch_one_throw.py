@@ -22,7 +22,7 @@ def main() -> None:
     throw = cell.sample_throw(distance_m=6.70, seed=42)
     print(f"release at {throw.position_m.round(2)} m, {throw.velocity_m_s.round(2)} m/s")
 
-    outcome = cell.simulate(throw)
+    outcome = cell.simulate(throw).outcome
     context = cell.simulator().get_context()
     estimate = cell.predictor.GetOutputPort("intercept").Eval(
         cell.predictor.GetMyContextFromRoot(context))

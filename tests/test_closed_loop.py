@@ -18,9 +18,8 @@ FLIGHT_TIME_RANGES = {5.12: (0.815, 1.062), 6.70: (1.135, 1.292)}
 def outcomes(default_cell):
     results = {}
     for distance in FLIGHT_TIME_RANGES:
-        results[distance] = [(default_cell.sample_throw(distance, seed),
-                              default_cell.simulate(default_cell.sample_throw(distance, seed)))
-                             for seed in range(100, 110)]
+        throws = [default_cell.sample_throw(distance, seed) for seed in range(100, 110)]
+        results[distance] = [(throw, default_cell.simulate(throw).outcome) for throw in throws]
     return results
 
 
@@ -76,7 +75,7 @@ def test_a_goal_offset_on_purpose_is_judged_missed():
     scenario = Scenario()
     scenario.predictor.bias_xy_m = [0.20, 0.0]
     cell = build_cell(scenario)
-    outcome = cell.simulate(cell.sample_throw(5.12, 100))
+    outcome = cell.simulate(cell.sample_throw(5.12, 100)).outcome
     assert not outcome.caught
     assert outcome.outcome in ("floor", "left_basket")
     assert outcome.miss_distance_m == pytest.approx(0.20, abs=0.02)
@@ -84,6 +83,6 @@ def test_a_goal_offset_on_purpose_is_judged_missed():
 
 
 def test_same_seed_same_outcome(default_cell):
-    a = default_cell.simulate(default_cell.sample_throw(5.12, 7))
-    b = default_cell.simulate(default_cell.sample_throw(5.12, 7))
+    a = default_cell.simulate(default_cell.sample_throw(5.12, 7)).outcome
+    b = default_cell.simulate(default_cell.sample_throw(5.12, 7)).outcome
     assert a == b

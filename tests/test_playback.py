@@ -25,7 +25,7 @@ def decoded_commands(html: str) -> bytes:
 def recorded_html(tmp_path_factory):
     meshcat = Meshcat()
     cell = build_cell(Scenario(), meshcat=meshcat)
-    outcome = cell.simulate(cell.sample_throw(5.12, 0), record=True)
+    outcome = cell.simulate(cell.sample_throw(5.12, 0), record=True).outcome
     path = tmp_path_factory.mktemp("playback") / "throw.html"
     write_html_atomically(meshcat.StaticHtml(), path)
     return path, outcome

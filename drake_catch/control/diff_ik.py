@@ -60,6 +60,7 @@ class DifferentialIkCommander(LeafSystem):
         self._period_s = 1.0 / rate_hz
         self._params = make_diff_ik_parameters(robot_plant, config, q_home, self._period_s)
         self._n = robot_plant.num_positions()
+        self._velocity_limits = self._params.get_joint_velocity_limits()
         self._V = self.DeclareVectorInputPort("V_WC_desired", 6)
         self._state = self.DeclareDiscreteState(
             np.concatenate([np.asarray(q_home, dtype=float), np.zeros(self._n)]))
@@ -79,6 +80,10 @@ class DifferentialIkCommander(LeafSystem):
             # direction from rest under the acceleration limits): the velocities are
             # still feasible, and following them gets the arm moving.
             v_next = np.asarray(result.joint_velocities).reshape(-1)
+            # The QP's solver tolerances, and its stuck answers, can overstep the
+            # Panda's limits slightly: hold them exactly.
+            step = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
+            v_next = np.clip(np.clip(v_next, v - step, v + step), *self._velocity_limits)
         else:
             # Infeasible: stop, as fast as the acceleration limits allow.
             limit = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s

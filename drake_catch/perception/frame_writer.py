@@ -33,7 +33,8 @@ def false_colour_depth(depth_m: np.ndarray, max_depth_m: float) -> np.ndarray:
 class FrameWriter(SeededSystem):
     """Input `frame`; writes PNGs into the throw's folder at each new frame.
 
-    It draws no random numbers: the per-throw seed parameter names the folder."""
+    It draws no random numbers: the per-throw seed parameter names the folder.
+    """
 
     def __init__(self, folder: Path, camera: CameraConfig, perception: PerceptionConfig,
                  localizer: ColourFilterLocalizer):
