@@ -140,9 +140,11 @@ class CatchCell:
                                                 self.judge.GetMyContextFromRoot(root))))
 
     def final_track(self, root_context) -> Track:
+        """The throw's track: the longest one the collector has seen."""
         if self.track is None:
             return Track()
-        return self.track.GetOutputPort("track").Eval(self.track.GetMyContextFromRoot(root_context))
+        tracks = self.track.all_tracks(self.track.GetMyContextFromRoot(root_context))
+        return max(tracks, key=lambda track: len(track.detections))
 
     def final_estimate(self, root_context):
         return self.predictor.GetOutputPort("intercept").Eval(

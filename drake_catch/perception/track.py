@@ -20,7 +20,7 @@ from drake_catch.scenario import PerceptionConfig
 class _TrackState:
     track: Track = Track()
     last_capture_s: tuple[float, ...] = ()
-    tracks_started: int = 0
+    finished: tuple[Track, ...] = ()
 
     def __deepcopy__(self, memo) -> _TrackState:
         return self
@@ -56,7 +56,7 @@ class TrackCollector(LeafSystem):
 
     def _update(self, context, state) -> None:
         s = context.get_abstract_state(self._state).get_value()
-        track, last, started = s.track, list(s.last_capture_s), s.tracks_started
+        track, last, finished = s.track, list(s.last_capture_s), s.finished
         changed = False
         for i, port in enumerate(self._inputs):
             value = port.Eval(context)
@@ -65,9 +65,14 @@ class TrackCollector(LeafSystem):
             last[i] = value.capture_time_s
             newest = track.detections[-1].capture_time_s if track.detections else None
             if newest is not None and value.capture_time_s - newest > self._gap_s:
-                track, started = Track(), started + 1
+                track, finished = Track(), (*finished, track)
             track = insert_in_time_order(track, value)
             changed = True
         if changed:
             state.get_mutable_abstract_state(self._state).set_value(
-                replace(s, track=track, last_capture_s=tuple(last), tracks_started=started))
+                replace(s, track=track, last_capture_s=tuple(last), finished=finished))
+
+    def all_tracks(self, context) -> tuple[Track, ...]:
+        """Every track so far, the current one last."""
+        s = context.get_abstract_state(self._state).get_value()
+        return (*s.finished, s.track)

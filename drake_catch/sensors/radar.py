@@ -7,8 +7,9 @@ own frame (x right, y boresight, z up), as the TI demo's detected-object output 
   `max_detection_probability`. Range, azimuth and (much worse) elevation get Gaussian
   noise as the datasheet implies;
 - the thrower's arm and hand, strong reflectors that move then recede, and the torso;
-- static clutter (zero radial velocity) at fixed points of the cell, and ghost points
-  near the sensor;
+- static clutter (zero radial velocity) at fixed points of the cell; ghost points near
+  the sensor, multipath of static objects, so with zero Doppler too; and ghosts 1-2 m
+  beyond a detected part of the thrower (multipath of a mover, with its Doppler);
 - radial velocity (d range / dt, negative when approaching) with noise, quantised to the
   chirp's velocity resolution and wrapped into [-v_max, v_max): beyond v_max it aliases.
 Every draw comes from the throw's seed and the frame number.
@@ -17,7 +18,7 @@ Every draw comes from the throw's seed and the frame number.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -30,6 +31,8 @@ from drake_catch.seeding import SeededSystem
 # Extra SNR of a human arm or hand over the plush toy [dB] (skin and bone reflect well).
 _HUMAN_SNR_GAIN_DB = 12.0
 _FADING_STD_DB = 2.0
+# Chance that a detected part of the thrower also shows a multipath ghost.
+_PERSON_GHOST_PROBABILITY = 0.3
 
 
 @dataclass(frozen=True)
@@ -39,6 +42,9 @@ class RadarPoint:
     z_m: float
     radial_velocity_m_s: float
     snr_db: float
+    # Ground truth of what made the point (piglet, thrower, clutter, ghost), for tests
+    # and analysis only; the radar itself does not report it.
+    source: str = ""
 
 
 @dataclass(frozen=True)
@@ -115,6 +121,14 @@ class RadarModel(SeededSystem):
             elevation + math.radians(rng.normal(0.0, c.elevation_noise_deg)))
         return RadarPoint(*map(float, point), radial_velocity_m_s=radial, snr_db=float(snr))
 
+    def _ghost(self, rng, p_R: np.ndarray, radial: float, source: str) -> RadarPoint:
+        point = self._spherical_to_point(*p_R)
+        c = self._config
+        return RadarPoint(*map(float, point), radial_velocity_m_s=float(radial),
+                          snr_db=float(rng.uniform(c.detection_threshold_db,
+                                                   c.detection_threshold_db + 6)),
+                          source=source)
+
     def _capture(self, context, state) -> None:
         c = self._config
         t = context.get_time()
@@ -127,23 +141,26 @@ class RadarModel(SeededSystem):
             R_RW @ self._velocities.Eval(context)[self._body].translational(),
             c.piglet_snr_at_1m_db)
         if piglet is not None:
-            points.append(piglet)
+            points.append(replace(piglet, source="piglet"))
         for reflector in self._reflectors.Eval(context):
             point = self._measure(rng, self._X_RW @ reflector.position_W,
                                   R_RW @ reflector.velocity_W,
                                   c.piglet_snr_at_1m_db + _HUMAN_SNR_GAIN_DB + reflector.rcs_db)
-            if point is not None:
-                points.append(point)
+            if point is None:
+                continue
+            points.append(replace(point, source="thrower"))
+            if rng.uniform() < _PERSON_GHOST_PROBABILITY:
+                r = math.dist((0, 0, 0), (point.x_m, point.y_m, point.z_m))
+                azimuth = math.atan2(point.x_m, point.y_m)
+                elevation = math.asin(point.z_m / r)
+                points.append(self._ghost(rng, (r + rng.uniform(1.0, 2.0), azimuth, elevation),
+                                          point.radial_velocity_m_s, "ghost"))
         for p_R in self._clutter:
             point = self._measure(rng, p_R, np.zeros(3), c.piglet_snr_at_1m_db + 15.0)
             if point is not None:
-                points.append(point)
+                points.append(replace(point, source="clutter"))
         for _ in range(rng.poisson(c.ghost_points_mean)):
-            ghost = self._spherical_to_point(rng.uniform(0.2, 1.2), rng.uniform(-1.0, 1.0),
-                                             rng.uniform(-0.6, 0.6))
-            velocity = c.velocity_resolution_m_s * rng.choice([-1, 0, 0, 0, 1])
-            points.append(RadarPoint(*map(float, ghost), radial_velocity_m_s=float(velocity),
-                                     snr_db=float(rng.uniform(c.detection_threshold_db,
-                                                              c.detection_threshold_db + 6))))
+            points.append(self._ghost(rng, (rng.uniform(0.2, 1.2), rng.uniform(-1.0, 1.0),
+                                            rng.uniform(-0.6, 0.6)), 0.0, "ghost"))
         state.get_mutable_abstract_state(self._frame).set_value(
             RadarFrame(capture_time_s=t, index=index, points=tuple(points)))
