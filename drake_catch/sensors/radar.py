@@ -99,8 +99,11 @@ class RadarModel(SeededSystem):
         return r * np.array([math.cos(elevation) * math.sin(azimuth),
                              math.cos(elevation) * math.cos(azimuth), math.sin(elevation)])
 
-    def _measure(self, rng, p_R: np.ndarray, v_R: np.ndarray, snr_1m_db: float):
-        """A noisy detection of a reflector, or None if not detected / out of view."""
+    def _measure(self, rng, p_R: np.ndarray, v_R: np.ndarray, snr_1m_db: float,
+                 static: bool = False):
+        """A noisy detection of a reflector, or None if not detected / out of view.
+
+        A static reflector falls in the zero-Doppler bin exactly."""
         c = self._config
         r = float(np.linalg.norm(p_R))
         if r < 0.1 or r > c.max_range_m:
@@ -114,7 +117,8 @@ class RadarModel(SeededSystem):
         if snr < c.detection_threshold_db or rng.uniform() > c.max_detection_probability:
             return None
         radial = float(p_R @ v_R) / r + rng.normal(0.0, c.velocity_noise_m_s)
-        radial = wrap_velocity(quantise(radial, c.velocity_resolution_m_s), c.max_velocity_m_s)
+        radial = 0.0 if static else wrap_velocity(quantise(radial, c.velocity_resolution_m_s),
+                                                   c.max_velocity_m_s)
         point = self._spherical_to_point(
             r + rng.normal(0.0, c.range_noise_m),
             azimuth + math.radians(rng.normal(0.0, c.azimuth_noise_deg)),
@@ -156,7 +160,8 @@ class RadarModel(SeededSystem):
                 points.append(self._ghost(rng, (r + rng.uniform(1.0, 2.0), azimuth, elevation),
                                           point.radial_velocity_m_s, "ghost"))
         for p_R in self._clutter:
-            point = self._measure(rng, p_R, np.zeros(3), c.piglet_snr_at_1m_db + 15.0)
+            point = self._measure(rng, p_R, np.zeros(3), c.piglet_snr_at_1m_db + 15.0,
+                                  static=True)
             if point is not None:
                 points.append(replace(point, source="clutter"))
         for _ in range(rng.poisson(c.ghost_points_mean)):

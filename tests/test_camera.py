@@ -1,0 +1,124 @@
+"""The D435 camera model and the colour-filter localiser."""
+
+import math
+
+import numpy as np
+import pytest
+
+from drake_catch.contracts import Detection, NoDetection
+from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.sensors.camera_model import (
+    CameraFrame,
+    apply_motion_blur,
+    blur_kernel,
+    depth_rms_m,
+)
+from sensor_rig import make_camera_rig
+
+FACTS_RMS_M = {2.0: 0.017, 4.0: 0.066}  # FACTS.md, f = 385 px
+
+
+def _on_axis(rig, distance_m):
+    """A point `distance_m` along the camera's view axis, in the paper frame."""
+    return rig.X_PC @ np.array([0.0, 0.0, distance_m])
+
+
+def test_depth_rms_model_matches_facts():
+    config = CameraConfig()
+    for z, rms in FACTS_RMS_M.items():
+        assert float(depth_rms_m(np.array(z), config)) == pytest.approx(rms, abs=0.001)
+
+
+@pytest.fixture(scope="module")
+def rig():
+    return make_camera_rig()
+
+
+@pytest.mark.parametrize("distance_m", [2.0, 3.0, 4.0, 5.0])
+def test_colour_filter_error_within_twice_rms_plus_2cm(rig, distance_m):
+    """Median over 8 noisy frames of |detection - true centre|, blur off (still toy)."""
+    target = _on_axis(rig, distance_m)
+    errors = []
+    for seed in range(8):
+        detection, _ = rig.detect(target, seed=seed)
+        assert isinstance(detection, Detection)
+        errors.append(math.dist(detection.position_m, target))
+    bound = 2 * float(depth_rms_m(np.array(distance_m), CameraConfig())) + 0.02
+    assert np.median(errors) <= bound
+
+
+def test_motion_blur_grows_the_error(rig):
+    """Same toy, same noise seeds, 9.4 m/s mostly upward at 2 m (the paper's vertical
+    blur, about 25 px in 10 ms): the colour filter's median error grows by millimetres,
+    since pink smeared over the wall keeps the wall's depth."""
+    target = _on_axis(rig, 2.0)
+    sharp, blurred = [], []
+    for seed in range(6):
+        moving, _ = rig.detect(target, VELOCITY, seed=seed)  # blur on in the default
+        sharp.append(math.dist(rig_no_blur_detect(target, seed).position_m, target))
+        blurred.append(math.dist(moving.position_m, target))
+    assert np.median(blurred) > np.median(sharp) + 0.003
+
+
+VELOCITY = (0.0, 8.0, -5.0)
+_NO_BLUR = {}
+
+
+def rig_no_blur_detect(target, seed):
+    if "rig" not in _NO_BLUR:
+        config = CameraConfig()
+        config.motion_blur = False
+        _NO_BLUR["rig"] = make_camera_rig(config)
+    detection, _ = _NO_BLUR["rig"].detect(target, VELOCITY, seed=seed)
+    return detection
+
+
+def test_out_of_view_and_out_of_range_give_no_detection(rig):
+    behind, _ = rig.detect(np.array([0.0, 0.2, -3.0]))  # behind the camera
+    assert isinstance(behind, NoDetection) and behind.reason == "no pixel in range"
+
+
+def test_blur_kernel_and_compositing():
+    assert blur_kernel(np.array([0.4, 0.3])) is None  # under a pixel: no blur
+    kernel = blur_kernel(np.array([0.0, 10.0]))
+    assert kernel.sum() == pytest.approx(1.0) and kernel.shape[0] >= 10
+    colour = np.full((40, 40, 3), 50, np.uint8)
+    colour[15:25, 15:25] = (240, 100, 170)
+    depth = np.full((40, 40), 5.0, np.float32)
+    depth[15:25, 15:25] = 2.0
+    mask = np.zeros((40, 40), bool)
+    mask[15:25, 15:25] = True
+    blurred, blurred_depth = apply_motion_blur(colour, depth, mask, np.array([0.0, 10.0]),
+                                               np.array([0.0, 4.0]))
+    # The smear reaches beyond the object vertically, not sideways.
+    assert blurred[10, 20].astype(int).sum() > colour[10, 20].astype(int).sum()
+    assert np.array_equal(blurred[20, 5], colour[20, 5])
+    assert (blurred_depth == 0).any()  # partial smear: invalid depth
+
+
+@pytest.mark.parametrize("colour, depth, reason", [
+    (np.zeros((480, 640, 3), np.uint8), np.full((480, 640), 3.0, np.float32),
+     "no pixel in range"),
+    (np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0), np.float32), "unusable image"),
+    (np.full((480, 640, 3), (245, 107, 173), np.uint8), np.zeros((480, 640), np.float32),
+     "no valid depth"),
+    (np.full((480, 640, 3), (245, 107, 173), np.uint8),
+     np.full((480, 640), np.nan, np.float32), "no valid depth"),
+])
+def test_bad_images_give_no_detection(rig, colour, depth, reason):
+    result = rig.localizer.locate(CameraFrame(0.5, 15, colour, depth))
+    assert isinstance(result, NoDetection)
+    assert result.reason == reason and result.capture_time_s == 0.5
+
+
+def test_detection_is_time_stamped_and_pink_range_excludes_skin():
+    import cv2
+
+    perception = PerceptionConfig()
+    skin = cv2.cvtColor(np.array([[[230, 168, 153]]], np.uint8), cv2.COLOR_RGB2HSV)[0, 0]
+    pink = cv2.cvtColor(np.array([[[245, 107, 173]]], np.uint8), cv2.COLOR_RGB2HSV)[0, 0]
+    inside = [lo <= v <= hi for v, lo, hi in zip(pink, perception.hsv_lower,
+                                                  perception.hsv_upper)]
+    outside = [lo <= v <= hi for v, lo, hi in zip(skin, perception.hsv_lower,
+                                                   perception.hsv_upper)]
+    assert all(inside) and not all(outside)

@@ -1,0 +1,104 @@
+"""Track predictors: the paper's ballistic fit and our drag-aware EKF."""
+
+import numpy as np
+import pytest
+
+from drake_catch.contracts import Detection, Sensor, Track
+from drake_catch.prediction.ballistic import ballistic_intercept, robust_ballistic_fit
+from drake_catch.prediction.ekf import DragEkf
+from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig
+from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
+from drake_catch.world.thrower import sample_throw
+
+K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
+
+
+def _track(throw, k, times, noise_m=0.0, seed=0, sensor=Sensor.CAMERA):
+    rng = np.random.default_rng(seed)
+    detections = []
+    for t in times:
+        p, _ = propagate(throw.position_m, throw.velocity_m_s, k, float(t))
+        p = p + rng.normal(0.0, noise_m, 3) if noise_m else p
+        covariance = tuple((max(noise_m, 0.005) ** 2 * np.eye(3)).ravel())
+        detections.append(Detection(float(t), tuple(map(float, p)), sensor, covariance))
+    return Track(tuple(detections))
+
+
+def test_ballistic_recovers_the_exact_intercept_without_noise_or_drag():
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], 0.0, seed=3)  # drag-free aim
+    track = _track(throw, 0.0, np.arange(0.0, 0.8, 1 / 30))
+    point, arrival = ballistic_intercept(track)
+    assert np.linalg.norm(np.subtract(point, throw.aim_xy_m)) < 1e-3
+    assert arrival == pytest.approx(throw.intended_flight_time_s, abs=1e-6)
+
+
+def test_ballistic_needs_an_incoming_flight():
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], 0.0, seed=3)
+    away = Track(tuple(Detection(d.capture_time_s, (0.0, 0.0, d.capture_time_s), Sensor.RADAR)
+                       for d in _track(throw, 0.0, [0.0, 0.1, 0.2]).detections))
+    assert ballistic_intercept(away) is None
+
+
+def test_ekf_converges_on_noise_free_drag_flight():
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], K, seed=5)
+    track = _track(throw, K, np.arange(0.0, 0.7, 1 / 30))
+    point, arrival = DragEkf(EkfConfig(), K).intercept(track)
+    assert np.linalg.norm(np.subtract(point, throw.aim_xy_m)) < 0.01
+    assert arrival == pytest.approx(throw.intended_flight_time_s, abs=0.01)
+
+
+def test_ekf_gates_outliers():
+    throw = sample_throw(ThrowConfig(), 5.12, [0.0, 0.3], K, seed=8)
+    clean = _track(throw, K, np.arange(0.0, 0.6, 1 / 30), noise_m=0.02, seed=1)
+    ghosts = tuple(Detection(t, (0.3, -0.2, 0.6), Sensor.RADAR, tuple((0.05**2 * np.eye(3))
+                                                                    .ravel()))
+                   for t in (0.2, 0.3, 0.45))
+    dirty = Track(tuple(sorted(clean.detections + ghosts, key=lambda d: d.capture_time_s)))
+    ekf = DragEkf(EkfConfig(), K)
+    result = ekf.run(dirty)
+    assert result.rejected >= 3
+    a, _ = ekf.intercept(clean)
+    b, _ = ekf.intercept(dirty)
+    assert np.linalg.norm(np.subtract(a, b)) < 0.02
+
+
+def test_robust_fit_drops_far_points():
+    throw = sample_throw(ThrowConfig(), 5.12, [0.0, 0.3], 0.0, seed=2)
+    track = _track(throw, 0.0, np.arange(0.0, 0.5, 1 / 30))
+    bad = Detection(0.25, (2.0, -1.0, 0.5), Sensor.RADAR)
+    mixed = Track(tuple(sorted(track.detections + (bad,), key=lambda d: d.capture_time_s)))
+    _, inliers = robust_ballistic_fit(mixed)
+    assert inliers.sum() == len(track.detections) and not inliers[
+        [d.position_m for d in mixed.detections].index(bad.position_m)]
+
+
+def latest_published(estimate, track: Track, cutoff_s: float):
+    """The newest estimate the predictor would have published from detections captured
+    up to cutoff_s: it is asked after each detection, and a None answer leaves the
+    previous estimate standing (as in the closed loop)."""
+    latest = None
+    detections = [d for d in track.detections if d.capture_time_s <= cutoff_s]
+    for n in range(4, len(detections) + 1):
+        answer = estimate(Track(tuple(detections[:n])))
+        latest = answer if answer is not None else latest
+    return latest
+
+
+def test_ekf_error_300_ms_before_arrival_is_at_most_half_the_ballistic_fits(ekf_runs):
+    """Both predictors see the same recorded tracks of the default scenario (D435 and
+    IWR1443 through the paper's colour and radar filters, calibration errors included).
+    For each throw we take the detections captured up to 300 ms before the true plane
+    crossing, and the newest estimate each predictor would have published from them; its
+    error is the distance to the true crossing. We compare the medians over the throws."""
+    cell, runs = ekf_runs
+    ekf = DragEkf(cell.scenario.predictor.ekf, cell.drag_constant_per_m)
+    errors = {"ekf": [], "ballistic": []}
+    for throw, outcome, _, _, track in runs:
+        cutoff = outcome.time_of_flight_s - 0.3
+        truth = np.asarray(throw.aim_xy_m)
+        for name, estimate in (("ekf", ekf.intercept), ("ballistic", ballistic_intercept)):
+            answer = latest_published(estimate, track, cutoff)
+            errors[name].append(np.inf if answer is None else
+                                float(np.linalg.norm(np.subtract(answer[0], truth))))
+    ekf_median, ballistic_median = np.median(errors["ekf"]), np.median(errors["ballistic"])
+    assert ekf_median <= 0.5 * ballistic_median, (ekf_median, ballistic_median)
