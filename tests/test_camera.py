@@ -13,6 +13,7 @@ from drake_catch.sensors.camera_model import (
     blur_kernel,
     depth_rms_m,
 )
+
 from sensor_rig import make_camera_rig
 
 FACTS_RMS_M = {2.0: 0.017, 4.0: 0.066}  # FACTS.md, f = 385 px

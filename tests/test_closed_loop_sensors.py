@@ -2,9 +2,10 @@
 
 import pytest
 
-from conftest import SENSOR_SEEDS
 from drake_catch.cell import build_cell
 from drake_catch.scenario import Scenario
+
+from conftest import SENSOR_SEEDS
 
 
 @pytest.fixture(scope="module")

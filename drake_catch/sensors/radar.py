@@ -103,7 +103,8 @@ class RadarModel(SeededSystem):
                  static: bool = False):
         """A noisy detection of a reflector, or None if not detected / out of view.
 
-        A static reflector falls in the zero-Doppler bin exactly."""
+        A static reflector falls in the zero-Doppler bin exactly.
+        """
         c = self._config
         r = float(np.linalg.norm(p_R))
         if r < 0.1 or r > c.max_range_m:
