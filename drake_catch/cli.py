@@ -112,6 +112,8 @@ def make_parser() -> argparse.ArgumentParser:
 
     diagram = commands.add_parser("diagram", help="write the diagram as Graphviz .dot and .svg")
     diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    diagram.add_argument("--predictor", choices=PREDICTORS, help="as for simulate")
+    diagram.add_argument("--localizer", choices=LOCALIZERS, help="as for simulate")
     diagram.add_argument("--out", type=Path, default=Path("diagrams"),
                          help="output folder (default diagrams/)")
     return parser
@@ -195,15 +197,9 @@ def _summary_line(index: int, total: int, record: dict) -> str:
 
 def run_simulate(args) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-    if args.predictor:
-        scenario.predictor.name = args.predictor
-    if args.localizer:
-        scenario.perception.localizer = args.localizer
+    _apply_pipeline_flags(scenario, args)
     from drake_catch.cell import resolve_localizer
 
-    if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
-        raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
-                         "use --localizer colour")
     if args.frames is not None:
         if resolve_localizer(scenario) != "colour":
             raise UsageError("--frames needs the camera: use --localizer colour")
@@ -246,8 +242,22 @@ def run_simulate(args) -> int:
     return 0
 
 
+def _apply_pipeline_flags(scenario: Scenario, args) -> None:
+    """--predictor and --localizer over the scenario, checked for consistency."""
+    if args.predictor:
+        scenario.predictor.name = args.predictor
+    if args.localizer:
+        scenario.perception.localizer = args.localizer
+    from drake_catch.cell import resolve_localizer
+
+    if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
+        raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
+                         "use --localizer colour")
+
+
 def run_diagram(args) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    _apply_pipeline_flags(scenario, args)
     out = args.out
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: is a file, expected a folder")

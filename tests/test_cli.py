@@ -79,6 +79,11 @@ def test_scenario_file(tmp_path):
     (["simulate", "--scenario", "/nonexistent.yaml"], "/nonexistent.yaml: no such scenario"),
     (["simulate", "--html", "/nonexistent/dir/out.html"], "folder /nonexistent/dir does not"),
     (["simulate", "--bogus"], "unrecognized arguments: --bogus"),
+    (["simulate", "--predictor", "ekf", "--localizer", "none"],
+     "--predictor ekf needs a localiser: use --localizer colour"),
+    (["simulate", "--frames", "/tmp/x", "--localizer", "none"],
+     "--frames needs the camera: use --localizer colour"),
+    (["simulate", "--localizer", "cnn"], "invalid choice: 'cnn'"),
     ([], "the following arguments are required"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(args, fragment):
@@ -121,12 +126,34 @@ def test_unwritable_html_path(tmp_path):
 
 
 def test_diagram_writes_dot_and_svg(tmp_path):
-    result = run_cli("diagram", "--out", str(tmp_path))
+    result = run_cli("diagram", "--predictor", "ekf", "--out", str(tmp_path))
     if "Graphviz 'dot' not found" in result.stderr:
         pytest.fail("graphviz is part of the set-up (.ci/run installs it)")
     assert result.returncode == 0, result.stderr
     dot = (tmp_path / "catching_cell.dot").read_text()
-    for name in ("plant", "oracle_predictor", "velocity_controller", "differential_ik",
-                 "joint_controller", "air_drag", "catch_judge"):
+    for name in ("plant", "ekf_predictor", "velocity_controller", "differential_ik",
+                 "joint_controller", "air_drag", "catch_judge", "rgbd_sensor", "camera_model",
+                 "colour_filter", "radar", "radar_filter", "track", "thrower_figure"):
         assert name in dot
     assert (tmp_path / "catching_cell.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_sensor_pipeline_json_and_frames(tmp_path):
+    frames = tmp_path / "frames"
+    html = tmp_path / "throw.html"
+    result = run_cli("simulate", "--localizer", "colour", "--predictor", "ekf", "--seed", "6",
+                     "--frames", str(frames), "--html", str(html), "--json")
+    assert result.returncode == 0, result.stderr
+    throw = json.loads(result.stdout)["throws"][0]
+    assert (throw["predictor"], throw["localizer"]) == ("ekf", "colour")
+    assert throw["detections_camera"] > 5 and throw["detections_radar"] > 5
+    assert isinstance(throw["final_intercept_error_m"], float)
+    written = sorted(p.name for p in (frames / "seed6").iterdir())
+    kinds = {name.split("_")[1] for name in written}
+    assert kinds == {"colour.png", "depth.png", "mask.png"}
+    assert len(written) >= 3 * 20  # a frame every 33 ms for the whole throw
+    from test_playback import decoded_commands
+
+    commands = decoded_commands(html.read_text())
+    assert b"/drake_catch/detections/camera/" in commands
+    assert b"/drake_catch/detections/radar/" in commands
