@@ -1,10 +1,12 @@
-"""Catch rate and flight times of many seeded throws with the oracle predictor.
+"""Catch rate and flight times of many seeded throws, for one predictor.
 
-    python benchmarks/oracle_catch_rate.py [--throws N] [--workers W] [--scenario FILE]
+    python benchmarks/catch_rate.py [--predictor P] [--throws N] [--workers W]
+                                    [--scenario FILE]
 
-The physical limit of the cell: what a perfect, instant predictor catches. Prints the
-catch rate, the outcomes of the misses, and the time-of-flight quantiles per distance
-next to the paper's Table I.
+With the oracle, the limit of the cell (with `predictor.latency.preset: fixed` and
+`fixed_s: 0`, the physical limit); with ballistic or ekf, the pipeline from the sensors.
+Prints the catch rate, the outcomes of the misses, the time-of-flight quantiles per
+distance next to the paper's Table I, the miss distances, and the final estimates' error.
 """
 
 import argparse
@@ -23,13 +25,15 @@ _cell = None
 
 def _run(job):
     global _cell
-    scenario_path, seed = job
+    scenario_path, predictor, seed = job
     if _cell is None:
-        _cell = build_cell(load_scenario(scenario_path) if scenario_path else Scenario())
+        scenario = load_scenario(scenario_path) if scenario_path else Scenario()
+        scenario.predictor.name = predictor or scenario.predictor.name
+        _cell = build_cell(scenario)
     distances = _cell.scenario.throw.distances_m
     distance = distances[seed % len(distances)]
-    outcome = _cell.simulate(_cell.sample_throw(distance, seed)).outcome
-    return distance, seed, outcome
+    result = _cell.simulate(_cell.sample_throw(distance, seed))
+    return distance, seed, result.outcome, result.perception.final_intercept_error_m
 
 
 def main() -> None:
@@ -37,12 +41,16 @@ def main() -> None:
     parser.add_argument("--throws", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scenario")
+    parser.add_argument("--predictor", choices=("oracle", "ballistic", "ekf"))
     args = parser.parse_args()
-    jobs = [(args.scenario, seed) for seed in range(args.throws)]
+    jobs = [(args.scenario, args.predictor, seed) for seed in range(args.throws)]
     with multiprocessing.Pool(args.workers) as pool:
-        results = pool.map(_run, jobs, chunksize=1)
+        full = pool.map(_run, jobs, chunksize=1)
+    results = [row[:3] for row in full]
+    errors = [row[3] for row in full if row[3] is not None]
     caught = sum(o.caught for _, _, o in results)
-    print(f"oracle catch rate: {caught}/{len(results)} ({100 * caught / len(results):.1f} %)")
+    name = args.predictor or "scenario's predictor"
+    print(f"{name} catch rate: {caught}/{len(results)} ({100 * caught / len(results):.1f} %)")
     misses = collections.Counter(o.outcome for _, _, o in results if not o.caught)
     print(f"misses by outcome: {dict(misses)}; seeds {[s for _, s, o in results if not o.caught]}")
     for distance in sorted({d for d, _, _ in results}):
@@ -58,6 +66,9 @@ def main() -> None:
     peaks = [max(o.peak_joint_speed_ratio_in_flight) for _, _, o in results]
     print(f"peak joint speed in flight, share of limit: median {statistics.median(peaks):.2f}, "
           f"max {max(peaks):.2f}")
+    if errors:
+        print(f"final estimate's error: median {100 * statistics.median(errors):.1f} cm "
+              f"over {len(errors)} throws with an estimate")
 
 
 if __name__ == "__main__":
