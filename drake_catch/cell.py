@@ -1,15 +1,20 @@
 """build_cell(): the whole catching cell as one Drake Diagram, wired in one place.
 
-    MultibodyPlant + SceneGraph  (Panda + basket, Piglet, floor and walls)
-      | body poses, velocities           ^ applied spatial forces   ^ Panda actuation
-      v                                  |                          |
-    OraclePredictor --intercept--> VelocityController --V_WC--> DifferentialIkCommander
-      (any predictor)      |              (1 kHz)                    | desired [q; v]
-                           |                                         v
-    AirDrag ---------------+--> CatchJudge           InverseDynamicsController -> Saturation
-    MeshcatVisualizer + PlaybackMarkers (optional)
+    MultibodyPlant + SceneGraph  (Panda + basket, Piglet, floor, walls)  <- ThrowerFigure
+      | body poses, velocities, contacts     ^ applied forces     ^ Panda actuation
+      v                                      |                    |
+    RgbdSensor -> CameraModel -> ColourFilterLocalizer --+        |
+    RadarModel <- thrower reflectors -> RadarFilter -----+-> TrackCollector
+                                                              | track
+    OraclePredictor | BallisticPredictor | EkfPredictor <------+
+      | intercept (InterceptEstimate | NoEstimate)
+      v
+    VelocityController (1 kHz) -> DifferentialIkCommander -> InverseDynamicsController
+      -> Saturation -> plant;    AirDrag -> plant;    CatchJudge reads everything
+    MeshcatVisualizer + PlaybackMarkers (optional), FrameWriter (optional)
 
-A predictor is any system with an `intercept` output of `InterceptEstimate | NoEstimate`.
+A predictor is any system with an `intercept` output of `InterceptEstimate | NoEstimate`;
+a localiser any system with a `detection` output of `Detection | NoDetection`.
 """
 
 from __future__ import annotations
