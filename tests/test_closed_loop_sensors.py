@@ -30,3 +30,19 @@ def test_every_throw_records_its_detections(ballistic_outcomes):
     for result in ballistic_outcomes:
         assert result.perception.detections_camera > 5
         assert result.perception.detections_radar > 5
+
+
+def test_sensors_that_cannot_see_the_throw_do_not_crash_the_cell():
+    """Both sensors look at the floor: no detections, no estimate, the arm stays home,
+    and the judge still records the outcome."""
+    scenario = Scenario()
+    scenario.predictor.name = "ekf"
+    scenario.camera.pitch_deg = -80.0
+    scenario.radar.pitch_deg = -80.0
+    scenario.radar.ghost_points_mean = 0.0
+    cell = build_cell(scenario)
+    result = cell.simulate(cell.sample_throw(5.12, 3))
+    assert result.perception.detections_camera == 0
+    assert result.perception.final_intercept_xy_m is None
+    assert result.outcome.outcome in ("caught", "floor", "left_basket", "timeout")
+    assert result.outcome.time_to_goal_s is None  # no goal was ever published
