@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -157,3 +158,11 @@ def test_sensor_pipeline_json_and_frames(tmp_path):
     commands = decoded_commands(html.read_text())
     assert b"/drake_catch/detections/camera/" in commands
     assert b"/drake_catch/detections/radar/" in commands
+
+
+def test_python_example_runs():
+    example = Path(__file__).resolve().parents[1] / "examples" / "catch_one_throw.py"
+    result = subprocess.run([sys.executable, str(example)], capture_output=True, text=True,
+                            timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "outcome: " in result.stdout and "last estimate: InterceptEstimate" in result.stdout
