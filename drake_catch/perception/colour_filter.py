@@ -70,9 +70,11 @@ class ColourFilterLocalizer(LeafSystem):
         self._X_PC = X_PC_believed
         self._min_pixels = min_pixels
         self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
+        # Recomputed only when a new frame arrives (not at every tick of the clock).
         self.DeclareAbstractOutputPort(
             "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.CAMERA)),
-            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))))
+            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))),
+            prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
 
     def locate(self, frame) -> Detection | NoDetection:
         """The paper's colour-filter localisation of one frame."""

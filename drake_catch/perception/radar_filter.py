@@ -45,7 +45,8 @@ class RadarFilter(LeafSystem):
             "radar_frame", AbstractValue.Make(RadarFrame(-1.0, -1)))
         self.DeclareAbstractOutputPort(
             "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.RADAR)),
-            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))))
+            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))),
+            prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
 
     def locate(self, frame: RadarFrame) -> Detection | NoDetection:
         target = select_target(frame, self._config)
