@@ -44,27 +44,19 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _positive_int(name: str):
+def _whole_number(minimum: int):
+    """An argparse type: an integer of at least `minimum`."""
+    expected = "a positive whole number" if minimum == 1 else f"a whole number >= {minimum}"
+
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-        if value <= 0:
-            raise argparse.ArgumentTypeError(f"expected a positive whole number, got {value}")
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {value}")
         return value
-    parse.__name__ = name
     return parse
-
-
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {value}")
-    return value
 
 
 def _distance(text: str) -> float:
@@ -91,9 +83,9 @@ def make_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--distance", type=_distance, help=(
         "throwing distance in metres, release point to interception plane "
         "(default: the scenario's, 5.12 and 6.70 m in turn)"))
-    simulate.add_argument("--seed", type=_non_negative_int, help=(
+    simulate.add_argument("--seed", type=_whole_number(0), help=(
         "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
-    simulate.add_argument("--throws", type=_positive_int("throws"), default=1,
+    simulate.add_argument("--throws", type=_whole_number(1), default=1,
                           help="number of throws (default 1)")
     simulate.add_argument("--predictor", choices=PREDICTORS, help=(
         "interception predictor: oracle (ground truth), ballistic (the paper's "
