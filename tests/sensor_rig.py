@@ -46,9 +46,10 @@ class CameraRig:
         return self.localizer.locate(frame), frame
 
 
-def make_camera_rig(camera: CameraConfig | None = None) -> CameraRig:
+def make_camera_rig(camera: CameraConfig | None = None, latency: bool = False) -> CameraRig:
+    """The rig; without `latency`, a frame is available at its capture time."""
     camera = camera or CameraConfig()
-    camera.latency = False
+    camera.latency = latency
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=0.001, use_sampled_output_ports=False), builder)
