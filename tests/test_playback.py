@@ -1,8 +1,10 @@
 """The Meshcat recording written as a self-contained HTML page."""
 
 import base64
+import os
 import re
 import shutil
+import signal
 import subprocess
 
 import numpy as np
@@ -54,23 +56,39 @@ def test_html_is_written_atomically(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["page.html"]
 
 
+def screenshot(page, shot, folder, attempts: int = 3, timeout_s: float = 60.0) -> bool:
+    """Renders the page headless; retried, since a headless start can hang now and then.
+
+    Output goes to a file, not a pipe (Chromium's helpers can outlive it), and a hung
+    attempt is killed with its whole process group."""
+    for attempt in range(attempts):
+        log = folder / f"chromium_{attempt}.log"
+        with log.open("w") as stream:
+            process = subprocess.Popen(
+                ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
+                 "--disable-background-networking", "--disable-component-update",
+                 "--disable-sync", "--no-first-run", "--disable-dev-shm-usage",
+                 f"--user-data-dir={folder / f'profile_{attempt}'}",
+                 "--enable-unsafe-swiftshader", "--window-size=640,480",
+                 "--virtual-time-budget=4000", f"--screenshot={shot}", page.as_uri()],
+                stdout=stream, stderr=subprocess.STDOUT, start_new_session=True)
+            try:
+                process.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+                process.wait()
+                continue
+        if process.returncode == 0 and shot.exists():
+            return True
+    return False
+
+
 @pytest.mark.browser
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
 def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     path, _ = recorded_html
     shot = tmp_path / "shot.png"
-    log = tmp_path / "chromium.log"
-    # Output to a file, not a pipe: Chromium's helper processes can outlive it and
-    # would hold a pipe open.
-    with log.open("w") as stream:
-        subprocess.run(
-            ["chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--no-first-run", "--disable-dev-shm-usage",
-             f"--user-data-dir={tmp_path / 'profile'}", "--enable-unsafe-swiftshader",
-             "--window-size=640,480", "--virtual-time-budget=4000", f"--screenshot={shot}",
-             path.as_uri()],
-            check=True, stdout=stream, stderr=subprocess.STDOUT, timeout=120)
+    assert screenshot(path, shot, tmp_path), "headless Chromium did not render the page"
     pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=float) / 255.0
     assert pixels.std() > 0.05, "the page rendered blank"
     hsv = np.asarray(Image.open(shot).convert("HSV"), dtype=float) / 255.0
