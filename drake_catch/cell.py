@@ -54,7 +54,7 @@ from drake_catch.prediction.ballistic import make_ballistic_predictor
 from drake_catch.prediction.ekf import make_ekf_predictor
 from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.results import ThrowResult, summarise_perception
-from drake_catch.scenario import TRACK_PREDICTORS, Scenario, ScenarioError
+from drake_catch.scenario import Scenario, ScenarioError, resolve_localizer
 from drake_catch.seeding import SeededSystem
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
@@ -173,18 +173,6 @@ def _exclude_robot_collisions(plant: MultibodyPlant, scene_graph, robot_instance
         CollisionFilterDeclaration().ExcludeWithin(robot).ExcludeBetween(robot, cell))
 
 
-def resolve_localizer(scenario: Scenario) -> str:
-    """perception.localizer, with "auto" resolved: colour for track predictors."""
-    if scenario.perception.localizer != "auto":
-        return scenario.perception.localizer
-    return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
-
-
-def piglet_render_label(plant: MultibodyPlant, piglet) -> int:
-    """The render label MultibodyPlant gives Piglet's geometry (its body index)."""
-    return int(piglet.index())
-
-
 def _connect_kinematics(builder: DiagramBuilder, plant: MultibodyPlant, system) -> None:
     """Connects the plant's body poses and velocities to the same-named inputs."""
     builder.Connect(plant.get_body_poses_output_port(), system.GetInputPort("body_poses"))
@@ -243,7 +231,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         rgbd = add_rgbd_sensor(builder, scene_graph, scenario.camera)
         X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
         camera_model = builder.AddNamedSystem("camera_model", CameraModel(
-            scenario.camera, X_WP @ X_PC, piglet.index(), piglet_render_label(plant, piglet)))
+            # MultibodyPlant labels each body's geometry with the body's index.
+            scenario.camera, X_WP @ X_PC, piglet.index(), int(piglet.index())))
         builder.Connect(rgbd.color_image_output_port(), camera_model.GetInputPort("color_image"))
         builder.Connect(rgbd.depth_image_32F_output_port(),
                         camera_model.GetInputPort("depth_image_32f"))
@@ -256,7 +245,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         detection_ports.append((Sensor.CAMERA, colour_filter.GetOutputPort("detection")))
         if frames_dir is not None:
             writer = builder.AddNamedSystem("frame_writer", FrameWriter(
-                frames_dir, scenario.camera, scenario.perception, colour_filter))
+                frames_dir, scenario.camera, colour_filter))
             builder.Connect(camera_model.GetOutputPort("frame"), writer.GetInputPort("frame"))
     if localizer != "none" and scenario.perception.radar:
         X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)

@@ -27,6 +27,7 @@ from drake_catch.scenario import (
     Scenario,
     ScenarioError,
     load_scenario,
+    resolve_localizer,
     validate_distance,
 )
 
@@ -149,8 +150,6 @@ def _finite_or_none(value):
 def _throw_record(throw, result, scenario) -> dict:
     speed = float(np.linalg.norm(throw.velocity_m_s))
     horizontal = math.hypot(throw.velocity_m_s[0], throw.velocity_m_s[2])
-    from drake_catch.cell import resolve_localizer
-
     record = {
         "seed": throw.seed,
         "distance_m": throw.distance_m,
@@ -190,8 +189,6 @@ def _summary_line(index: int, total: int, record: dict) -> str:
 def run_simulate(args) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     _apply_pipeline_flags(scenario, args)
-    from drake_catch.cell import resolve_localizer
-
     if args.frames is not None:
         if resolve_localizer(scenario) != "colour":
             raise UsageError("--frames needs the camera: use --localizer colour")
@@ -240,8 +237,6 @@ def _apply_pipeline_flags(scenario: Scenario, args) -> None:
         scenario.predictor.name = args.predictor
     if args.localizer:
         scenario.perception.localizer = args.localizer
-    from drake_catch.cell import resolve_localizer
-
     if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
         raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
                          "use --localizer colour")

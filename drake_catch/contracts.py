@@ -71,7 +71,6 @@ class NoEstimate:
 
 
 InterceptPortValue = InterceptEstimate | NoEstimate
-DetectionPortValue = Detection | NoDetection
 
 
 def intercept_model_value() -> AbstractValue:

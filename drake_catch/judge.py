@@ -43,8 +43,6 @@ _OPENING_MARGIN_M = 0.04
 # Having been in the basket, this far from its centre counts as "left" [m].
 _LEFT_BASKET_DISTANCE_M = 0.25
 
-OUTCOMES = ("caught", "floor", "left_basket", "timeout")
-
 
 @dataclass(frozen=True)
 class JudgeState:
@@ -81,7 +79,7 @@ class ThrowOutcome:
     """The record of one judged throw; positions in the paper frame."""
 
     caught: bool
-    outcome: str
+    outcome: str  # caught, floor, left_basket or timeout
     miss_distance_m: float
     time_of_flight_s: float | None
     crossed_plane: bool

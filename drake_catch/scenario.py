@@ -219,7 +219,7 @@ class CameraConfig:
     cx_px: float = 320.0
     cy_px: float = 240.0
     # Mounted at the paper origin, looking along +Z, tilted up 30 deg: with its 43 deg
-    # vertical field of view it sees the lob from ~0.15 s after release to ~0.25 s
+    # vertical field of view it sees the lob from ~0.15 s after release to ~0.3 s
     # before the catch (the toy passes above it at the end).
     position_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     pitch_deg: float = 30.0
@@ -359,6 +359,13 @@ LATENCY_PRESETS = ("paper", "fixed")
 CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
 
+def resolve_localizer(scenario: "Scenario") -> str:
+    """perception.localizer, with "auto" resolved: colour for track predictors."""
+    if scenario.perception.localizer != "auto":
+        return scenario.perception.localizer
+    return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
+
+
 def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = None) -> Scenario:
     """Reads a scenario from a YAML file (or text), over the built-in defaults."""
     where = "scenario" if path is None else str(path)
@@ -429,10 +436,6 @@ def _check_value(value, expected, where: str, name: str) -> None:
 def dump_scenario(scenario: Scenario) -> str:
     """The scenario as YAML, to echo it into results."""
     return yaml_dump_typed(scenario)
-
-
-def scenario_as_dict(scenario: Scenario) -> dict:
-    return dataclasses.asdict(scenario)
 
 
 def _first_line(error: Exception) -> str:

@@ -78,22 +78,28 @@ class ColourFilterLocalizer(LeafSystem):
 
     def locate(self, frame) -> Detection | NoDetection:
         """The paper's colour-filter localisation of one frame."""
+        return self.locate_with_mask(frame)[0]
+
+    def locate_with_mask(self, frame) -> tuple[Detection | NoDetection,
+                                               ColourMaskResult | None]:
+        """The localisation and the mask it came from (None for a broken image)."""
         if not isinstance(frame, CameraFrame):
-            return NoDetection(0.0, Sensor.CAMERA, "no frame")
+            return NoDetection(0.0, Sensor.CAMERA, "no frame"), None
         result = colour_mask(frame, self._perception, self._camera)
         if result is None:
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image")
+            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image"), None
         if len(result.points_C) < self._min_pixels:
             reason = "no pixel in range" if not result.mask.any() else "no valid depth"
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, reason)
+            return NoDetection(frame.capture_time_s, Sensor.CAMERA, reason), result
         median_C = np.median(result.points_C, axis=0)
         p_P = self._X_PC @ median_C
         depth_spread = 1.4826 * float(np.median(np.abs(result.points_C[:, 2] - median_C[2])))
-        return Detection(capture_time_s=frame.capture_time_s,
-                         position_m=tuple(float(v) for v in p_P), sensor=Sensor.CAMERA,
-                         covariance_m2=self._covariance(median_C[2], len(result.points_C),
-                                                        depth_spread,
-                                                        touches_border(result.mask)))
+        detection = Detection(capture_time_s=frame.capture_time_s,
+                              position_m=tuple(float(v) for v in p_P), sensor=Sensor.CAMERA,
+                              covariance_m2=self._covariance(median_C[2], len(result.points_C),
+                                                             depth_spread,
+                                                             touches_border(result.mask)))
+        return detection, result
 
     def project(self, position_P) -> tuple[float, float]:
         """Pixel (u, v) where a paper-frame point appears, through the believed pose."""

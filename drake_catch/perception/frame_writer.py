@@ -16,8 +16,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 
 from drake_catch.contracts import Detection
-from drake_catch.perception.colour_filter import ColourFilterLocalizer, colour_mask
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.perception.colour_filter import ColourFilterLocalizer
+from drake_catch.scenario import CameraConfig
 from drake_catch.seeding import SeededSystem
 from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
@@ -36,12 +36,10 @@ class FrameWriter(SeededSystem):
     It draws no random numbers: the per-throw seed parameter names the folder.
     """
 
-    def __init__(self, folder: Path, camera: CameraConfig, perception: PerceptionConfig,
-                 localizer: ColourFilterLocalizer):
+    def __init__(self, folder: Path, camera: CameraConfig, localizer: ColourFilterLocalizer):
         super().__init__(salt="frames")
         self._folder = Path(folder)
         self._camera = camera
-        self._perception = perception
         self._localizer = localizer
         self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
         self.DeclarePeriodicPublishEvent(0.25 / camera.fps, 0.0, self._publish)
@@ -51,18 +49,17 @@ class FrameWriter(SeededSystem):
         if not isinstance(frame, CameraFrame):
             return
         folder = self._folder / f"seed{self.seed(context)}"
-        folder.mkdir(parents=True, exist_ok=True)
         stem = folder / f"{frame.index:04d}"
         colour_path = stem.with_name(stem.name + "_colour.png")
         if colour_path.exists():
             return
+        folder.mkdir(parents=True, exist_ok=True)
         cv2.imwrite(str(colour_path), cv2.cvtColor(frame.colour, cv2.COLOR_RGB2BGR))
         cv2.imwrite(str(stem.with_name(stem.name + "_depth.png")),
                     false_colour_depth(frame.depth_m, self._camera.max_depth_m))
-        result = colour_mask(frame, self._perception, self._camera)
+        detection, result = self._localizer.locate_with_mask(frame)
         mask = np.zeros(frame.depth_m.shape, np.uint8) if result is None else result.mask
         overlay = cv2.cvtColor(mask, cv2.COLOR_GRAY2BGR)
-        detection = self._localizer.locate(frame)
         if isinstance(detection, Detection):
             u, v = self._localizer.project(detection.position_m)
             cv2.circle(overlay, (int(round(u)), int(round(v))), 8, (0, 255, 0), 2)

@@ -138,7 +138,8 @@ class DragEkf:
                     break  # the filtered flight has reached the plane: it is over
                 x, P, t = x_next, P_next, d.capture_time_s
             innovation = np.asarray(d.position_m) - x[:3]
-            S = P[:3, :3] + self._covariance(d)
+            R = self._covariance(d)
+            S = P[:3, :3] + R
             if (used >= self._config.gate_after_updates
                     and innovation @ np.linalg.solve(S, innovation) > self._config.gate_chi2):
                 rejected += 1
@@ -146,7 +147,7 @@ class DragEkf:
             K = P @ H.T @ np.linalg.inv(S)
             x = x + K @ innovation
             I_KH = np.eye(7) - K @ H
-            P = I_KH @ P @ I_KH.T + K @ self._covariance(d) @ K.T  # Joseph form
+            P = I_KH @ P @ I_KH.T + K @ R @ K.T  # Joseph form
             x[6] = max(x[6], 0.0)  # drag cannot push forward
             used += 1
         return FilterResult(t, x, P, used, rejected)
@@ -159,7 +160,7 @@ class DragEkf:
         crossing = self._crossing(result.x)
         if crossing is None:
             return None
-        if self.intercept_std_m(result) > self._config.publish_intercept_std_m:
+        if self.intercept_std_m(result, crossing) > self._config.publish_intercept_std_m:
             return None  # not converged yet: an estimate now would send the arm astray
         return ((float(crossing.position_m[0]), float(crossing.position_m[1])),
                 result.time_s + crossing.time_to_cross_s)
@@ -168,12 +169,13 @@ class DragEkf:
     def _crossing(x: np.ndarray):
         return propagate_to_plane(x[:3], x[3:6], float(max(x[6], 0.0)), INTERCEPTION_PLANE_Z_M)
 
-    def intercept_std_m(self, result: FilterResult) -> float:
+    def intercept_std_m(self, result: FilterResult, base=None) -> float:
         """1-sigma of the predicted (X, Y) on the plane, worst axis.
 
-        J P J^T, with J the Jacobian of the crossing point by finite differences.
+        J P J^T, with J the Jacobian of the crossing point by finite differences;
+        `base` is the crossing of result.x, when the caller has it already.
         """
-        base = self._crossing(result.x)
+        base = base if base is not None else self._crossing(result.x)
         J = np.zeros((2, 7))
         for i in range(7):
             step = 1e-4 if i < 6 else 1e-5

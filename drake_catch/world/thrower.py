@@ -104,8 +104,6 @@ def sample_throw(config: ThrowConfig, distance_m: float, home_xy_m: np.ndarray,
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
     spin = config.spin_median_rad_s * math.exp(rng.normal(0.0, config.spin_log_std))
-    if config.spin_median_rad_s == 0:
-        spin = 0.0
     return Throw(
         seed=seed,
         distance_m=distance_m,
