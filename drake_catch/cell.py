@@ -3,10 +3,10 @@
     MultibodyPlant + SceneGraph  (Panda + basket, Piglet, floor, walls)  <- ThrowerFigure
       | body poses, velocities, contacts     ^ applied forces     ^ Panda actuation
       v                                      |                    |
-    RgbdSensor -> CameraModel -> ColourFilterLocalizer --+        |
-    RadarModel <- thrower reflectors -> RadarFilter -----+-> TrackCollector
-                                                              | track
-    OraclePredictor | BallisticPredictor | EkfPredictor <------+
+    RgbdSensor -> CameraModel -> ColourFilterLocalizer | CnnLocalizer --+   |
+    RadarModel <- thrower reflectors -> RadarFilter --------------------+-> TrackCollector
+                                                                           | track
+    OraclePredictor | Ballistic | Ekf | Cnn (TrackPredictor) <-------------+
       | intercept (InterceptEstimate | NoEstimate)
       v
     VelocityController (1 kHz) -> DifferentialIkCommander -> InverseDynamicsController
@@ -45,16 +45,18 @@ from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solv
 from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge
+from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.perception.frame_writer import FrameWriter
 from drake_catch.perception.radar_filter import RadarFilter
 from drake_catch.perception.track import TrackCollector
 from drake_catch.playback import PlaybackMarkers, add_detections, clear_markers, set_up_scene
 from drake_catch.prediction.ballistic import make_ballistic_predictor
+from drake_catch.prediction.cnn import make_cnn_predictor
 from drake_catch.prediction.ekf import make_ekf_predictor
 from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.results import ThrowResult, summarise_perception
-from drake_catch.scenario import Scenario, ScenarioError, resolve_localizer
+from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario, ScenarioError, resolve_localizer
 from drake_catch.seeding import SeededSystem
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
@@ -227,7 +229,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     localizer = resolve_localizer(scenario)
     detection_ports = []
     camera_model = None
-    if localizer == "colour":
+    if localizer in CAMERA_LOCALIZERS:
         rgbd = add_rgbd_sensor(builder, scene_graph, scenario.camera)
         X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
         camera_model = builder.AddNamedSystem("camera_model", CameraModel(
@@ -238,14 +240,19 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
                         camera_model.GetInputPort("depth_image_32f"))
         builder.Connect(rgbd.label_image_output_port(), camera_model.GetInputPort("label_image"))
         _connect_kinematics(builder, plant, camera_model)
-        colour_filter = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
-            scenario.perception, scenario.camera,
-            believed_pose(X_PC, scenario.camera.calibration_error)))
-        builder.Connect(camera_model.GetOutputPort("frame"), colour_filter.GetInputPort("frame"))
-        detection_ports.append((Sensor.CAMERA, colour_filter.GetOutputPort("detection")))
-        if frames_dir is not None:
+        X_PC_believed = believed_pose(X_PC, scenario.camera.calibration_error)
+        if localizer == "colour":
+            camera_localizer = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
+                scenario.perception, scenario.camera, X_PC_believed))
+        else:
+            camera_localizer = builder.AddNamedSystem("cnn_localizer", CnnLocalizer(
+                scenario.perception, scenario.camera, X_PC_believed))
+        builder.Connect(camera_model.GetOutputPort("frame"),
+                        camera_localizer.GetInputPort("frame"))
+        detection_ports.append((Sensor.CAMERA, camera_localizer.GetOutputPort("detection")))
+        if frames_dir is not None and localizer == "colour":
             writer = builder.AddNamedSystem("frame_writer", FrameWriter(
-                frames_dir, scenario.camera, colour_filter))
+                frames_dir, scenario.camera, camera_localizer))
             builder.Connect(camera_model.GetOutputPort("frame"), writer.GetInputPort("frame"))
     if localizer != "none" and scenario.perception.radar:
         X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
@@ -278,7 +285,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             raise ScenarioError(f"predictor.name = {name!r} needs a localiser; "
                                 "perception.localizer = 'none' gives it no track")
         factory = {"ballistic": lambda: make_ballistic_predictor(scenario.predictor),
-                   "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag)}[name]
+                   "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag),
+                   "cnn": lambda: make_cnn_predictor(scenario.predictor)}[name]
         predictor = builder.AddNamedSystem(f"{name}_predictor", factory())
         builder.Connect(track.GetOutputPort("track"), predictor.GetInputPort("track"))
 

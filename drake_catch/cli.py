@@ -18,6 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_catch.learning.commands import add_commands as add_learning_commands
+from drake_catch.learning.commands import run_dataset, run_train
+from drake_catch.learning.errors import WeightsError
 from drake_catch.scenario import (
     LOCALIZERS,
     MAX_DISTANCE_M,
@@ -90,11 +93,16 @@ def make_parser() -> argparse.ArgumentParser:
                           help="number of throws (default 1)")
     simulate.add_argument("--predictor", choices=PREDICTORS, help=(
         "interception predictor: oracle (ground truth), ballistic (the paper's "
-        "least-squares fit) or ekf (drag-aware Kalman filter); default: the scenario's"))
+        "least-squares fit), ekf (drag-aware Kalman filter) or cnn (the paper's learned "
+        "predictor); default: the scenario's"))
     simulate.add_argument("--localizer", choices=LOCALIZERS, help=(
-        "camera localiser: colour (the paper's HSV filter) or none; auto picks colour "
-        "for track predictors (the radar filter runs with it; see the scenario's "
-        "camera, radar and perception sections)"))
+        "camera localiser: colour (the paper's HSV filter), cnn (the paper's learned "
+        "localiser) or none; auto picks colour for track predictors (the radar filter "
+        "runs with it; see the scenario's camera, radar and perception sections)"))
+    simulate.add_argument("--localizer-weights", type=Path, help=(
+        "weights file for --localizer cnn (default: models/cnn_localizer.pt)"))
+    simulate.add_argument("--predictor-weights", type=Path, help=(
+        "weights file for --predictor cnn (default: models/cnn_predictor.pt)"))
     simulate.add_argument("--frames", type=Path, help=(
         "write what the camera saw, per throw in <DIR>/seed<N>/: colour, false-colour "
         "depth, and the colour filter's mask with its detection"))
@@ -107,8 +115,11 @@ def make_parser() -> argparse.ArgumentParser:
     diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
     diagram.add_argument("--predictor", choices=PREDICTORS, help="as for simulate")
     diagram.add_argument("--localizer", choices=LOCALIZERS, help="as for simulate")
+    diagram.add_argument("--localizer-weights", type=Path, help="as for simulate")
+    diagram.add_argument("--predictor-weights", type=Path, help="as for simulate")
     diagram.add_argument("--out", type=Path, default=Path("diagrams"),
                          help="output folder (default diagrams/)")
+    add_learning_commands(commands)
     return parser
 
 
@@ -186,12 +197,16 @@ def _summary_line(index: int, total: int, record: dict) -> str:
     return line
 
 
+def _scenario_from(path: Path | None) -> Scenario:
+    return load_scenario(path) if path else Scenario()
+
+
 def run_simulate(args) -> int:
-    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    scenario = _scenario_from(args.scenario)
     _apply_pipeline_flags(scenario, args)
     if args.frames is not None:
         if resolve_localizer(scenario) != "colour":
-            raise UsageError("--frames needs the camera: use --localizer colour")
+            raise UsageError("--frames draws the colour filter's mask: use --localizer colour")
         _check_writable_folder(args.frames, "--frames")
     first_seed = scenario.seed if args.seed is None else args.seed
     seeds = [first_seed + i for i in range(args.throws)]
@@ -239,11 +254,19 @@ def _apply_pipeline_flags(scenario: Scenario, args) -> None:
         scenario.perception.localizer = args.localizer
     if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
         raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
-                         "use --localizer colour")
+                         "use --localizer colour or cnn")
+    if args.localizer_weights is not None:
+        if resolve_localizer(scenario) != "cnn":
+            raise UsageError("--localizer-weights is for --localizer cnn")
+        scenario.perception.cnn_weights = str(args.localizer_weights)
+    if args.predictor_weights is not None:
+        if scenario.predictor.name != "cnn":
+            raise UsageError("--predictor-weights is for --predictor cnn")
+        scenario.predictor.cnn_weights = str(args.predictor_weights)
 
 
 def run_diagram(args) -> int:
-    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    scenario = _scenario_from(args.scenario)
     _apply_pipeline_flags(scenario, args)
     out = args.out
     if out.exists() and not out.is_dir():
@@ -268,8 +291,12 @@ def main(argv: list[str] | None = None) -> int:
         args = make_parser().parse_args(argv)
         if args.command == "simulate":
             return run_simulate(args)
+        if args.command == "dataset":
+            return run_dataset(args, _scenario_from, UsageError)
+        if args.command == "train":
+            return run_train(args, UsageError)
         return run_diagram(args)
-    except (UsageError, ScenarioError) as error:
+    except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

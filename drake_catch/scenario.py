@@ -175,7 +175,8 @@ class EkfConfig:
 class PredictorConfig:
     """Which predictor publishes the interception point, how often, how late."""
 
-    # oracle (ground truth), ballistic (the paper's baseline) or ekf (ours).
+    # oracle (ground truth), ballistic (the paper's baseline), ekf (ours) or cnn (the
+    # paper's learned predictor).
     name: str = "oracle"
     # The oracle's update rate; track predictors update on every new detection.
     rate_hz: float = 1000.0
@@ -186,6 +187,10 @@ class PredictorConfig:
     # A systematic error added to every published point (X, Y) [m], e.g. to study a
     # calibration error, or to miss on purpose.
     bias_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # The CNN predictor's weights file; empty: the shipped models/cnn_predictor.pt.
+    cnn_weights: str = ""
+    # torch CPU threads for the CNN predictor's inference.
+    cnn_threads: int = 1
 
 
 @dataclass
@@ -283,7 +288,8 @@ class RadarConfig:
 class PerceptionConfig:
     """Localisers and the track."""
 
-    # colour (the paper's HSV filter) or none; auto: colour for track predictors.
+    # colour (the paper's HSV filter), cnn (the paper's learned localiser) or none;
+    # auto: colour for track predictors.
     localizer: str = "auto"
     radar: bool = True
     # OpenCV HSV range of Piglet's pink (H in 0-180): hue 331 deg -> H 165.
@@ -292,6 +298,14 @@ class PerceptionConfig:
     # The track starts anew after a gap this long without detections [s].
     new_track_gap_s: float = 0.5
     track_rate_hz: float = 200.0
+    # The CNN localiser: its weights file (empty: the shipped models/cnn_localizer.pt),
+    # the input it expects (frames are resized to it), its presence threshold, and
+    # torch CPU threads for its inference.
+    cnn_weights: str = ""
+    cnn_input_height: int = 120
+    cnn_input_width: int = 160
+    cnn_presence_threshold: float = 0.5
+    cnn_threads: int = 1
 
 
 @dataclass
@@ -352,9 +366,11 @@ class Scenario:
 # Throwing distances the 9 m cell can hold [m] (release point to interception plane).
 MIN_DISTANCE_M = 1.5
 MAX_DISTANCE_M = 7.0
-PREDICTORS = ("oracle", "ballistic", "ekf")
-TRACK_PREDICTORS = ("ballistic", "ekf")
-LOCALIZERS = ("auto", "colour", "none")
+PREDICTORS = ("oracle", "ballistic", "ekf", "cnn")
+TRACK_PREDICTORS = ("ballistic", "ekf", "cnn")
+LOCALIZERS = ("auto", "colour", "cnn", "none")
+# Localisers that read the camera (the radar filter always runs beside them).
+CAMERA_LOCALIZERS = ("colour", "cnn")
 LATENCY_PRESETS = ("paper", "fixed")
 CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
@@ -521,6 +537,15 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.predictor.min_points)
     _require(s.perception.localizer in LOCALIZERS, where, "perception.localizer",
              f"one of {', '.join(LOCALIZERS)}", s.perception.localizer)
+    _require(8 <= s.perception.cnn_input_height <= 4096 and 8 <= s.perception.cnn_input_width
+             <= 4096, where, "perception.cnn_input_height/width", "8 to 4096 pixels",
+             [s.perception.cnn_input_height, s.perception.cnn_input_width])
+    _require(0.0 < s.perception.cnn_presence_threshold < 1.0, where,
+             "perception.cnn_presence_threshold", "a probability in (0, 1)",
+             s.perception.cnn_presence_threshold)
+    for key, threads in (("perception.cnn_threads", s.perception.cnn_threads),
+                         ("predictor.cnn_threads", s.predictor.cnn_threads)):
+        _require(1 <= threads <= 256, where, key, "1 to 256 threads", threads)
     for name, sensor in (("camera", s.camera), ("radar", s.radar)):
         _require(math.isfinite(sensor.fps) and 0 < sensor.fps <= 1000, where, f"{name}.fps",
                  "a frame rate in (0, 1000] Hz", sensor.fps)

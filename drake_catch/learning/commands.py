@@ -1,0 +1,159 @@
+"""`drake-catch dataset ...` and `drake-catch train ...`: the learned pipeline's commands."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+from drake_catch.learning.errors import DatasetError
+from drake_catch.learning.shards import split_like_paper
+
+PAPER_LOCALIZATION_SPLIT = (5437, 376, 483)
+PAPER_TRAJECTORY_SPLIT = (379, 40, 40)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 3:
+        raise argparse.ArgumentTypeError(
+            f"expected at least 3 (one sample each for train, validation, test), got {value}")
+    return value
+
+
+def _positive(kind):
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+        return value
+    return parse
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {value}")
+    return value
+
+
+def add_commands(commands) -> None:
+    """Adds the `dataset` and `train` sub-commands to the CLI's sub-parsers."""
+    dataset = commands.add_parser("dataset", help="generate a training dataset (resumable)")
+    kinds = dataset.add_subparsers(dest="dataset_kind", required=True,
+                                   parser_class=type(dataset))
+    loc = kinds.add_parser("localization", help=(
+        "rendered RGB-D frames of thrown Piglets with (x, y, z) labels"))
+    loc.add_argument("--samples", type=_count, help=(
+        "frames in all, split like the paper (default: the paper's 5437/376/483)"))
+    loc.add_argument("--labels", choices=("truth", "colour"), default="truth", help=(
+        "label source: ground truth, or the colour filter as in the paper (default truth)"))
+    loc.add_argument("--height", type=_positive(int), default=120,
+                     help="stored (network input) height in pixels (default 120)")
+    loc.add_argument("--width", type=_positive(int), default=160,
+                     help="stored (network input) width in pixels (default 160)")
+    trajectories = kinds.add_parser("trajectories", help=(
+        "tracks of simulated throws (both sensors, baseline filters) with true intercepts"))
+    trajectories.add_argument("--throws", type=_count, help=(
+        "throws in all, split like the paper (default: the paper's 379/40/40)"))
+    for parser in (loc, trajectories):
+        parser.add_argument("--out", type=Path, required=True, help="dataset folder")
+        parser.add_argument("--seed", type=_seed, default=1, help="dataset seed (default 1)")
+        parser.add_argument("--workers", type=_positive(int), default=1, help=(
+            "worker processes (default 1)"))
+        parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+        parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    train = commands.add_parser("train", help="train a network on a dataset")
+    train.add_argument("network", choices=("localizer", "predictor"))
+    train.add_argument("--data", type=Path, required=True, help="dataset folder")
+    train.add_argument("--out", type=Path, required=True, help=(
+        "weights file to write; <out>.json (test metrics), <out>.png (learning curve) "
+        "and <out>.checkpoint.pt (for resuming) go beside it"))
+    train.add_argument("--epochs", type=_positive(int), default=200,
+                       help="epochs (default 200, the paper's)")
+    train.add_argument("--batch-size", type=_positive(int), help=(
+        "batch size (default 32 for the localiser, 256 for the predictor)"))
+    train.add_argument("--learning-rate", type=_positive(float), default=1e-4,
+                       help="Adam learning rate (default 1e-4, the paper's)")
+    train.add_argument("--seed", type=_seed, default=0, help="training seed (default 0)")
+    train.add_argument("--patience", type=_seed, default=0, help=(
+        "stop after this many epochs without a better validation loss (default 0: never)"))
+    train.add_argument("--time-limit-min", type=_positive(float), help=(
+        "stop (and checkpoint) after this many minutes; run again to resume"))
+    train.add_argument("--threads", type=_positive(int), help=(
+        "torch CPU threads (default: all cores)"))
+    train.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _check_out_folder(path: Path, flag: str, usage_error) -> None:
+    if path.exists() and not path.is_dir():
+        raise usage_error(f"{flag} {path}: is a file, expected a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise usage_error(f"{flag} {path}: cannot create the folder ({error.strerror})") from None
+    if not os.access(path, os.W_OK):
+        raise usage_error(f"{flag} {path}: not writable")
+
+
+def run_dataset(args, load_scenario, usage_error) -> int:
+    from drake_catch.learning.generate import generate_dataset
+    from drake_catch.learning.localization_data import KIND as LOCALIZATION
+    from drake_catch.learning.localization_data import LocalizationDataConfig
+    from drake_catch.learning.trajectory_data import KIND as TRAJECTORIES
+    from drake_catch.learning.trajectory_data import TrajectoryDataConfig
+
+    scenario = load_scenario(args.scenario)
+    _check_out_folder(args.out, "--out", usage_error)
+    if args.dataset_kind == "localization":
+        config = LocalizationDataConfig(seed=args.seed, labels=args.labels,
+                                        height=args.height, width=args.width)
+        if args.samples is not None:
+            config.train, config.validation, config.test = split_like_paper(
+                args.samples, PAPER_LOCALIZATION_SPLIT)
+        kind = LOCALIZATION
+    else:
+        config = TrajectoryDataConfig(seed=args.seed)
+        if args.throws is not None:
+            config.train, config.validation, config.test = split_like_paper(
+                args.throws, PAPER_TRAJECTORY_SPLIT)
+        kind = TRAJECTORIES
+    try:
+        manifest = generate_dataset(kind, args.out, scenario, config, workers=args.workers,
+                                    show_progress=not args.quiet)
+    except DatasetError as error:
+        raise usage_error(str(error)) from None
+    counts = ", ".join(f"{split} {n}" for split, n in manifest["splits"].items())
+    print(f"{kind} dataset in {args.out}: {counts} ({len(manifest['shards'])} shards)")
+    return 0
+
+
+def run_train(args, usage_error) -> int:
+    from drake_catch.learning.training import TrainingOptions, train_network
+
+    if args.out.exists() and args.out.is_dir():
+        raise usage_error(f"--out {args.out}: is a folder, expected a weights file path")
+    parent = args.out.parent if str(args.out.parent) else Path(".")
+    if not parent.is_dir():
+        raise usage_error(f"--out {args.out}: folder {parent} does not exist")
+    options = TrainingOptions(epochs=args.epochs, batch_size=args.batch_size,
+                              learning_rate=args.learning_rate, seed=args.seed,
+                              patience=args.patience, time_limit_min=args.time_limit_min,
+                              threads=args.threads, show_progress=not args.quiet)
+    try:
+        report = train_network(args.network, args.data, args.out, options)
+    except DatasetError as error:
+        raise usage_error(str(error)) from None
+    print(json.dumps(report["summary"]))
+    return 0
