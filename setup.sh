@@ -19,4 +19,6 @@ fi
 
 python3 -m venv .venv
 .venv/bin/pip install -q --upgrade pip >/dev/null
-.venv/bin/pip install -q -e '.[test]'
+# constraints.txt pins torch to the CPU build (a plain `torch` may pull a multi-GB
+# CUDA build); elsewhere set PIP_EXTRA_INDEX_URL=https://download.pytorch.org/whl/cpu.
+.venv/bin/pip install -q -c constraints.txt -e '.[test]'

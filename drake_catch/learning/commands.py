@@ -72,6 +72,8 @@ def add_commands(commands) -> None:
         parser.add_argument("--workers", type=_positive(int), default=1, help=(
             "worker processes (default 1)"))
         parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+        parser.add_argument("--shard-size", type=_positive(int), help=(
+            "samples per shard, the unit of resuming (default 128 frames, 8 throws)"))
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     train = commands.add_parser("train", help="train a network on a dataset")
@@ -129,6 +131,8 @@ def run_dataset(args, load_scenario, usage_error) -> int:
             config.train, config.validation, config.test = split_like_paper(
                 args.throws, PAPER_TRAJECTORY_SPLIT)
         kind = TRAJECTORIES
+    if args.shard_size is not None:
+        config.shard_size = args.shard_size
     try:
         manifest = generate_dataset(kind, args.out, scenario, config, workers=args.workers,
                                     show_progress=not args.quiet)

@@ -218,11 +218,14 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     bar = tqdm(total=options.epochs, initial=min(epoch, options.epochs), unit="epoch",
                disable=not options.show_progress, desc=f"train {network}")
     train = task.splits["train"]
+    first_epoch = epoch
     while epoch < options.epochs:
         if options.patience and epoch - best["epoch"] >= options.patience:
             stop_reason = "patience"
             break
-        if options.time_limit_min and time.monotonic() - started > 60 * options.time_limit_min:
+        # Every run trains at least one epoch, so that repeated short runs make progress.
+        if (options.time_limit_min and epoch > first_epoch
+                and time.monotonic() - started > 60 * options.time_limit_min):
             stop_reason = "time limit"
             break
         epoch_start = time.monotonic()

@@ -1,0 +1,120 @@
+"""`drake-catch dataset localization`: frames, labels against ground truth, resume after a kill."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from drake_catch.cli import main
+from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.scenario import CameraConfig
+
+SPLITS = ("train", "validation", "test")
+SEED = 5
+
+
+def _all(folder):
+    parts = [load_split(folder, split, "localization") for split in SPLITS]
+    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+
+@pytest.fixture(scope="module")
+def small_dataset(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("localization")
+    assert main(["dataset", "localization", "--out", str(folder), "--samples", "24",
+                 "--seed", str(SEED), "--quiet"]) == 0
+    return folder
+
+
+def test_split_shapes_and_manifest(small_dataset):
+    manifest = read_manifest(small_dataset)
+    # The paper's proportions (5437/376/483), at least one frame per split.
+    assert manifest["complete"] and manifest["splits"] == {"train": 21, "validation": 1,
+                                                           "test": 2}
+    data = _all(small_dataset)
+    assert data["colour"].shape == (24, 120, 160, 3) and data["colour"].dtype == np.uint8
+    assert data["depth_mm"].shape == (24, 120, 160) and data["depth_mm"].dtype == np.uint16
+    assert data["label_C"].shape == (24, 3)
+    assert len(set(data["environment"].tolist())) > 1  # several lab conditions
+    assert 0 < data["truth_present"].sum() < 24  # frames with and without Piglet
+
+
+def test_truth_labels_match_the_geometry(small_dataset):
+    manifest = read_manifest(small_dataset)
+    data = _all(small_dataset)
+    X_PC = RigidTransform(np.array(manifest["config"]["X_PC_true"]))
+    camera = CameraConfig()
+    scale = 160 / camera.width
+    present = data["truth_present"]
+    np.testing.assert_array_equal(present, data["label_present"])
+    for i in np.nonzero(present)[0]:
+        p_C = X_PC.inverse() @ data["truth_P"][i].astype(float)
+        np.testing.assert_allclose(data["label_C"][i], p_C, atol=1e-4)
+        # The stored depth where Piglet's centre projects is its front surface:
+        # 0-12 cm nearer than the centre (its body radius is 5 cm, head and ears more).
+        u = (camera.focal_px * p_C[0] / p_C[2] + camera.cx_px) * scale
+        v = (camera.focal_px * p_C[1] / p_C[2] + camera.cy_px) * scale
+        window = data["depth_mm"][i, int(v) - 1:int(v) + 2, int(u) - 1:int(u) + 2] / 1000.0
+        window = window[window > 0]
+        if len(window):
+            assert -0.05 < p_C[2] - np.median(window) < 0.12
+    assert (data["visible_px"][~present] < 40).all()
+    assert np.isnan(data["label_C"][~present]).all()
+
+
+def test_colour_filter_labels_follow_the_colour_filter(tmp_path, small_dataset):
+    assert main(["dataset", "localization", "--out", str(tmp_path), "--samples", "6",
+                 "--seed", str(SEED), "--labels", "colour", "--quiet"]) == 0
+    colour = _all(tmp_path)
+    truth = {k: v[:6] for k, v in _all(small_dataset).items()}  # the same six frames
+    np.testing.assert_array_equal(colour["truth_P"], truth["truth_P"])
+    found = np.isfinite(colour["colour_filter_P"]).all(axis=1)
+    np.testing.assert_array_equal(colour["label_present"], found)
+    np.testing.assert_array_equal(colour["label_P"][found], colour["colour_filter_P"][found])
+    error = np.linalg.norm(colour["colour_filter_P"][found] - colour["truth_P"][found], axis=1)
+    assert (error < 0.2).all()
+
+
+def test_killed_generation_resumes_to_the_same_frames(tmp_path, small_dataset):
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "drake_catch.cli", "dataset", "localization", "--out",
+               str(out), "--samples", "9", "--seed", str(SEED), "--shard-size", "1", "--quiet"]
+    process = subprocess.Popen(command, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        try:
+            if len(json.loads((out / "manifest.json").read_text())["shards"]) >= 2:
+                break
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.02)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    manifest = read_manifest(out)
+    assert not manifest["complete"] and 2 <= len(manifest["shards"]) < 9
+    kept = {name: (out / name).read_bytes() for name in manifest["shards"]}
+    assert main(["dataset", "localization", "--out", str(out), "--samples", "9", "--seed",
+                 str(SEED), "--shard-size", "1", "--quiet"]) == 0
+    for name, data in kept.items():
+        assert (out / name).read_bytes() == data
+    resumed, reference = _all(out), {k: v[:9] for k, v in _all(small_dataset).items()}
+    assert read_manifest(out)["complete"] and len(resumed["sample_seed"]) == 9
+    for key in ("sample_seed", "truth_P", "label_present", "environment"):
+        np.testing.assert_array_equal(resumed[key], reference[key])
+    # Same frames, rendered in another process.
+    difference = np.abs(resumed["colour"].astype(int) - reference["colour"].astype(int))
+    assert np.percentile(difference, 99) <= 2
+
+
+def test_resume_with_other_settings_is_refused(small_dataset, capsys):
+    code = main(["dataset", "localization", "--out", str(small_dataset), "--samples", "24",
+                 "--seed", "6", "--quiet"])
+    error = capsys.readouterr().err.strip()
+    assert code == 2 and len(error.splitlines()) == 1
+    assert "manifest.json: holds a dataset with another config" in error

@@ -1,0 +1,118 @@
+"""`drake-catch train`: learning below the trivial baseline, curves and metrics, resuming."""
+
+import json
+
+import numpy as np
+import pytest
+
+from drake_catch.cli import main
+from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+from drake_catch.learning.shards import generate
+from drake_catch.learning.trajectory_data import KIND, MAX_POINTS
+from drake_catch.learning.training import TrainingOptions, train_network
+from drake_catch.learning.weights import load_weights
+from drake_catch.scenario import Scenario
+from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
+from drake_catch.world.thrower import sample_throw
+
+
+@pytest.fixture(scope="module")
+def session_tracks(tmp_path_factory):
+    """Tracks of 120 seeded throws: the drag flight sampled as the two sensors would.
+
+    Camera points at 30 Hz with 2 cm noise, radar points at 30 Hz, offset by half a
+    frame, with 6 cm noise; both from 0.15 s after release to just past the crossing.
+    (Rendering and simulating 120 throws would take minutes; the network's input is
+    the same.)
+    """
+    scenario = Scenario()
+    k = drag_constant_per_m(scenario.aerodynamics, 0.15)
+    rows = []
+    for seed in range(120):
+        rng = np.random.default_rng(seed)
+        throw = sample_throw(scenario.throw, float(rng.uniform(4.5, 7.0)),
+                             np.asarray(scenario.robot.home_xy_m), k, 10_000 + seed)
+        crossing = propagate_to_plane(throw.position_m, throw.velocity_m_s, k,
+                                      INTERCEPTION_PLANE_Z_M)
+        end = crossing.time_to_cross_s + 0.05
+        track = []
+        for t0, flag, noise in ((0.15, 1.0, 0.02), (0.15 + 1 / 60, 0.0, 0.06)):
+            for t in np.arange(t0, end, 1 / 30):
+                p, _ = propagate(throw.position_m, throw.velocity_m_s, k, float(t))
+                track.append((t, *(p + rng.normal(0, noise, 3)), flag))
+        track = np.array(sorted(track))
+        points = np.zeros((MAX_POINTS, 5))
+        points[:len(track)] = track
+        rows.append({"points": points, "length": np.int32(len(track)),
+                     "intercept_xy_m": crossing.position_m[:2],
+                     "arrival_time_s": np.float64(crossing.time_to_cross_s)})
+
+    def make_shard(plan):
+        chosen = rows[plan.first_index:plan.first_index + plan.count]
+        return {key: np.stack([row[key] for row in chosen]) for key in chosen[0]}
+
+    folder = tmp_path_factory.mktemp("session_tracks")
+    generate(folder, KIND, {"source": "test: sampled drag flights"},
+             {"train": 90, "validation": 15, "test": 15}, 30, make_shard)
+    return folder
+
+
+def _options(**changes):
+    options = TrainingOptions(epochs=20, batch_size=64, learning_rate=1e-3, threads=1,
+                              show_progress=False)
+    for key, value in changes.items():
+        setattr(options, key, value)
+    return options
+
+
+def test_short_training_beats_the_training_mean(session_tracks, tmp_path):
+    out = tmp_path / "predictor.pt"
+    report = train_network("predictor", session_tracks, out, _options())
+    summary = report["summary"]
+    # Early prefixes (a few points, 5-7 m away) cannot pin a crossing scattered by only
+    # 8-10 cm, so the loss over all prefixes stays above zero; near the end it is small.
+    assert summary["best_validation_loss"] < 0.7 * summary["validation_loss_of_training_mean"]
+    assert summary["train_samples"] > 90 * 5 * 20  # five copies of each track's prefixes
+    model, metadata = load_weights(out, "predictor", [10, 5])
+    assert metadata["training"]["best_epoch"] == summary["best_epoch"]
+    metrics = json.loads(out.with_suffix(".json").read_text())["test"]
+    assert metrics["cnn_median_error_m"] < metrics["trivial_median_error_m"]
+    assert metrics["cnn_median_error_last_prefix_m"] < 0.5 * metrics["trivial_median_error_m"]
+    assert out.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_training_resumes_from_its_checkpoint(session_tracks, tmp_path):
+    out = tmp_path / "predictor.pt"
+    first = train_network("predictor", session_tracks, out, _options(epochs=2))
+    resumed = train_network("predictor", session_tracks, out, _options(epochs=4))
+    assert resumed["summary"]["epochs_trained"] == 4
+    assert resumed["history"]["validation_loss"][:2] == first["history"]["validation_loss"]
+    fresh = train_network("predictor", session_tracks, tmp_path / "fresh.pt", _options(epochs=4))
+    np.testing.assert_allclose(resumed["history"]["validation_loss"],
+                               fresh["history"]["validation_loss"], rtol=1e-5)
+
+
+def test_training_stops_at_its_time_limit_and_says_so(session_tracks, tmp_path):
+    report = train_network("predictor", session_tracks, tmp_path / "p.pt",
+                           _options(epochs=1000, time_limit_min=1e-4))
+    assert report["summary"]["stopped_by"] == "time limit"
+    assert report["summary"]["epochs_trained"] == 1
+
+
+def test_training_refuses_an_altered_dataset(session_tracks, tmp_path, capsys):
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    for path in session_tracks.iterdir():
+        (broken / path.name).write_bytes(path.read_bytes())
+    shard = broken / "validation-00000.npz"
+    shard.write_bytes(shard.read_bytes()[:-10])
+    code = main(["train", "predictor", "--data", str(broken), "--out", str(tmp_path / "p.pt"),
+                 "--epochs", "1", "--quiet"])
+    error = capsys.readouterr().err.strip()
+    assert code == 2 and len(error.splitlines()) == 1
+    assert "validation-00000.npz: checksum differs" in error
+    assert not (tmp_path / "p.pt").exists()
+    code = main(["train", "localizer", "--data", str(session_tracks), "--out",
+                 str(tmp_path / "l.pt"), "--quiet"])
+    assert code == 2
+    assert "a trajectories dataset, expected a localization dataset" in capsys.readouterr().err
