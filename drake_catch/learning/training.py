@@ -34,6 +34,7 @@ from drake_catch.learning.evaluation import (
     localizer_outputs,
     predictor_metrics,
 )
+from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.preprocess import network_input
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import augment_with_shifts, prefix_samples
@@ -76,7 +77,7 @@ class LocalizerTask:
         train = splits["train"]
         present = train["label_present"].astype(bool)
         if not present.any():
-            raise ValueError(f"{data}: no training frame shows Piglet")
+            raise DatasetError(f"{data}: no training frame shows Piglet")
         labels = train["label_C"][present].astype(np.float64)
         self.target_mean = labels.mean(axis=0)
         self.target_std = np.maximum(labels.std(axis=0), 1e-3)
@@ -139,8 +140,8 @@ class PredictorTask:
             samples[name] = prefix_samples(a["points"], a["length"], a["intercept_xy_m"],
                                            a["arrival_time_s"], self.min_points)
         if len(samples["train"].targets) == 0:
-            raise ValueError(f"{data}: no training track has {self.min_points} points "
-                             "before its crossing")
+            raise DatasetError(f"{data}: no training track has {self.min_points} points "
+                               "before its crossing")
         self.train_tracks = int(len(augmented[0]))
         self.test_points = arrays["test"]["points"]
         self.test_samples = samples["test"]
