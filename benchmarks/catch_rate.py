@@ -1,10 +1,11 @@
 """Catch rate and flight times of many seeded throws, for one predictor.
 
-    python benchmarks/catch_rate.py [--predictor P] [--throws N] [--workers W]
-                                    [--scenario FILE]
+    python benchmarks/catch_rate.py [--predictor P] [--localizer L] [--throws N]
+                                    [--workers W] [--scenario FILE]
 
 With the oracle, the limit of the cell (with `predictor.latency.preset: fixed` and
-`fixed_s: 0`, the physical limit); with ballistic or ekf, the pipeline from the sensors.
+`fixed_s: 0`, the physical limit); with ballistic, ekf or cnn, the pipeline from the
+sensors, with the colour filter or the CNN localiser on the camera.
 Prints the catch rate, the outcomes of the misses, the time-of-flight quantiles per
 distance next to the paper's Table I, the miss distances, and the final estimates' error.
 """
@@ -17,7 +18,7 @@ import statistics
 import numpy as np
 
 from drake_catch.cell import build_cell
-from drake_catch.scenario import Scenario, load_scenario
+from drake_catch.scenario import LOCALIZERS, PREDICTORS, Scenario, load_scenario
 
 PAPER = {5.12: (0.815, 0.974, 1.062), 6.70: (1.135, 1.206, 1.292)}
 _cell = None
@@ -25,10 +26,11 @@ _cell = None
 
 def _run(job):
     global _cell
-    scenario_path, predictor, seed = job
+    scenario_path, predictor, localizer, seed = job
     if _cell is None:
         scenario = load_scenario(scenario_path) if scenario_path else Scenario()
         scenario.predictor.name = predictor or scenario.predictor.name
+        scenario.perception.localizer = localizer or scenario.perception.localizer
         _cell = build_cell(scenario)
     distances = _cell.scenario.throw.distances_m
     distance = distances[seed % len(distances)]
@@ -41,9 +43,11 @@ def main() -> None:
     parser.add_argument("--throws", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scenario")
-    parser.add_argument("--predictor", choices=("oracle", "ballistic", "ekf"))
+    parser.add_argument("--predictor", choices=PREDICTORS)
+    parser.add_argument("--localizer", choices=LOCALIZERS)
     args = parser.parse_args()
-    jobs = [(args.scenario, args.predictor, seed) for seed in range(args.throws)]
+    jobs = [(args.scenario, args.predictor, args.localizer, seed)
+            for seed in range(args.throws)]
     with multiprocessing.Pool(args.workers) as pool:
         full = pool.map(_run, jobs, chunksize=1)
     results = [row[:3] for row in full]

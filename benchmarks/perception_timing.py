@@ -1,11 +1,13 @@
-"""Compute time per frame of the paper's filters and each predictor, and the real-time
-factor of a full throw with both sensors.
+"""Compute time per frame of the paper's filters, the two CNNs and each predictor, and the
+real-time factor of a full throw with both sensors.
 
-    python benchmarks/perception_timing.py [--throws N]
+    python benchmarks/perception_timing.py [--throws N] [--cnn-threads T]
 
 Records the frames and tracks of N seeded throws of the default scenario (EKF in the
-loop), then times each stage on them. Prints median and 95th percentile next to the
-paper's 128-176 ms from sensor input to a new interception point. Asserts nothing.
+loop), then times each stage on them: the CNNs with the shipped weights, on T torch
+threads, the localiser including the resize to its input. Prints median and 95th
+percentile next to the paper's 128-176 ms from sensor input to a new interception
+point. Asserts nothing.
 """
 
 import argparse
@@ -16,10 +18,13 @@ import numpy as np
 
 from drake_catch.cell import build_cell
 from drake_catch.contracts import Track
+from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.prediction.ballistic import ballistic_intercept
+from drake_catch.prediction.cnn import CnnEstimator
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame
+from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper
 
 
 def percentiles_ms(samples: list[float]) -> str:
@@ -31,6 +36,7 @@ def percentiles_ms(samples: list[float]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--throws", type=int, default=4)
+    parser.add_argument("--cnn-threads", type=int, default=1)
     args = parser.parse_args()
     scenario = Scenario()
     scenario.predictor.name = "ekf"
@@ -77,6 +83,17 @@ def main() -> None:
     print(f"radar filter per frame:    {percentiles_ms(radar_times)}")
     print(f"ballistic per estimate:    {percentiles_ms(timed(ballistic_intercept, prefixes))}")
     print(f"ekf per estimate:          {percentiles_ms(timed(ekf.intercept, prefixes))}")
+    scenario.perception.cnn_threads = args.cnn_threads
+    scenario.predictor.cnn_threads = args.cnn_threads
+    X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+    cnn_localizer = CnnLocalizer(scenario.perception, scenario.camera,
+                                 believed_pose(X_PC, scenario.camera.calibration_error))
+    cnn_localizer.locate(frames[0])  # the first call allocates torch's buffers
+    print(f"cnn localiser per frame:   {percentiles_ms(timed(cnn_localizer.locate, frames))}"
+          f"  ({args.cnn_threads} torch thread(s), "
+          f"{scenario.perception.cnn_input_height}x{scenario.perception.cnn_input_width})")
+    cnn = CnnEstimator(scenario.predictor)
+    print(f"cnn predictor per estimate: {percentiles_ms(timed(cnn, prefixes))}")
     print("paper, sensor input to a new interception point: 128-176 ms")
     print(f"real-time factor of a full throw with both sensors: median "
           f"{statistics.median(factors):.2f} (min {min(factors):.2f}, max {max(factors):.2f})")
