@@ -29,12 +29,12 @@ from torch import nn
 from tqdm import tqdm
 
 from drake_catch.learning import localization_data, trajectory_data
+from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.evaluation import (
     localizer_metrics,
     localizer_outputs,
     predictor_metrics,
 )
-from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.preprocess import network_input
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import augment_with_shifts, prefix_samples
