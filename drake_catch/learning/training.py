@@ -270,6 +270,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
                                             if k != "show_progress"},
         "batch_size": batch, "threads": torch.get_num_threads(),
         "train_samples": int(len(train.inputs)),
+        "augmented_train_tracks": getattr(task, "train_tracks", None),
         "validation_samples": int(len(task.splits["validation"].inputs)),
     }
     metadata = {**task.metadata(), "training": summary}

@@ -1,0 +1,204 @@
+"""Writes models/cnn_localizer.md and models/cnn_predictor.md from the training reports.
+
+    python models/tools/write_model_cards.py [--accuracy FILE]
+
+Reads models/cnn_*.json (written by `drake-catch train`, beside the weights) and, if
+given, the JSON printed by benchmarks/cnn_accuracy.py (fresh data), so that every
+number in a card is one that a command measured.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+MODELS = Path(__file__).resolve().parents[1]
+
+
+def cm(value) -> str:
+    return "n/a" if value is None else f"{100 * value:.1f} cm"
+
+
+def pct(value) -> str:
+    return "n/a" if value is None else f"{100 * value:.1f} %"
+
+
+def _training_lines(summary: dict) -> list[str]:
+    return [
+        f"- Epochs: {summary['epochs_trained']} of the command's default {summary['epochs_asked']}"
+        f" (stopped by: {summary['stopped_by']}); best validation loss at epoch "
+        f"{summary['best_epoch']}: {summary['best_validation_loss']:.4f} (always answering the "
+        f"training mean: {summary['validation_loss_of_training_mean']:.4f}).",
+        f"- Recipe: MSE, Adam, learning rate {summary['learning_rate']:g}, batch "
+        f"{summary['batch_size']}, seed {summary['seed']}; {summary['train_samples']} training "
+        f"and {summary['validation_samples']} validation samples.",
+        f"- Training compute: {summary['training_compute_s'] / 60:.1f} min on "
+        f"{summary['threads']} CPU thread(s) of a 2-core machine (no GPU).",
+    ]
+
+
+def localizer_card(report: dict, fresh: dict | None) -> str:
+    s, t = report["summary"], report["test"]
+    lines = [
+        "# Model card: CNN localiser (`cnn_localizer.pt`)",
+        "",
+        "The paper's VGG16-style localiser (Catal et al., section IV.B): four (3x3 convolution,"
+        " PReLU, 2x2 max-pool) blocks with 16/32/64/64 channels and two dense layers (128,"
+        " PReLU; 4) on RGB-D. Out: Piglet's (x, y, z) in the camera frame, normalised by the"
+        " training labels' mean and spread, and a presence logit (ours: a frame without Piglet"
+        " gives no detection). `CnnLocalizer` takes the position to the paper frame through the"
+        " believed camera pose, as the colour filter does.",
+        "",
+        "## Data",
+        "",
+        "- `drake-catch dataset localization --out DIR --seed 1 --workers 2` (labels: ground"
+        " truth): 5437 / 376 / 483 frames (the paper's split), each a seeded throw from"
+        " 4-7 m seen at a random time of its drag flight, in one of 8 lab conditions (lamp"
+        " colour and strength, backdrop panels); about 80 % show Piglet. The scenario's"
+        " D435 model (depth noise and dropouts, colour noise, motion blur) on 640x480 renders,"
+        " stored at 120x160.",
+        "- Input resolution 120x160, not the paper's 480x640: one training step at 480x640"
+        " costs about 0.36 s per sample on this machine's CPU, so 200 epochs over 5437"
+        " frames would take about 110 hours; at 120x160 an epoch costs about 50 s. Piglet at"
+        " 7 m still covers about 4x2 pixels.",
+        "",
+        "## Training",
+        "",
+        "`drake-catch train localizer --data DIR --out models/cnn_localizer.pt --threads 1"
+        " --time-limit-min 80`",
+        "",
+        *_training_lines(s),
+        "- Loss: MSE on the normalised position of frames that show Piglet, plus binary"
+        " cross-entropy on presence.",
+        "- The learning curve: `cnn_localizer.png`; everything measured: `cnn_localizer.json`.",
+        "",
+        "## Test metrics (the dataset's test split: unseen throws, the training's lab conditions)",
+        "",
+        *_localizer_table(t),
+    ]
+    if fresh:
+        lines += ["", "## On fresh data (dataset seed 2: new throws in new lab conditions;"
+                  " `benchmarks/cnn_accuracy.py`)", "", *_localizer_table(fresh)]
+    lines += [
+        "",
+        "Errors are 3D distances in the paper frame to Piglet's true centre, both localisers"
+        " through the same believed camera pose (calibration error 1.2/-0.8/1.5 cm,"
+        " 0.6/-0.8/0.4 deg). The colour filter runs on the full 640x480 frame; the CNN on the"
+        " 120x160 one.",
+        "",
+        "## Limits",
+        "",
+        "- Trained for the default camera (640x480, f = 610 px) at its default mounting;"
+        " another camera is refused at load, another mounting is not checked.",
+        "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _localizer_table(t: dict) -> list[str]:
+    return [
+        "| metric | CNN | colour filter | training mean |",
+        "|---|---|---|---|",
+        f"| frames (with Piglet) | {t['frames']} ({t['frames_with_piglet']}) | same | same |",
+        f"| median 3D error | {cm(t['cnn_median_error_m'])} | "
+        f"{cm(t['colour_filter_median_error_m'])} | {cm(t['trivial_median_error_m'])} |",
+        f"| median 3D error, frames both detect ({t['frames_both_detect']}) | "
+        f"{cm(t['cnn_median_error_both_m'])} | {cm(t['colour_filter_median_error_both_m'])} | |",
+        f"| 95th percentile error | {cm(t['cnn_p95_error_m'])} | | |",
+        f"| detection rate (Piglet in view) | {pct(t['cnn_detection_rate'])} | "
+        f"{pct(t['colour_filter_detection_rate'])} | |",
+        f"| false detections (Piglet not in view) | {pct(t['cnn_false_detection_rate'])} | | |",
+        f"| presence accuracy | {pct(t['presence_accuracy'])} | | |",
+    ]
+
+
+def _predictor_table(t: dict) -> list[str]:
+    rows = [
+        "| metric | CNN | ballistic fit | training mean |",
+        "|---|---|---|---|",
+        f"| tracks / prefixes | {t['tracks']} / {t['prefixes']} | same | same |",
+        f"| median intercept error, all prefixes | {cm(t['cnn_median_error_m'])} | "
+        f"{cm(t['ballistic_median_error_m'])} (answers {pct(t['ballistic_answered_fraction'])})"
+        f" | {cm(t['trivial_median_error_m'])} |",
+        f"| same, prefixes where the fit answers | "
+        f"{cm(t['cnn_median_error_where_ballistic_answers_m'])} | "
+        f"{cm(t['ballistic_median_error_m'])} | |",
+        f"| 300 ms before the crossing | {cm(t['cnn_median_error_300ms_before_m'])} | "
+        f"{cm(t['ballistic_median_error_300ms_before_m'])} | |",
+        f"| last prefix before the crossing | {cm(t['cnn_median_error_last_prefix_m'])} | "
+        f"{cm(t['ballistic_median_error_last_prefix_m'])} | |",
+    ]
+    if "ekf_median_error_m" in t:
+        rows.append(f"| our EKF, all prefixes | | | {cm(t['ekf_median_error_m'])} (EKF; answers "
+                    f"{pct(t['ekf_answered_fraction'])}) |")
+    return rows
+
+
+def predictor_card(report: dict, fresh: dict | None) -> str:
+    s, t = report["summary"], report["test"]
+    lines = [
+        "# Model card: CNN interception predictor (`cnn_predictor.pt`)",
+        "",
+        "The paper's predictor (Catal et al., section IV.B): one 1D convolution (32 filters,"
+        " width 3, PReLU) over the last ten track points, then three dense layers (64, PReLU;"
+        " 32, PReLU; 2). In: ten points, each (X, Y, Z, time since the window's first point,"
+        " sensor flag: camera 1, radar 0), zero-padded at the front; out: the crossing (X, Y)"
+        " of the plane Z = -0.4 m, normalised by the training targets' mean and spread. The"
+        " arrival time our controller contract carries comes from a straight-line fit of Z(t)"
+        " over the same ten points.",
+        "",
+        "## Data",
+        "",
+        "- `drake-catch dataset trajectories --out DIR --seed 1`: 379 / 40 / 40 throws (the"
+        " paper's split) from 4.5-7 m, each simulated in the full cell with both sensors, the"
+        " colour filter, the radar filter and the track, the arm catching with the oracle; the"
+        " target is the true crossing of the drag flight.",
+        f"- Training tracks augmented five times with random X/Y shifts of whole tracks (std"
+        f" 15 cm): {s['augmented_train_tracks']} tracks; samples are every prefix"
+        " with at least 4 points that ends before the crossing.",
+        "",
+        "## Training",
+        "",
+        "`drake-catch train predictor --data DIR --out models/cnn_predictor.pt --threads 1`",
+        "",
+        *_training_lines(s),
+        "- The learning curve: `cnn_predictor.png`; everything measured: `cnn_predictor.json`.",
+        "",
+        "## Test metrics (the dataset's 40 test throws)",
+        "",
+        *_predictor_table(t),
+    ]
+    if fresh:
+        lines += ["", "## On fresh throws (dataset seed 2; `benchmarks/cnn_accuracy.py`)", "",
+                  *_predictor_table(fresh)]
+    lines += [
+        "",
+        "The ballistic fit is the paper's least-squares fit over the whole prefix (no drag)."
+        " Errors are distances on the interception plane to the true crossing.",
+        "",
+        "## Limits",
+        "",
+        "- Trained on tracks of the default sensors, filters and mounting; another set-up"
+        " changes the noise and the outliers it learned.",
+        "- Throws from 4.5-7 m aimed near the basket's home (aim spread 10 cm X, 8 cm Y).",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
+    args = parser.parse_args()
+    fresh = json.loads(args.accuracy.read_text()) if args.accuracy else {}
+    localizer = json.loads((MODELS / "cnn_localizer.json").read_text())
+    predictor = json.loads((MODELS / "cnn_predictor.json").read_text())
+    (MODELS / "cnn_localizer.md").write_text(localizer_card(localizer, fresh.get("localizer")))
+    (MODELS / "cnn_predictor.md").write_text(predictor_card(predictor, fresh.get("predictor")))
+    print("wrote models/cnn_localizer.md and models/cnn_predictor.md")
+
+
+if __name__ == "__main__":
+    main()
