@@ -6,6 +6,7 @@ from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.learning.trajectory_data import (
     FEATURES,
     WINDOW,
+    add_camera_noise,
     array_to_track,
     augment_with_shifts,
     prefix_samples,
@@ -75,3 +76,24 @@ def test_shifted_copies_move_points_and_target_together_and_leave_padding():
         np.testing.assert_array_equal(out_points[k, :n, [0, 3, 4]], points[i, :n, [0, 3, 4]])
         assert not out_points[k, n:].any()
     np.testing.assert_array_equal(out_arrival, [1.0, 1.1] * 5)
+
+
+def test_camera_noise_moves_only_camera_points_of_every_second_track():
+    points = np.zeros((4, 16, 5))
+    for i in range(4):
+        points[i, :12] = _points(12)
+    lengths = np.full(4, 12)
+    covariance = np.diag([0.01, 0.02, 0.09])
+    noisy = add_camera_noise(points, lengths, covariance, every=2, seed=0)
+    np.testing.assert_array_equal(noisy[[1, 3]], points[[1, 3]])
+    camera = points[0, :12, 4] > 0.5
+    for i in (0, 2):
+        np.testing.assert_array_equal(noisy[i, :12][~camera], points[i, :12][~camera])
+        assert np.abs(noisy[i, :12][camera, 1:4] - points[i, :12][camera, 1:4]).min() > 0
+        np.testing.assert_array_equal(noisy[i, :, [0, 4]], points[i, :, [0, 4]])
+        assert not noisy[i, 12:].any()
+    # Over many tracks the added error has the given covariance.
+    many = np.zeros((4000, 2, 5))
+    many[:, :, 4] = 1.0
+    errors = add_camera_noise(many, np.full(4000, 2), covariance, every=1, seed=1)[:, 0, 1:4]
+    np.testing.assert_allclose(np.cov(errors.T), covariance, atol=0.006)

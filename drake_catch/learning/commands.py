@@ -95,6 +95,9 @@ def add_commands(commands) -> None:
         "stop (and checkpoint) after this many minutes; run again to resume"))
     train.add_argument("--threads", type=_positive(int), help=(
         "torch CPU threads (default: all cores)"))
+    train.add_argument("--camera-noise-from", type=Path, help=(
+        "predictor: add the camera-point errors of these localiser weights (their validation "
+        "residual covariance) to every second augmented training track"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -154,7 +157,8 @@ def run_train(args, usage_error) -> int:
     options = TrainingOptions(epochs=args.epochs, batch_size=args.batch_size,
                               learning_rate=args.learning_rate, seed=args.seed,
                               patience=args.patience, time_limit_min=args.time_limit_min,
-                              threads=args.threads, show_progress=not args.quiet)
+                              threads=args.threads, show_progress=not args.quiet,
+                              camera_noise_from=args.camera_noise_from)
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:

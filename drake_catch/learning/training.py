@@ -37,9 +37,14 @@ from drake_catch.learning.evaluation import (
 )
 from drake_catch.learning.preprocess import network_input
 from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.learning.trajectory_data import augment_with_shifts, prefix_samples
-from drake_catch.learning.weights import build_network, save_weights
-from drake_catch.scenario import PredictorConfig
+from drake_catch.learning.trajectory_data import (
+    add_camera_noise,
+    augment_with_shifts,
+    prefix_samples,
+)
+from drake_catch.learning.weights import build_network, load_weights, save_weights
+from drake_catch.scenario import CameraConfig, PredictorConfig
+from drake_catch.sensors.mounting import camera_pose_in_paper
 
 AUGMENT_COPIES = 5
 AUGMENT_SHIFT_STD_M = (0.15, 0.15)
@@ -55,6 +60,8 @@ class TrainingOptions:
     time_limit_min: float | None = None
     threads: int | None = None
     show_progress: bool = True
+    # Predictor: also train on tracks whose camera points carry this localiser's errors.
+    camera_noise_from: Path | None = None
 
 
 @dataclass
@@ -126,7 +133,7 @@ class PredictorTask:
     network = "predictor"
     default_batch = 256
 
-    def __init__(self, data: Path, seed: int):
+    def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None):
         self.min_points = PredictorConfig().min_points
         arrays = {name: load_split(data, name, trajectory_data.KIND)
                   for name in ("train", "validation", "test")}
@@ -134,6 +141,11 @@ class PredictorTask:
         augmented = augment_with_shifts(train["points"], train["length"],
                                         train["intercept_xy_m"], train["arrival_time_s"],
                                         AUGMENT_COPIES, AUGMENT_SHIFT_STD_M, seed)
+        self.camera_noise_from = str(camera_noise_from) if camera_noise_from else None
+        if camera_noise_from is not None:
+            covariance = localizer_covariance_P(camera_noise_from)
+            augmented = (add_camera_noise(augmented[0], augmented[1], covariance, 2, seed),
+                         *augmented[1:])
         samples = {"train": prefix_samples(*augmented, self.min_points)}
         for name in ("validation", "test"):
             a = arrays[name]
@@ -158,7 +170,8 @@ class PredictorTask:
 
     def metadata(self) -> dict:
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
-                "min_points": self.min_points, "augmented_train_tracks": self.train_tracks}
+                "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
+                "camera_noise_from": self.camera_noise_from or ""}
 
     def fitted_metadata(self, model, metadata) -> dict:
         return {}
@@ -166,6 +179,16 @@ class PredictorTask:
     def test_metrics(self, model, metadata) -> dict:
         return predictor_metrics(model, metadata, self.test_points, self.test_samples,
                                  self.target_mean)
+
+
+def localizer_covariance_P(weights: Path) -> np.ndarray:
+    """A localiser's validation residual covariance, in the paper frame (default camera)."""
+    _, metadata = load_weights(weights, "localizer")
+    if "residual_covariance_C" not in metadata:
+        raise DatasetError(f"{weights}: records no residual covariance to augment with")
+    camera = CameraConfig()
+    R = camera_pose_in_paper(camera.position_m, camera.pitch_deg).rotation().matrix()
+    return R @ np.asarray(metadata["residual_covariance_C"]) @ R.T
 
 
 def _data_fingerprint(data: Path) -> str:
@@ -196,14 +219,16 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     started = time.monotonic()
     torch.set_num_threads(options.threads or os.cpu_count() or 1)
     torch.manual_seed(options.seed)
-    task = LocalizerTask(data) if network == "localizer" else PredictorTask(data, options.seed)
+    task = (LocalizerTask(data) if network == "localizer" else
+            PredictorTask(data, options.seed, options.camera_noise_from))
     batch = options.batch_size or task.default_batch
     model = build_network(network, task.input_shape)
     optimiser = torch.optim.Adam(model.parameters(), lr=options.learning_rate)
     out = Path(out)
     checkpoint_path = out.with_name(out.name + ".checkpoint.pt")
     identity = {"network": network, "data": _data_fingerprint(data), "batch_size": batch,
-                "learning_rate": options.learning_rate, "seed": options.seed}
+                "learning_rate": options.learning_rate, "seed": options.seed,
+                "camera_noise_from": str(options.camera_noise_from or "")}
     history = {"epoch": [], "train_loss": [], "validation_loss": []}
     best = {"loss": math.inf, "epoch": 0, "state": None}
     epoch, compute_s = 0, 0.0
@@ -267,7 +292,8 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
         "best_validation_loss": best["loss"],
         "validation_loss_of_training_mean": baseline,
         "training_compute_s": compute_s, **{k: v for k, v in asdict(options).items()
-                                            if k != "show_progress"},
+                                            if k not in ("show_progress", "camera_noise_from")},
+        "camera_noise_from": str(options.camera_noise_from or ""),
         "batch_size": batch, "threads": torch.get_num_threads(),
         "train_samples": int(len(train.inputs)),
         "augmented_train_tracks": getattr(task, "train_tracks", None),

@@ -120,6 +120,26 @@ def augment_with_shifts(points: np.ndarray, lengths: np.ndarray, intercepts: np.
             np.concatenate(out_arrival))
 
 
+def add_camera_noise(points: np.ndarray, lengths: np.ndarray, covariance_P: np.ndarray,
+                     every: int, seed: int) -> np.ndarray:
+    """Camera points of every `every`-th track perturbed with a localiser's error model.
+
+    Half of the covariance as a per-track offset (a localiser's errors persist from frame
+    to frame), half as independent per-point noise, so that a predictor trained on the
+    colour filter's tracks also learns tracks of a noisier localiser (e.g. the CNN).
+    """
+    rng = np.random.default_rng([seed, 0xC4])
+    half = np.linalg.cholesky(0.5 * np.asarray(covariance_P) + 1e-12 * np.eye(3))
+    out = points.copy()
+    for i in range(0, len(points), every):
+        n = lengths[i]
+        camera = out[i, :n, 4] > 0.5
+        offset = half @ rng.standard_normal(3)
+        noise = rng.standard_normal((int(camera.sum()), 3)) @ half.T
+        out[i, :n][camera, 1:4] += offset + noise
+    return out
+
+
 class TrajectorySampler:
     """Simulates the throws of one dataset; build once per process, then call per shard."""
 

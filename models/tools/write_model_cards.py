@@ -92,8 +92,17 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         "- Trained for the default camera (640x480, f = 610 px) at its default mounting;"
         " another camera is refused at load, another mounting is not checked.",
         "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
-        "",
     ]
+    if fresh:
+        lines.append(
+            f"- It generalises poorly to lab conditions it has not seen: median error"
+            f" {cm(t['cnn_median_error_m'])} in the training's 8 conditions, "
+            f"{cm(fresh['cnn_median_error_m'])} in new ones (the colour filter: "
+            f"{cm(t['colour_filter_median_error_m'])} and "
+            f"{cm(fresh['colour_filter_median_error_m'])}). Eight environments are too few;"
+            " the next step is a dataset with many more (the environment count is"
+            " `LocalizationDataConfig.environments`) and a longer training.")
+    lines.append("")
     return "\n".join(lines)
 
 
