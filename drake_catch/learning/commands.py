@@ -37,6 +37,16 @@ def _positive(kind):
     return parse
 
 
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1], got {text}")
+    return value
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -62,6 +72,10 @@ def add_commands(commands) -> None:
                      help="stored (network input) height in pixels (default 120)")
     loc.add_argument("--width", type=_positive(int), default=160,
                      help="stored (network input) width in pixels (default 160)")
+    loc.add_argument("--environments", type=_seed, default=64, help=(
+        "random lab conditions (lights, backdrops) besides the plain cell (default 64)"))
+    loc.add_argument("--plain-fraction", type=_fraction, default=0.25, help=(
+        "share of frames in the plain cell the closed loop renders (default 0.25)"))
     trajectories = kinds.add_parser("trajectories", help=(
         "tracks of simulated throws (both sensors, baseline filters) with true intercepts"))
     trajectories.add_argument("--throws", type=_count, help=(
@@ -98,6 +112,8 @@ def add_commands(commands) -> None:
     train.add_argument("--camera-noise-from", type=Path, help=(
         "predictor: add the camera-point errors of these localiser weights (their validation "
         "residual covariance) to every second augmented training track"))
+    train.add_argument("--init-from", type=Path, help=(
+        "start from these weights (same network and input) instead of random ones"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -123,7 +139,9 @@ def run_dataset(args, load_scenario, usage_error) -> int:
     _check_out_folder(args.out, "--out", usage_error)
     if args.dataset_kind == "localization":
         config = LocalizationDataConfig(seed=args.seed, labels=args.labels,
-                                        height=args.height, width=args.width)
+                                        height=args.height, width=args.width,
+                                        environments=args.environments,
+                                        plain_cell_fraction=args.plain_fraction)
         if args.samples is not None:
             config.train, config.validation, config.test = split_like_paper(
                 args.samples, PAPER_LOCALIZATION_SPLIT)
@@ -158,7 +176,8 @@ def run_train(args, usage_error) -> int:
                               learning_rate=args.learning_rate, seed=args.seed,
                               patience=args.patience, time_limit_min=args.time_limit_min,
                               threads=args.threads, show_progress=not args.quiet,
-                              camera_noise_from=args.camera_noise_from)
+                              camera_noise_from=args.camera_noise_from,
+                              init_from=args.init_from)
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:

@@ -1,12 +1,13 @@
 """The localiser's dataset: rendered RGB-D frames of thrown Piglets with 3D labels.
 
 Each sample is its own seeded throw (distance, aim, spin from the scenario's thrower),
-seen at a random time of its drag flight, in one of the dataset's environments
-(lights, backdrops). About `present_fraction` of the frames show Piglet; the rest are
-times when it is outside the view (just after release, or above the camera at the
-end). The frame goes through the scenario's camera model (depth noise, invalid depth,
-colour noise and motion blur as configured; capture latency does not apply to a single
-frame), then is stored at the network's resolution.
+seen at a random time of its drag flight, in the plain cell the closed loop renders or
+in one of the dataset's random environments (lights, backdrops). About
+`present_fraction` of the frames show Piglet; the rest are times when it is outside
+the view (just after release, or above the camera at the end). The frame goes through
+the scenario's camera model (depth noise, invalid depth, colour noise and motion blur
+as configured; capture latency does not apply to a single frame), then is stored at
+the network's resolution.
 
 Labels, in the paper frame: ground truth (Piglet's centre; present when at least
 `min_visible_px` of it are in view) or, as the paper did, the colour filter's output on
@@ -25,7 +26,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from drake_catch.contracts import Detection
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.preprocess import resize_frame
-from drake_catch.learning.render_rig import FrameRig, sample_environment
+from drake_catch.learning.render_rig import Environment, FrameRig, sample_environment
 from drake_catch.learning.shards import ShardPlan, sample_seed
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
@@ -52,7 +53,10 @@ class LocalizationDataConfig:
     test: int = 483
     height: int = 120
     width: int = 160
-    environments: int = 8
+    # Random lab conditions, plus the closed loop's own scene (the plain cell under the
+    # renderer's default light) for this share of the frames.
+    environments: int = 64
+    plain_cell_fraction: float = 0.25
     present_fraction: float = 0.8
     min_visible_px: int = 40
     distance_range_m: list[float] = field(default_factory=lambda: [4.0, 7.0])
@@ -82,7 +86,9 @@ class LocalizationSampler:
         self.scenario = scenario
         self.config = config
         rng = np.random.default_rng([config.seed, 0xE4])
-        self._environments = [sample_environment(rng) for _ in range(config.environments)]
+        # Index 0: the plain cell, as the closed loop renders it; then random conditions.
+        self._environments = [Environment((), ())] + [
+            sample_environment(rng) for _ in range(config.environments)]
         self._rigs: dict[int, FrameRig] = {}
         self.X_PC_true = camera_pose_in_paper(scenario.camera.position_m,
                                               scenario.camera.pitch_deg)
@@ -126,7 +132,8 @@ class LocalizationSampler:
                 break
         R = _axis_angle_rotation(throw.angular_velocity_rad_s * t) @ _quaternion_rotation(
             throw.orientation_wxyz)
-        environment = int(rng.integers(c.environments))
+        plain = c.environments == 0 or rng.uniform() < c.plain_cell_fraction
+        environment = 0 if plain else 1 + int(rng.integers(c.environments))
         frame = self.rig(environment).render(t, ReleaseState(tuple(throw.position_m),
                                                              tuple(throw.velocity_m_s)),
                                 p, v, R, throw.angular_velocity_rad_s, seed)

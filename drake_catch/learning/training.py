@@ -62,6 +62,8 @@ class TrainingOptions:
     show_progress: bool = True
     # Predictor: also train on tracks whose camera points carry this localiser's errors.
     camera_noise_from: Path | None = None
+    # Start from these weights (fine-tuning) instead of a random initialisation.
+    init_from: Path | None = None
 
 
 @dataclass
@@ -228,7 +230,11 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     checkpoint_path = out.with_name(out.name + ".checkpoint.pt")
     identity = {"network": network, "data": _data_fingerprint(data), "batch_size": batch,
                 "learning_rate": options.learning_rate, "seed": options.seed,
-                "camera_noise_from": str(options.camera_noise_from or "")}
+                "camera_noise_from": str(options.camera_noise_from or ""),
+                "init_from": str(options.init_from or "")}
+    if options.init_from is not None:
+        initial, _ = load_weights(options.init_from, network, task.input_shape)
+        model.load_state_dict(initial.state_dict())
     history = {"epoch": [], "train_loss": [], "validation_loss": []}
     best = {"loss": math.inf, "epoch": 0, "state": None}
     epoch, compute_s = 0, 0.0
@@ -291,9 +297,11 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
         "epochs_asked": options.epochs, "stopped_by": stop_reason, "best_epoch": best["epoch"],
         "best_validation_loss": best["loss"],
         "validation_loss_of_training_mean": baseline,
-        "training_compute_s": compute_s, **{k: v for k, v in asdict(options).items()
-                                            if k not in ("show_progress", "camera_noise_from")},
+        "training_compute_s": compute_s,
+        **{k: v for k, v in asdict(options).items()
+           if k not in ("show_progress", "camera_noise_from", "init_from")},
         "camera_noise_from": str(options.camera_noise_from or ""),
+        "init_from": str(options.init_from or ""),
         "batch_size": batch, "threads": torch.get_num_threads(),
         "train_samples": int(len(train.inputs)),
         "augmented_train_tracks": getattr(task, "train_tracks", None),
