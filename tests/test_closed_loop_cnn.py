@@ -13,8 +13,8 @@ CNN_SEEDS = range(6)
 
 
 def test_cnn_localiser_and_cnn_predictor_catch_seeded_throws(record_property):
-    """Both CNNs in the loop catch some throws (measured: 4 of seeds 0-19; the CNN
-    localiser's 12 cm errors are larger than the colour filter's the predictor was
+    """Both CNNs in the loop catch some throws (measured: 9 of seeds 0-19; the CNN
+    localiser's 12-15 cm errors are larger than the colour filter's the predictor was
     trained on)."""
     scenario = Scenario()
     scenario.predictor.name = "cnn"

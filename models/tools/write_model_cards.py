@@ -52,34 +52,45 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         "",
         "## Data",
         "",
-        "- `drake-catch dataset localization --out DIR --seed 1 --workers 2` (labels: ground"
-        " truth): 5437 / 376 / 483 frames (the paper's split), each a seeded throw from"
-        " 4-7 m seen at a random time of its drag flight, in one of 8 lab conditions (lamp"
-        " colour and strength, backdrop panels); about 80 % show Piglet. The scenario's"
-        " D435 model (depth noise and dropouts, colour noise, motion blur) on 640x480 renders,"
-        " stored at 120x160.",
-        "- Input resolution 120x160, not the paper's 480x640: one training step at 480x640"
+        "Two stages, both with ground-truth labels, each frame a seeded throw from 4-7 m seen"
+        " at a random time of its drag flight, through the scenario's D435 model (depth noise"
+        " and dropouts, colour noise, motion blur) on 640x480 renders, stored at 120x160;"
+        " about 80 % show Piglet:",
+        "",
+        "1. `drake-catch dataset localization --out DIR --seed 1 --environments 8"
+        " --plain-fraction 0` (the first version's data): 5437 / 376 / 483 frames (the"
+        " paper's split) in 8 random lab conditions (lamp colour and strength, backdrop"
+        " panels).",
+        "2. `drake-catch dataset localization --out DIR --samples 3000 --seed 3` (today's"
+        " defaults): 2591 / 179 / 230 frames, a quarter in the plain cell as the closed loop"
+        " renders it, the rest in 64 random lab conditions.",
+        "",
+        "Input resolution 120x160, not the paper's 480x640: one training step at 480x640"
         " costs about 0.36 s per sample on this machine's CPU, so 200 epochs over 5437"
         " frames would take about 110 hours; at 120x160 an epoch costs about 50 s. Piglet at"
         " 7 m still covers about 4x2 pixels.",
         "",
         "## Training",
         "",
-        "`drake-catch train localizer --data DIR --out models/cnn_localizer.pt --threads 1"
-        " --time-limit-min 80`",
+        "1. `drake-catch train localizer --data DIR1 --out stage1.pt --threads 1"
+        " --time-limit-min 80`: 95 epochs in 80 min (time limit), best validation loss at"
+        " epoch 93.",
+        "2. `drake-catch train localizer --data DIR2 --out models/cnn_localizer.pt"
+        " --init-from stage1.pt --threads 2 --time-limit-min 16` (below: this stage).",
         "",
         *_training_lines(s),
         "- Loss: MSE on the normalised position of frames that show Piglet, plus binary"
         " cross-entropy on presence.",
         "- The learning curve: `cnn_localizer.png`; everything measured: `cnn_localizer.json`.",
         "",
-        "## Test metrics (the dataset's test split: unseen throws, the training's lab conditions)",
+        "## Test metrics (stage 2's test split: unseen throws, the training's lab conditions)",
         "",
         *_localizer_table(t),
     ]
     if fresh:
-        lines += ["", "## On fresh data (dataset seed 2: new throws in new lab conditions;"
-                  " `benchmarks/cnn_accuracy.py`)", "", *_localizer_table(fresh)]
+        lines += ["", "## On fresh data (dataset seed 2, `--environments 8 --plain-fraction 0`:"
+                  " new throws in 8 lab conditions not seen in training;"
+                  " `cnn_accuracy_seed2.json`)", "", *_localizer_table(fresh)]
     lines += [
         "",
         "Errors are 3D distances in the paper frame to Piglet's true centre, both localisers"
@@ -95,13 +106,13 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
     ]
     if fresh:
         lines.append(
-            f"- It generalises poorly to lab conditions it has not seen: median error"
-            f" {cm(t['cnn_median_error_m'])} in the training's 8 conditions, "
-            f"{cm(fresh['cnn_median_error_m'])} in new ones (the colour filter: "
+            f"- Lab conditions it has not seen cost accuracy: median error"
+            f" {cm(t['cnn_median_error_m'])} on its test split, "
+            f"{cm(fresh['cnn_median_error_m'])} in 8 new conditions (the colour filter: "
             f"{cm(t['colour_filter_median_error_m'])} and "
-            f"{cm(fresh['colour_filter_median_error_m'])}). Eight environments are too few;"
-            " the next step is a dataset with many more (the environment count is"
-            " `LocalizationDataConfig.environments`) and a longer training.")
+            f"{cm(fresh['colour_filter_median_error_m'])}). Stage 1 alone (8 conditions) had"
+            " 11.6 cm and 40.6 cm: more conditions, and the loop's own scene, were what"
+            " helped; more of both and a longer training are the next step.")
     lines.append("")
     return "\n".join(lines)
 
