@@ -56,8 +56,11 @@ def test_html_is_written_atomically(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["page.html"]
 
 
-def screenshot(page, shot, folder, attempts: int = 3, timeout_s: float = 60.0) -> bool:
+def screenshot(page, shot, folder, attempts: int = 2, timeout_s: float = 180.0) -> bool:
     """Renders the page headless; retried, since a headless start can hang now and then.
+
+    Software WebGL on a loaded 2-core machine has taken over 60 s for the page's
+    4 s of virtual time, hence the generous limit.
 
     Output goes to a file, not a pipe (Chromium's helpers can outlive it), and a hung
     attempt is killed with its whole process group."""
