@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_catch.arguments import UsageError, check_writable_folder, whole_number
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
 from drake_catch.learning.errors import WeightsError
@@ -37,30 +38,11 @@ from drake_catch.scenario import (
 EXIT_BAD_INPUT = 2
 
 
-class UsageError(Exception):
-    """Bad input from the command line; the message is one line."""
-
-
 class _Parser(argparse.ArgumentParser):
     """argparse that reports errors in one line instead of usage plus error."""
 
     def error(self, message: str) -> None:  # noqa: D102
         raise UsageError(message)
-
-
-def _whole_number(minimum: int):
-    """An argparse type: an integer of at least `minimum`."""
-    expected = "a positive whole number" if minimum == 1 else f"a whole number >= {minimum}"
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"expected {expected}, got {value}")
-        return value
-    return parse
 
 
 def _distance(text: str) -> float:
@@ -87,9 +69,9 @@ def make_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--distance", type=_distance, help=(
         "throwing distance in metres, release point to interception plane "
         "(default: the scenario's, 5.12 and 6.70 m in turn)"))
-    simulate.add_argument("--seed", type=_whole_number(0), help=(
+    simulate.add_argument("--seed", type=whole_number(0), help=(
         "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
-    simulate.add_argument("--throws", type=_whole_number(1), default=1,
+    simulate.add_argument("--throws", type=whole_number(1), default=1,
                           help="number of throws (default 1)")
     simulate.add_argument("--predictor", choices=PREDICTORS, help=(
         "interception predictor: oracle (ground truth), ballistic (the paper's "
@@ -136,17 +118,6 @@ def _check_writable_file(path: Path, flag: str) -> None:
     if not parent.is_dir():
         raise UsageError(f"{flag} {path}: folder {parent} does not exist")
     if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise UsageError(f"{flag} {path}: not writable")
-
-
-def _check_writable_folder(path: Path, flag: str) -> None:
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"{flag} {path}: is a file, expected a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise UsageError(f"{flag} {path}: cannot create the folder ({error.strerror})") from None
-    if not os.access(path, os.W_OK):
         raise UsageError(f"{flag} {path}: not writable")
 
 
@@ -207,7 +178,7 @@ def run_simulate(args) -> int:
     if args.frames is not None:
         if resolve_localizer(scenario) != "colour":
             raise UsageError("--frames draws the colour filter's mask: use --localizer colour")
-        _check_writable_folder(args.frames, "--frames")
+        check_writable_folder(args.frames, "--frames")
     first_seed = scenario.seed if args.seed is None else args.seed
     seeds = [first_seed + i for i in range(args.throws)]
     html_paths = _html_paths(args.html, seeds) if args.html else []
@@ -292,9 +263,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "simulate":
             return run_simulate(args)
         if args.command == "dataset":
-            return run_dataset(args, _scenario_from, UsageError)
+            return run_dataset(args, _scenario_from)
         if args.command == "train":
-            return run_train(args, UsageError)
+            return run_train(args)
         return run_diagram(args)
     except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)

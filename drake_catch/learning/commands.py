@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from pathlib import Path
 
+from drake_catch.arguments import UsageError, check_writable_folder, whole_number
 from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.shards import split_like_paper
 
@@ -47,16 +47,6 @@ def _fraction(text: str) -> float:
     return value
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {value}")
-    return value
-
-
 def add_commands(commands) -> None:
     """Adds the `dataset` and `train` sub-commands to the CLI's sub-parsers."""
     dataset = commands.add_parser("dataset", help="generate a training dataset (resumable)")
@@ -72,7 +62,7 @@ def add_commands(commands) -> None:
                      help="stored (network input) height in pixels (default 120)")
     loc.add_argument("--width", type=_positive(int), default=160,
                      help="stored (network input) width in pixels (default 160)")
-    loc.add_argument("--environments", type=_seed, default=64, help=(
+    loc.add_argument("--environments", type=whole_number(0), default=64, help=(
         "random lab conditions (lights, backdrops) besides the plain cell (default 64)"))
     loc.add_argument("--plain-fraction", type=_fraction, default=0.25, help=(
         "share of frames in the plain cell the closed loop renders (default 0.25)"))
@@ -82,7 +72,8 @@ def add_commands(commands) -> None:
         "throws in all, split like the paper (default: the paper's 379/40/40)"))
     for parser in (loc, trajectories):
         parser.add_argument("--out", type=Path, required=True, help="dataset folder")
-        parser.add_argument("--seed", type=_seed, default=1, help="dataset seed (default 1)")
+        parser.add_argument("--seed", type=whole_number(0), default=1,
+                            help="dataset seed (default 1)")
         parser.add_argument("--workers", type=_positive(int), default=1, help=(
             "worker processes (default 1)"))
         parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
@@ -102,8 +93,8 @@ def add_commands(commands) -> None:
         "batch size (default 32 for the localiser, 256 for the predictor)"))
     train.add_argument("--learning-rate", type=_positive(float), default=1e-4,
                        help="Adam learning rate (default 1e-4, the paper's)")
-    train.add_argument("--seed", type=_seed, default=0, help="training seed (default 0)")
-    train.add_argument("--patience", type=_seed, default=0, help=(
+    train.add_argument("--seed", type=whole_number(0), default=0, help="training seed (default 0)")
+    train.add_argument("--patience", type=whole_number(0), default=0, help=(
         "stop after this many epochs without a better validation loss (default 0: never)"))
     train.add_argument("--time-limit-min", type=_positive(float), help=(
         "stop (and checkpoint) after this many minutes; run again to resume"))
@@ -117,18 +108,7 @@ def add_commands(commands) -> None:
     train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def _check_out_folder(path: Path, flag: str, usage_error) -> None:
-    if path.exists() and not path.is_dir():
-        raise usage_error(f"{flag} {path}: is a file, expected a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise usage_error(f"{flag} {path}: cannot create the folder ({error.strerror})") from None
-    if not os.access(path, os.W_OK):
-        raise usage_error(f"{flag} {path}: not writable")
-
-
-def run_dataset(args, load_scenario, usage_error) -> int:
+def run_dataset(args, load_scenario) -> int:
     from drake_catch.learning.generate import generate_dataset
     from drake_catch.learning.localization_data import KIND as LOCALIZATION
     from drake_catch.learning.localization_data import LocalizationDataConfig
@@ -136,7 +116,7 @@ def run_dataset(args, load_scenario, usage_error) -> int:
     from drake_catch.learning.trajectory_data import TrajectoryDataConfig
 
     scenario = load_scenario(args.scenario)
-    _check_out_folder(args.out, "--out", usage_error)
+    check_writable_folder(args.out, "--out")
     if args.dataset_kind == "localization":
         config = LocalizationDataConfig(seed=args.seed, labels=args.labels,
                                         height=args.height, width=args.width,
@@ -158,20 +138,20 @@ def run_dataset(args, load_scenario, usage_error) -> int:
         manifest = generate_dataset(kind, args.out, scenario, config, workers=args.workers,
                                     show_progress=not args.quiet)
     except DatasetError as error:
-        raise usage_error(str(error)) from None
+        raise UsageError(str(error)) from None
     counts = ", ".join(f"{split} {n}" for split, n in manifest["splits"].items())
     print(f"{kind} dataset in {args.out}: {counts} ({len(manifest['shards'])} shards)")
     return 0
 
 
-def run_train(args, usage_error) -> int:
+def run_train(args) -> int:
     from drake_catch.learning.training import TrainingOptions, train_network
 
     if args.out.exists() and args.out.is_dir():
-        raise usage_error(f"--out {args.out}: is a folder, expected a weights file path")
+        raise UsageError(f"--out {args.out}: is a folder, expected a weights file path")
     parent = args.out.parent if str(args.out.parent) else Path(".")
     if not parent.is_dir():
-        raise usage_error(f"--out {args.out}: folder {parent} does not exist")
+        raise UsageError(f"--out {args.out}: folder {parent} does not exist")
     options = TrainingOptions(epochs=args.epochs, batch_size=args.batch_size,
                               learning_rate=args.learning_rate, seed=args.seed,
                               patience=args.patience, time_limit_min=args.time_limit_min,
@@ -181,6 +161,6 @@ def run_train(args, usage_error) -> int:
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:
-        raise usage_error(str(error)) from None
+        raise UsageError(str(error)) from None
     print(json.dumps(report["summary"]))
     return 0

@@ -52,7 +52,8 @@ class CnnLocalizer(LeafSystem):
         R = X_PC_believed.rotation().matrix()
         self._covariance_P = tuple(float(v) for v in (R @ covariance_C @ R.T).ravel())
         self._threshold = perception.cnn_presence_threshold
-        self._threads = perception.cnn_threads
+        # A process-wide torch setting: set once here, not on every frame.
+        torch.set_num_threads(perception.cnn_threads)
         self._X_PC = X_PC_believed
         self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
         self.DeclareAbstractOutputPort(
@@ -65,7 +66,6 @@ class CnnLocalizer(LeafSystem):
         colour, depth_mm = resize_frame(frame.colour, frame.depth_m, self._shape[1],
                                         self._shape[2])
         x = torch.from_numpy(network_input(colour, depth_mm)[None])
-        torch.set_num_threads(self._threads)
         with torch.inference_mode():
             out = self._model(x)[0].numpy()
         return out[:3] * self._std + self._mean, float(1.0 / (1.0 + np.exp(-out[3])))

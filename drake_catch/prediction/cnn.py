@@ -49,12 +49,12 @@ class CnnEstimator:
                                              [WINDOW, FEATURES])
         self._mean = np.asarray(metadata["target_mean"], np.float32)
         self._std = np.asarray(metadata["target_std"], np.float32)
-        self._threads = config.cnn_threads
+        # A process-wide torch setting: set once here, not on every estimate.
+        torch.set_num_threads(config.cnn_threads)
 
     def point(self, points: np.ndarray) -> np.ndarray:
         """The network's (X, Y) for a track's points (n, 5: t, X, Y, Z, flag)."""
         x = torch.from_numpy(window_features(points)[None])
-        torch.set_num_threads(self._threads)
         with torch.inference_mode():
             return self._model(x)[0].numpy() * self._std + self._mean
 
