@@ -64,6 +64,7 @@ from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, ra
 from drake_catch.sensors.radar import RadarModel
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
+from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_cell, add_piglet, add_robot
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
@@ -220,6 +221,12 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     builder.Connect(plant.get_body_spatial_velocities_output_port(), drag.get_input_port())
     builder.Connect(drag.get_output_port(), plant.get_applied_spatial_force_input_port())
 
+    # Whether Piglet touches anything (for the judge and the oracle).
+    piglet_contact = builder.AddNamedSystem("piglet_contact", ContactSensor(
+        plant.GetCollisionGeometriesForBody(piglet)))
+    builder.Connect(scene_graph.get_query_output_port(),
+                    piglet_contact.get_input_port())
+
     # The thrower, seen by the sensors (geometry only).
     figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(scene_graph))
     builder.Connect(figure.GetOutputPort("geometry_pose"),
@@ -232,9 +239,14 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     if localizer in CAMERA_LOCALIZERS:
         rgbd = add_rgbd_sensor(builder, scene_graph, scenario.camera)
         X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+        # The colour filter learns nothing from a frame without Piglet in view; the CNN
+        # (which must tell that Piglet is absent) and the frame writer see every frame.
+        render_every_frame = (scenario.camera.render_every_frame or localizer == "cnn"
+                              or frames_dir is not None)
         camera_model = builder.AddNamedSystem("camera_model", CameraModel(
             # MultibodyPlant labels each body's geometry with the body's index.
-            scenario.camera, X_WP @ X_PC, piglet.index(), int(piglet.index())))
+            scenario.camera, X_WP @ X_PC, piglet.index(), int(piglet.index()),
+            render_every_frame=render_every_frame))
         builder.Connect(rgbd.color_image_output_port(), camera_model.GetInputPort("color_image"))
         builder.Connect(rgbd.depth_image_32F_output_port(),
                         camera_model.GetInputPort("depth_image_32f"))
@@ -278,8 +290,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         predictor = builder.AddNamedSystem("oracle_predictor", OraclePredictor(
             scenario.predictor, piglet.index(), k_drag))
         _connect_kinematics(builder, plant, predictor)
-        builder.Connect(plant.get_contact_results_output_port(),
-                        predictor.GetInputPort("contact_results"))
+        builder.Connect(piglet_contact.get_output_port(),
+                        predictor.GetInputPort("piglet_contact"))
     else:
         if track is None:
             raise ScenarioError(f"predictor.name = {name!r} needs a localiser; "
@@ -322,8 +334,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
                     judge.GetInputPort("body_spatial_velocities"))
     builder.Connect(plant.get_state_output_port(robot.panda), judge.GetInputPort("panda_state"))
     builder.Connect(predictor.GetOutputPort("intercept"), judge.GetInputPort("intercept"))
-    builder.Connect(plant.get_contact_results_output_port(),
-                    judge.GetInputPort("contact_results"))
+    builder.Connect(piglet_contact.get_output_port(), judge.GetInputPort("piglet_contact"))
 
     # Playback.
     visualizer = None

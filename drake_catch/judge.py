@@ -22,7 +22,6 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import EventStatus, LeafSystem
 
 from drake_catch.contracts import InterceptEstimate, intercept_model_value
@@ -33,7 +32,6 @@ from drake_catch.frames import (
 )
 from drake_catch.scenario import JudgeConfig
 from drake_catch.world.aerodynamics import propagate_to_plane
-from drake_catch.world.contact import body_in_contact
 
 # Basket interior (models/basket.sdf, from models/tools/make_models.py) [m].
 BASKET_INNER_RADIUS_M = 0.075
@@ -121,8 +119,8 @@ class CatchJudge(LeafSystem):
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
         self._panda_state = self.DeclareVectorInputPort("panda_state", 2 * len(self._v_max))
         self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
-        self._contacts = self.DeclareAbstractInputPort(
-            "contact_results", AbstractValue.Make(ContactResults()))
+        # 1.0 while Piglet touches anything (world.contact.ContactSensor).
+        self._contact = self.DeclareVectorInputPort("piglet_contact", 1)
         self._state = self.DeclareAbstractState(AbstractValue.Make(JudgeState()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
 
@@ -176,8 +174,8 @@ class CatchJudge(LeafSystem):
         basket_P = world_to_paper_point(X_WC.translation())
         piglet_v_P = world_to_paper_vector(velocities[self._piglet].translational())
         changes: dict = {}
-        touching = s.first_contact_time_s is None and body_in_contact(
-            self._contacts.Eval(context), self._piglet)
+        touching = (s.first_contact_time_s is None
+                    and self._contact.Eval(context)[0] > 0.5)
         if touching:
             changes["first_contact_time_s"] = t
 
@@ -229,8 +227,11 @@ class CatchJudge(LeafSystem):
         inside = in_basket(p_C)
         V_WBasket = velocities[self._basket]
         p_BasketPiglet_W = X_WP.translation() - poses[self._basket].translation()
-        v_basket_at_piglet = (V_WBasket.translational()
-                              + np.cross(V_WBasket.rotational(), p_BasketPiglet_W))
+        w = V_WBasket.rotational()
+        v_basket_at_piglet = V_WBasket.translational() + np.array([  # v + w x r
+            w[1] * p_BasketPiglet_W[2] - w[2] * p_BasketPiglet_W[1],
+            w[2] * p_BasketPiglet_W[0] - w[0] * p_BasketPiglet_W[2],
+            w[0] * p_BasketPiglet_W[1] - w[1] * p_BasketPiglet_W[0]])
         relative_speed = float(np.linalg.norm(
             velocities[self._piglet].translational() - v_basket_at_piglet))
         resting = inside and relative_speed <= self._config.rest_speed_m_s

@@ -250,6 +250,10 @@ class CameraConfig:
     # Capture-to-host latency (reports: ~9 ms to 60-140 ms).
     latency: bool = True
     capture_latency_s: float = 0.030
+    # Render and process frames in which Piglet cannot be in view. The colour filter
+    # finds nothing in them, so by default they are skipped; the CNN localiser and
+    # `--frames` always get every frame.
+    render_every_frame: bool = False
     calibration_error: CalibrationErrorConfig = field(default_factory=_camera_calibration_error)
 
 

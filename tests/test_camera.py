@@ -9,6 +9,7 @@ from drake_catch.contracts import Detection, NoDetection
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import (
     CameraFrame,
+    OutOfViewFrame,
     apply_motion_blur,
     blur_kernel,
     depth_rms_m,
@@ -75,8 +76,16 @@ def rig_no_blur_detect(target, seed):
 
 
 def test_out_of_view_and_out_of_range_give_no_detection(rig):
-    behind, _ = rig.detect(np.array([0.0, 0.2, -3.0]))  # behind the camera
-    assert isinstance(behind, NoDetection) and behind.reason == "no pixel in range"
+    # Behind the camera: the frame is not rendered, and the filter says why.
+    behind, frame = rig.detect(np.array([0.0, 0.2, -3.0]))
+    assert isinstance(frame, OutOfViewFrame) and frame.capture_time_s == 0.0
+    assert isinstance(behind, NoDetection) and behind.reason == "Piglet out of view"
+    # Rendered anyway, the image has no pink pixel: the same answer, for another reason.
+    config = CameraConfig()
+    config.render_every_frame = True
+    rendered, frame = make_camera_rig(config).detect(np.array([0.0, 0.2, -3.0]))
+    assert isinstance(frame, CameraFrame)
+    assert isinstance(rendered, NoDetection) and rendered.reason == "no pixel in range"
 
 
 def test_blur_kernel_and_compositing():

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.plant import ContactResults
 from pydrake.systems.analysis import Simulator
 
 from drake_catch.contracts import NoEstimate
@@ -29,7 +28,7 @@ def run_judge(p_C, v_piglet=(0, 0, 0), v_basket=(0, 0, 0), until_s=1.0, config=N
     judge.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
     judge.GetInputPort("panda_state").FixValue(context, np.zeros(14))
     judge.GetInputPort("intercept").FixValue(context, NoEstimate())
-    judge.GetInputPort("contact_results").FixValue(context, ContactResults())
+    judge.GetInputPort("piglet_contact").FixValue(context, [0.0])
     simulator.AdvanceTo(until_s)
     return judge.outcome(context)
 

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.plant import ContactResults
 from pydrake.systems.analysis import Simulator
 
 from drake_catch.contracts import InterceptEstimate, NoEstimate
@@ -26,7 +25,7 @@ def _run(config, p_P, v_P, k=0.0, until_s=0.0015):
     velocities = [SpatialVelocity(), SpatialVelocity(w=[0, 0, 0], v=paper_to_world_vector(v_P))]
     oracle.GetInputPort("body_poses").FixValue(context, poses)
     oracle.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
-    oracle.GetInputPort("contact_results").FixValue(context, ContactResults())
+    oracle.GetInputPort("piglet_contact").FixValue(context, [0.0])
     simulator.AdvanceTo(until_s)
     return oracle, context
 

@@ -15,15 +15,14 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.learning.preprocess import network_input, resize_frame
 from drake_catch.learning.weights import DEFAULT_WEIGHTS, WeightsError, load_weights
+from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame
+from drake_catch.sensors.camera_model import CameraFrame
 
 _CAMERA_KEYS = ("width", "height", "focal_px", "cx_px", "cy_px")
 
@@ -32,8 +31,12 @@ def localizer_weights_path(perception: PerceptionConfig) -> Path:
     return Path(perception.cnn_weights) if perception.cnn_weights else DEFAULT_WEIGHTS["localizer"]
 
 
-class CnnLocalizer(LeafSystem):
-    """Input `frame` (CameraFrame | NoFrame); output `detection` (Detection | NoDetection)."""
+class CnnLocalizer(FrameLocalizer):
+    """Input `frame` (CameraFrame | NoFrame); output `detection` (Detection | NoDetection).
+
+    It sees every frame (the camera renders frames without Piglet for it too): telling
+    whether Piglet is there is part of its job.
+    """
 
     def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
                  X_PC_believed: RigidTransform):
@@ -55,11 +58,6 @@ class CnnLocalizer(LeafSystem):
         # A process-wide torch setting: set once here, not on every frame.
         torch.set_num_threads(perception.cnn_threads)
         self._X_PC = X_PC_believed
-        self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
-        self.DeclareAbstractOutputPort(
-            "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.CAMERA)),
-            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))),
-            prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
 
     def network_answer(self, frame: CameraFrame) -> tuple[np.ndarray, float]:
         """(position in the camera frame [m], presence probability) for one frame."""

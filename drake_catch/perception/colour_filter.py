@@ -13,13 +13,12 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
+from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame, depth_rms_m
+from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
 # The median of N pixel depths is not N times better: neighbouring stereo pixels are
 # correlated. We count at most this many as independent.
@@ -59,8 +58,8 @@ def touches_border(mask: np.ndarray, margin_px: int = 2) -> bool:
                 or mask[:, :margin_px].any() or mask[:, -margin_px:].any())
 
 
-class ColourFilterLocalizer(LeafSystem):
-    """Input `frame` (CameraFrame | NoFrame); output `detection` (Detection | NoDetection)."""
+class ColourFilterLocalizer(FrameLocalizer):
+    """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`."""
 
     def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
                  X_PC_believed: RigidTransform, min_pixels: int = 3):
@@ -69,12 +68,6 @@ class ColourFilterLocalizer(LeafSystem):
         self._camera = camera
         self._X_PC = X_PC_believed
         self._min_pixels = min_pixels
-        self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
-        # Recomputed only when a new frame arrives (not at every tick of the clock).
-        self.DeclareAbstractOutputPort(
-            "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.CAMERA)),
-            lambda context, output: output.set_value(self.locate(self._frame.Eval(context))),
-            prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
 
     def locate(self, frame) -> Detection | NoDetection:
         """The paper's colour-filter localisation of one frame."""
@@ -83,6 +76,9 @@ class ColourFilterLocalizer(LeafSystem):
     def locate_with_mask(self, frame) -> tuple[Detection | NoDetection,
                                                ColourMaskResult | None]:
         """The localisation and the mask it came from (None for a broken image)."""
+        if isinstance(frame, OutOfViewFrame):
+            # No pixel could show Piglet, so none is in its colour range.
+            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "Piglet out of view"), None
         if not isinstance(frame, CameraFrame):
             return NoDetection(0.0, Sensor.CAMERA, "no frame"), None
         result = colour_mask(frame, self._perception, self._camera)

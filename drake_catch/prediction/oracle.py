@@ -14,17 +14,15 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.plant import ContactResults
 
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, world_to_paper_vector
 from drake_catch.prediction.publisher import InterceptPublisher
 from drake_catch.scenario import PredictorConfig
 from drake_catch.world.aerodynamics import PlaneCrossing, propagate_to_plane
-from drake_catch.world.contact import body_in_contact
 
 
 class OraclePredictor(InterceptPublisher):
-    """Plant body poses, velocities and contacts in; `intercept` out."""
+    """Plant body poses, velocities and Piglet's contact in; `intercept` out."""
 
     def __init__(self, config: PredictorConfig, piglet_body_index, drag_constant_per_m: float):
         super().__init__("oracle", config.latency)
@@ -35,8 +33,8 @@ class OraclePredictor(InterceptPublisher):
             "body_poses", AbstractValue.Make([RigidTransform()]))
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        self._contacts = self.DeclareAbstractInputPort(
-            "contact_results", AbstractValue.Make(ContactResults()))
+        # 1.0 while Piglet touches anything (world.contact.ContactSensor).
+        self._contact = self.DeclareVectorInputPort("piglet_contact", 1)
         self.DeclarePeriodicUnrestrictedUpdateEvent(1.0 / config.rate_hz, 0.0, self._update)
 
     def true_crossing(self, p_P: np.ndarray, v_P: np.ndarray) -> PlaneCrossing | None:
@@ -46,7 +44,7 @@ class OraclePredictor(InterceptPublisher):
     def _update(self, context, state) -> None:
         if self.publisher_state(context).done:
             return
-        if body_in_contact(self._contacts.Eval(context), self._body):
+        if self._contact.Eval(context)[0] > 0.5:
             self.finish(context, state)
             return
         if self.busy(context):

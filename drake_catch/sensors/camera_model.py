@@ -12,6 +12,12 @@ and applies, each switchable in CameraConfig:
 - colour noise: Gaussian, in 8-bit levels;
 - capture latency: a frame becomes available `capture_latency_s` after capture.
 Every draw comes from the throw's seed and the frame number.
+
+A localiser that looks only for Piglet (the colour filter) learns nothing from a frame in
+which Piglet cannot be in view, so unless `render_every_frame` is set such a frame is
+neither rendered nor processed: it is delivered as an `OutOfViewFrame`. "Cannot be in
+view" is geometry: Piglet's bounding sphere, grown by how far it moves in one exposure,
+lies wholly outside the camera's view frustum.
 """
 
 from __future__ import annotations
@@ -45,6 +51,14 @@ class CameraFrame:
 
 
 @dataclass(frozen=True)
+class OutOfViewFrame:
+    """A frame captured while Piglet could not be in view; not rendered."""
+
+    capture_time_s: float
+    index: int
+
+
+@dataclass(frozen=True)
 class NoFrame:
     """Nothing captured yet (or still in transit)."""
 
@@ -53,10 +67,36 @@ class NoFrame:
 
 @dataclass(frozen=True)
 class _CameraState:
-    frames: tuple[CameraFrame, ...] = ()
+    frames: tuple[CameraFrame | OutOfViewFrame, ...] = ()
 
     def __deepcopy__(self, memo) -> _CameraState:
         return self
+
+
+# Every point of Piglet's visual geometry lies within this distance of its body origin
+# (models/piglet.sdf: the snout and ear tips are 0.114 m away), with margin [m].
+PIGLET_BOUNDING_RADIUS_M = 0.15
+# The renderer's near clipping distance (sensors/camera.py) [m].
+_NEAR_CLIP_M = 0.05
+
+
+def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) -> bool:
+    """Whether a sphere (centre in the camera frame: x right, y down, z forward) lies
+    wholly outside the pinhole camera's view frustum, so no pixel can see it."""
+    x, y, z = (float(v) for v in p_C)
+    if z + radius_m < _NEAR_CLIP_M:
+        return True
+    # Each image edge is a plane through the optical centre; slopes are x/z or y/z there.
+    edges = ((x, -config.cx_px / config.focal_px, +1.0),
+             (x, (config.width - config.cx_px) / config.focal_px, -1.0),
+             (y, -config.cy_px / config.focal_px, +1.0),
+             (y, (config.height - config.cy_px) / config.focal_px, -1.0))
+    for lateral, slope, side in edges:
+        # Signed distance to the plane lateral = slope * z, positive on the image side.
+        distance = side * (lateral - slope * z) / math.hypot(1.0, slope)
+        if distance < -radius_m:
+            return True
+    return False
 
 
 def depth_rms_m(depth_m: np.ndarray, config: CameraConfig) -> np.ndarray:
@@ -123,9 +163,11 @@ class CameraModel(SeededSystem):
     """Rendered images in; `frame` (CameraFrame | NoFrame) out, at the camera's rate."""
 
     def __init__(self, config: CameraConfig, X_WC: RigidTransform, piglet_body_index,
-                 piglet_label: int):
+                 piglet_label: int, render_every_frame: bool | None = None):
         super().__init__(salt="camera")
         self._config = config
+        self._render_every_frame = (config.render_every_frame if render_every_frame is None
+                                    else render_every_frame)
         self._X_CW = X_WC.inverse()
         self._body = int(piglet_body_index)
         self._label = int(piglet_label)
@@ -147,6 +189,14 @@ class CameraModel(SeededSystem):
     @property
     def latency_s(self) -> float:
         return self._config.capture_latency_s if self._config.latency else 0.0
+
+    def piglet_may_be_in_view(self, context) -> bool:
+        """False only when no pixel can see Piglet during this frame's exposure."""
+        p_C = self._X_CW @ self._poses.Eval(context)[self._body].translation()
+        speed = float(np.linalg.norm(self._velocities.Eval(context)[self._body].translational()))
+        exposure = max(self._config.exposure_s, self._config.depth_exposure_s)
+        return not sphere_outside_view(p_C, PIGLET_BOUNDING_RADIUS_M + speed * exposure,
+                                       self._config)
 
     def image_plane_velocity(self, context) -> np.ndarray:
         """Piglet's centre's velocity in the image [px/s]."""
@@ -173,30 +223,39 @@ class CameraModel(SeededSystem):
         # from the scene itself, then add the (per-pixel) noise to what remains.
         invalid = invalidate_depth(depth, c) <= 0 if c.invalid_depth else depth <= 0
         if c.depth_noise:
-            noise = rng.standard_normal(depth.shape).astype(np.float32)
+            noise = rng.standard_normal(depth.shape, dtype=np.float32)
             depth = depth + noise * depth_rms_m(depth, c)
-        depth = np.where(invalid, 0.0, depth).astype(np.float32)
+        depth[invalid] = 0.0
         if c.colour_noise and c.colour_noise_std > 0:
-            noisy = colour.astype(np.float32) + rng.normal(0.0, c.colour_noise_std, colour.shape)
-            colour = np.clip(noisy + 0.5, 0, 255).astype(np.uint8)
+            noise = rng.standard_normal(colour.shape, dtype=np.float32)
+            noise *= np.float32(c.colour_noise_std)
+            noise += colour
+            noise += np.float32(0.5)
+            colour = np.clip(noise, 0, 255, out=noise).astype(np.uint8)
         return colour, depth
 
     def _capture(self, context, state) -> None:
         t = context.get_time()
         index = int(round(t * self._config.fps))
-        colour = np.array(self._colour.Eval(context).data[:, :, :3])
-        depth = np.array(self._depth.Eval(context).data[:, :, 0], dtype=np.float32)
-        labels = np.array(self._labels.Eval(context).data[:, :, 0])
-        colour, depth = self.process(context, colour, depth, labels, index)
-        colour.setflags(write=False)
-        depth.setflags(write=False)
-        frame = CameraFrame(capture_time_s=t, index=index, colour=colour, depth_m=depth)
+        if self._render_every_frame or self.piglet_may_be_in_view(context):
+            frame = self._render_and_process(context, t, index)
+        else:
+            frame = OutOfViewFrame(capture_time_s=t, index=index)
         previous = context.get_abstract_state(self._state).get_value().frames
         # Keep what may still be in transit plus the newest delivered frame.
         kept = tuple(f for f in previous if f.capture_time_s + self.latency_s > t)
         delivered = [f for f in previous if f.capture_time_s + self.latency_s <= t]
         state.get_mutable_abstract_state(self._state).set_value(
             _CameraState(frames=(*delivered[-1:], *kept, frame)))
+
+    def _render_and_process(self, context, t: float, index: int) -> CameraFrame:
+        colour = np.array(self._colour.Eval(context).data[:, :, :3])
+        depth = np.array(self._depth.Eval(context).data[:, :, 0], dtype=np.float32)
+        labels = np.array(self._labels.Eval(context).data[:, :, 0])
+        colour, depth = self.process(context, colour, depth, labels, index)
+        colour.setflags(write=False)
+        depth.setflags(write=False)
+        return CameraFrame(capture_time_s=t, index=index, colour=colour, depth_m=depth)
 
     def _calc_frame(self, context, output) -> None:
         now = context.get_time()

@@ -12,6 +12,7 @@ The throw's release state is an abstract parameter of the context, set per throw
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -62,8 +63,9 @@ class Reflector:
     rcs_db: float
 
 
-def arm_kinematics(release: ReleaseState, t: float):
-    """Shoulder position, rotation axis, arm direction and angular rate at time t (paper)."""
+@functools.lru_cache(maxsize=16)
+def _swing(release: ReleaseState) -> tuple:
+    """What the swing of one throw keeps constant: shoulder, axis, arm at release, rates."""
     p = np.asarray(release.position_m, dtype=float)
     v = np.asarray(release.velocity_m_s, dtype=float)
     speed = float(np.linalg.norm(v))
@@ -80,6 +82,14 @@ def arm_kinematics(release: ReleaseState, t: float):
     hang = -up - (-up @ axis) * axis
     hang /= np.linalg.norm(hang)
     rest_angle = math.atan2(np.cross(d0, hang) @ axis, d0 @ hang)
+    for array in (shoulder, axis, d0):
+        array.setflags(write=False)
+    return shoulder, axis, d0, omega0, follow_angle, rest_angle
+
+
+def arm_kinematics(release: ReleaseState, t: float):
+    """Shoulder position, rotation axis, arm direction and angular rate at time t (paper)."""
+    shoulder, axis, d0, omega0, follow_angle, rest_angle = _swing(release)
     if t <= FOLLOW_THROUGH_S:
         angle = omega0 * t - 0.5 * omega0 / FOLLOW_THROUGH_S * t * t
         rate = omega0 * (1 - t / FOLLOW_THROUGH_S)
