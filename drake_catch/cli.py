@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import shutil
 import subprocess
@@ -16,9 +15,10 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
-import numpy as np
-
 from drake_catch.arguments import UsageError, check_writable_folder, whole_number
+from drake_catch.experiments.commands import add_commands as add_experiment_commands
+from drake_catch.experiments.commands import run_experiment, run_report
+from drake_catch.experiments.records import throw_record
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
 from drake_catch.learning.errors import WeightsError
@@ -102,6 +102,7 @@ def make_parser() -> argparse.ArgumentParser:
     diagram.add_argument("--out", type=Path, default=Path("diagrams"),
                          help="output folder (default diagrams/)")
     add_learning_commands(commands)
+    add_experiment_commands(commands)
     return parser
 
 
@@ -119,33 +120,6 @@ def _check_writable_file(path: Path, flag: str) -> None:
         raise UsageError(f"{flag} {path}: folder {parent} does not exist")
     if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
         raise UsageError(f"{flag} {path}: not writable")
-
-
-def _finite_or_none(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, (list, tuple)):
-        return [_finite_or_none(v) for v in value]
-    return value
-
-
-def _throw_record(throw, result, scenario) -> dict:
-    speed = float(np.linalg.norm(throw.velocity_m_s))
-    horizontal = math.hypot(throw.velocity_m_s[0], throw.velocity_m_s[2])
-    record = {
-        "seed": throw.seed,
-        "distance_m": throw.distance_m,
-        "predictor": scenario.predictor.name,
-        "localizer": resolve_localizer(scenario),
-        **result.as_dict(),
-        "release_position_m": throw.position_m.tolist(),
-        "release_speed_m_s": speed,
-        "release_angle_deg": math.degrees(math.atan2(throw.velocity_m_s[1], horizontal)),
-        "spin_rad_s": float(np.linalg.norm(throw.angular_velocity_rad_s)),
-        "aim_xy_m": throw.aim_xy_m.tolist(),
-        "intended_flight_time_s": throw.intended_flight_time_s,
-    }
-    return {key: _finite_or_none(value) for key, value in record.items()}
 
 
 def _summary_line(index: int, total: int, record: dict) -> str:
@@ -199,7 +173,7 @@ def run_simulate(args) -> int:
         distance = args.distance if args.distance is not None else distances[seed % len(distances)]
         throw = cell.sample_throw(distance, seed)
         result = cell.simulate(throw, record=bool(html_paths))
-        record = _throw_record(throw, result, scenario)
+        record = throw_record(throw, result, scenario)
         records.append(record)
         if html_paths:
             write_html_atomically(meshcat.StaticHtml(), html_paths[i])
@@ -266,6 +240,10 @@ def main(argv: list[str] | None = None) -> int:
             return run_dataset(args, _scenario_from)
         if args.command == "train":
             return run_train(args)
+        if args.command == "experiment":
+            return run_experiment(args)
+        if args.command == "report":
+            return run_report(args)
         return run_diagram(args)
     except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)

@@ -6,8 +6,6 @@ keyed on simulation time, so the saved page replays them with the robot.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +15,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import InterceptEstimate, Sensor, Track, intercept_model_value
+from drake_catch.files import write_text_atomically
 from drake_catch.frames import X_WP, plane_point_to_world
 
 ROOT = "/drake_catch"
@@ -98,15 +97,4 @@ def add_detections(meshcat: Meshcat, track: Track) -> None:
 
 def write_html_atomically(html: str, path: Path) -> None:
     """Writes `html` to `path` through a temporary file, so no half-written page remains."""
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(html)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_text_atomically(path, html)

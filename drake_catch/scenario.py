@@ -429,10 +429,10 @@ def check_schema(raw, schema, where: str, prefix: str) -> None:
         if key not in hints:
             raise ScenarioError(f"{where}: unknown key {name!r}; {label} takes "
                                 f"{', '.join(hints)}")
-        _check_value(value, hints[key], where, name)
+        check_value(value, hints[key], where, name)
 
 
-def _check_value(value, expected, where: str, name: str) -> None:
+def check_value(value, expected, where: str, name: str) -> None:
     origin = typing.get_origin(expected)
     if dataclasses.is_dataclass(expected):
         check_schema(value, expected, where, name)
@@ -441,7 +441,7 @@ def _check_value(value, expected, where: str, name: str) -> None:
         if not isinstance(value, list):
             raise ScenarioError(f"{where}: {name} = {value!r}, expected a list")
         for i, item in enumerate(value):
-            _check_value(item, item_type, where, f"{name}[{i}]")
+            check_value(item, item_type, where, f"{name}[{i}]")
     else:
         ok = {
             float: isinstance(value, (int, float)) and not isinstance(value, bool),

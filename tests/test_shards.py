@@ -46,7 +46,7 @@ def test_generation_lists_checksummed_shards_and_loads_in_order(tmp_path):
     train = load_split(tmp_path, "train", "toy")
     np.testing.assert_array_equal(train["index"], np.arange(7))
     np.testing.assert_array_equal(load_split(tmp_path, "test", "toy")["square"], [81, 100, 121])
-    assert not list(tmp_path.glob(".*partial"))
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporaries
 
 
 def test_interrupted_generation_resumes_without_loss_or_duplicates(tmp_path):

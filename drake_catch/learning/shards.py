@@ -12,13 +12,13 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import os
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from drake_catch.files import write_bytes_atomically
 from drake_catch.learning.errors import DatasetError
 
 MANIFEST = "manifest.json"
@@ -59,12 +59,7 @@ def sha256(path: Path) -> str:
 
 
 def _write_atomically(path: Path, data: bytes) -> None:
-    temporary = path.with_name(f".{path.name}.partial")
-    with open(temporary, "wb") as stream:
-        stream.write(data)
-        stream.flush()
-        os.fsync(stream.fileno())
-    os.replace(temporary, path)
+    write_bytes_atomically(path, data)
 
 
 def write_shard(path: Path, arrays: dict[str, np.ndarray]) -> str:

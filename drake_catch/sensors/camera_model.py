@@ -81,8 +81,10 @@ _NEAR_CLIP_M = 0.05
 
 
 def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) -> bool:
-    """Whether a sphere (centre in the camera frame: x right, y down, z forward) lies
-    wholly outside the pinhole camera's view frustum, so no pixel can see it."""
+    """Whether a sphere lies wholly outside the camera's view frustum (no pixel sees it).
+
+    p_C is the centre in the camera frame: x right, y down, z forward.
+    """
     x, y, z = (float(v) for v in p_C)
     if z + radius_m < _NEAR_CLIP_M:
         return True
