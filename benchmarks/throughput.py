@@ -70,7 +70,8 @@ def workers_speedup(throws: int) -> None:
     from drake_catch.experiments.journal import Journal
     from drake_catch.scenario import Scenario, dump_scenario
     text = dump_scenario(Scenario())
-    jobs = [ThrowJob(text, "colour+ekf", (5.12, 6.70)[s % 2], s) for s in range(1000, 1000 + throws)]
+    jobs = [ThrowJob(text, "colour+ekf", (5.12, 6.70)[seed % 2], seed)
+            for seed in range(1000, 1000 + throws)]
     times = {}
     for workers in (1, 2):
         with tempfile.TemporaryDirectory() as folder:

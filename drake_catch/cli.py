@@ -15,6 +15,8 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
+from tqdm import tqdm
+
 from drake_catch.arguments import UsageError, check_writable_folder, whole_number
 from drake_catch.experiments.commands import add_commands as add_experiment_commands
 from drake_catch.experiments.commands import run_experiment, run_report
@@ -169,6 +171,9 @@ def run_simulate(args) -> int:
     cell = build_cell(scenario, meshcat=meshcat, frames_dir=args.frames)
     distances = scenario.throw.distances_m
     records = []
+    # Several throws: a progress bar on stderr (stdout stays the summary or the JSON).
+    bar = tqdm(total=len(seeds), unit="throw", desc="simulate", file=sys.stderr,
+               disable=len(seeds) < 2, dynamic_ncols=True)
     for i, seed in enumerate(seeds):
         distance = args.distance if args.distance is not None else distances[seed % len(distances)]
         throw = cell.sample_throw(distance, seed)
@@ -178,7 +183,11 @@ def run_simulate(args) -> int:
         if html_paths:
             write_html_atomically(meshcat.StaticHtml(), html_paths[i])
         if not args.json:
-            print(_summary_line(i, len(seeds), record), flush=True)
+            bar.write(_summary_line(i, len(seeds), record), file=sys.stdout)
+        caught = sum(r["caught"] for r in records)
+        bar.set_postfix_str(f"caught {caught}/{len(records)}", refresh=False)
+        bar.update(1)
+    bar.close()
     caught = sum(r["caught"] for r in records)
     rate = caught / len(records)
     if args.json:

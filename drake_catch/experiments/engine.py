@@ -221,7 +221,9 @@ def _run_ray(jobs: list[ThrowJob], function: JobFunction, address: str, workers:
                 if attempts[job.key] < MAX_ATTEMPTS:
                     pending.appendleft(job)
                 else:
-                    on_record(_died_record(job, type(error).__name__))
+                    lines = str(error).strip().splitlines()
+                    detail = lines[0][:200] if lines else type(error).__name__
+                    on_record(_died_record(job, f"{type(error).__name__}: {detail}"))
             if pending:
                 submit(actor)
     finally:

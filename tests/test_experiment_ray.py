@@ -1,0 +1,43 @@
+"""The batch engine on Ray: a local Ray instance started here gives the same records."""
+
+import os
+from pathlib import Path
+
+import pytest
+
+from drake_catch.experiments.engine import run_jobs
+from drake_catch.experiments.jobs import ThrowJob
+from drake_catch.experiments.journal import Journal
+from drake_catch.scenario import Scenario, dump_scenario
+
+import engine_faults
+
+ray = pytest.importorskip("ray")
+YAML = dump_scenario(Scenario())
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    # Ray's workers import the tests' fault-injecting job functions from this folder.
+    path = os.pathsep.join([str(Path(__file__).parent), os.environ.get("PYTHONPATH", "")])
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="ERROR",
+             runtime_env={"env_vars": {"PYTHONPATH": path}})
+    yield ray
+    ray.shutdown()
+
+
+def test_the_same_seeds_give_identical_records_locally_and_on_ray(local_ray, tmp_path):
+    jobs = [ThrowJob(YAML, pipeline, (5.12, 6.70)[seed % 2], seed)
+            for pipeline in ("oracle", "colour+ekf") for seed in (1000, 1001)]
+    local = run_jobs(jobs, Journal(tmp_path / "local.jsonl"), workers=2, progress=False)
+    on_ray = run_jobs(jobs, Journal(tmp_path / "ray.jsonl"), ray_address="auto", progress=False)
+    assert on_ray == local
+    assert all(r["status"] == "ok" for r in local)
+
+
+def test_a_ray_actor_that_dies_twice_gives_an_error_record(local_ray, tmp_path):
+    jobs = [ThrowJob(YAML, "oracle", 5.12, seed) for seed in range(5)]
+    records = run_jobs(jobs, Journal(tmp_path / "r.jsonl"), ray_address="auto",
+                       progress=False, function=engine_faults.dies_on_seed_3)
+    assert [r["status"] for r in records] == ["ok", "ok", "ok", "error", "ok"]
+    assert "worker died twice" in records[3]["error"]
