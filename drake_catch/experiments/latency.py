@@ -1,10 +1,10 @@
 """Compute time of each pipeline stage, timed on the throws of a closed-loop run.
 
 Each stage's own call is timed with a monotonic clock while the throw is simulated:
-the camera localiser per frame, the radar filter per radar frame, the predictor per
-estimate. The chain is what the paper's 128-176 ms covers, sensor input to a new
-interception point: per estimate, the predictor plus the newest camera and radar
-localisation it was computed from. Rendering and the camera model are the simulator's
+the camera localiser per rendered frame, the radar filter per radar frame (a repeated
+call on the same frame is not counted), the predictor per estimate. The chain is what
+the paper's 128-176 ms covers, sensor input to a new interception point: per estimate,
+the predictor plus the newest camera and radar localisation it was computed from. Rendering and the camera model are the simulator's
 cost, reported apart. Timings depend on the machine; nothing here enters a record.
 """
 
@@ -16,6 +16,7 @@ from collections import defaultdict
 import numpy as np
 
 from drake_catch.experiments.jobs import ThrowJob
+from drake_catch.sensors.camera_model import CameraFrame
 
 
 class StageTimer:
@@ -25,20 +26,26 @@ class StageTimer:
         self.samples: dict[str, list[float]] = defaultdict(list)
         self.last: dict[str, float] = {}
 
-    def wrap(self, owner, attribute: str, stage: str, chain: tuple[str, ...] = ()) -> None:
+    def wrap(self, owner, attribute: str, stage: str, chain: tuple[str, ...] = (),
+             counts=None) -> None:
+        """Times `owner.attribute`; `counts(first_argument)` picks the calls that count."""
         inner = getattr(owner, attribute)
+        previous = [None]
 
         def timed(*args, **kwargs):
             start = time.perf_counter()
-            try:
-                return inner(*args, **kwargs)
-            finally:
-                duration = time.perf_counter() - start
+            result = inner(*args, **kwargs)
+            duration = time.perf_counter() - start
+            argument = args[0] if args else None
+            repeated = argument is not None and argument is previous[0]
+            previous[0] = argument
+            if not repeated and (counts is None or counts(argument)):
                 self.samples[stage].append(duration)
                 self.last[stage] = duration
                 if chain:
                     self.samples["chain"].append(
                         duration + sum(self.last.get(s, 0.0) for s in chain))
+            return result
         setattr(owner, attribute, timed)
 
 
@@ -51,8 +58,9 @@ def instrument(cell) -> StageTimer:
         timer.wrap(cell.camera_model, "process", "camera model (simulation)")
         timer.wrap(cell.camera_model, "_render_and_process", "render + camera model (simulation)")
     localisers = [n for n in ("colour_filter", "cnn_localizer") if n in names]
-    for name in localisers:
-        timer.wrap(names[name], "locate", f"camera localiser ({name})")
+    for name in localisers:  # per rendered frame (not the frames Piglet could not be in)
+        timer.wrap(names[name], "locate", f"camera localiser ({name})",
+                   counts=lambda frame: isinstance(frame, CameraFrame))
     if "radar_filter" in names:
         timer.wrap(names["radar_filter"], "locate", "radar filter")
     upstream = tuple(f"camera localiser ({n})" for n in localisers)
