@@ -4,8 +4,8 @@ Each stage's own call is timed with a monotonic clock while the throw is simulat
 the camera localiser per rendered frame, the radar filter per radar frame (a repeated
 call on the same frame is not counted), the predictor per estimate. The chain is what
 the paper's 128-176 ms covers, sensor input to a new interception point: per estimate,
-the predictor plus the newest camera and radar localisation it was computed from. Rendering and the camera model are the simulator's
-cost, reported apart. Timings depend on the machine; nothing here enters a record.
+the predictor plus the newest camera and radar localisation it was computed from.
+Rendering and the camera model are the simulator's cost, reported apart. Timings depend on the machine; nothing here enters a record.
 """
 
 from __future__ import annotations
