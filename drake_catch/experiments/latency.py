@@ -5,7 +5,8 @@ the camera localiser per rendered frame, the radar filter per radar frame (a rep
 call on the same frame is not counted), the predictor per estimate. The chain is what
 the paper's 128-176 ms covers, sensor input to a new interception point: per estimate,
 the predictor plus the newest camera and radar localisation it was computed from.
-Rendering and the camera model are the simulator's cost, reported apart. Timings depend on the machine; nothing here enters a record.
+Rendering and the camera model are the simulator's cost, reported apart. Timings depend
+on the machine; nothing here enters a record.
 """
 
 from __future__ import annotations
