@@ -204,3 +204,21 @@ def test_a_throw_that_raises_is_recorded_and_the_run_goes_on(tmp_path):
 def test_engine_refuses_duplicate_jobs(tmp_path):
     with pytest.raises(ValueError, match="unique keys"):
         run_jobs(jobs([1, 1]), Journal(tmp_path / "r.jsonl"), progress=False)
+
+
+def test_the_shipped_networks_training_throws_avoid_the_held_out_seeds():
+    # The model cards' datasets: localisation seeds 1 (6296 frames) and 3 (3000 frames),
+    # trajectories seed 1 (459 throws); each sample's throw seed is sample_seed(seed, i).
+    from drake_catch.learning.shards import sample_seed
+    used = {sample_seed(seed, i) for seed, count in ((1, 6296), (3, 3000)) for i in range(count)}
+    held_out_in_reports = range(HELD_OUT_START, HELD_OUT_START + 10_000)
+    assert not used & set(held_out_in_reports)
+
+
+def test_where_a_swept_curve_reaches_the_papers_rate():
+    from drake_catch.experiments.report import crossing_values
+    points = [(0.0, 0.9), (0.5, 0.6), (1.0, 0.2)]
+    assert crossing_values(points, 0.5) == pytest.approx([0.625])
+    assert crossing_values(points, 0.9) == [0.0]
+    assert crossing_values(points, 0.95) == []
+    assert crossing_values([(0, 0.4), (1, 0.6), (2, 0.4)], 0.5) == pytest.approx([0.5, 1.5])

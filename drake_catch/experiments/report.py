@@ -231,11 +231,35 @@ def _sweep_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes
         cells = [_cm(rows[(p, value)]["final_estimate_error_m"]["p50"])
                  if (p, value) in rows else "-" for p in pipelines]
         lines.append(f"| {value} | " + " | ".join(cells) + " |")
+    crossings = {}
+    for name in pipelines:
+        if name not in PAPER_CATCH_RATE:
+            continue
+        points = sorted((v, rows[(name, v)]["catch_rate"]) for v in values if (name, v) in rows
+                        and isinstance(v, (int, float)) and not isinstance(v, bool))
+        crossings[name] = crossing_values(points, PAPER_CATCH_RATE[name])
+        where = (", ".join(f"{param} = {v:.3g}" for v in crossings[name])
+                 or "not within the swept values")
+        lines += ["", f"{name} reaches the paper's {PAPER_CATCH_RATE_TEXT[name]} at {where} "
+                  "(linear interpolation between swept values)."]
     figure = f"sweep_{param.replace('.', '_')}.png"
     lines += ["", f"![catch rate against {param}]({figure})"]
-    summary = {"param": param,
+    summary = {"param": param, "paper_rate_reached_at": crossings,
                "rows": [{"pipeline": p, "value": v, **s} for (p, v), s in rows.items()]}
     return summary, lines, {figure: _sweep_figure(param, rows)}
+
+
+def crossing_values(points: list[tuple[float, float]], level: float) -> list[float]:
+    """Where a piecewise-linear curve through `points` (sorted by x) reaches `level`."""
+    found = []
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        if y0 == level:
+            found.append(x0)
+        elif (y0 - level) * (y1 - level) < 0:
+            found.append(x0 + (level - y0) * (x1 - x0) / (y1 - y0))
+    if points and points[-1][1] == level:
+        found.append(points[-1][0])
+    return found
 
 
 _SECTIONS = {"catch-rate": ("Catch rate (the paper's section V.B)", _catch_rate_sections),
