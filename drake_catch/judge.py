@@ -217,10 +217,10 @@ class CatchJudge(LeafSystem):
         v = self._panda_state.Eval(context)[len(self._v_max):]
         ratio = np.abs(v) / self._v_max
         changes["peak_joint_speed_ratio"] = tuple(
-            float(x) for x in np.maximum(s.peak_joint_speed_ratio, ratio))
+            np.maximum(s.peak_joint_speed_ratio, ratio).tolist())
         if s.first_contact_time_s is None and not touching:
             changes["peak_joint_speed_ratio_in_flight"] = tuple(
-                float(x) for x in np.maximum(s.peak_joint_speed_ratio_in_flight, ratio))
+                np.maximum(s.peak_joint_speed_ratio_in_flight, ratio).tolist())
 
         # Caught or missed.
         p_C = X_WC.inverse() @ X_WP.translation()
@@ -251,7 +251,7 @@ class CatchJudge(LeafSystem):
         if outcome is not None:
             changes.update(outcome=outcome, decided_time_s=t)
 
-        changes.update(previous_time_s=t, previous_piglet_P=tuple(map(float, piglet_P)),
-                       previous_piglet_velocity_P=tuple(map(float, piglet_v_P)),
-                       previous_basket_P=tuple(map(float, basket_P)))
+        changes.update(previous_time_s=t, previous_piglet_P=tuple(piglet_P.tolist()),
+                       previous_piglet_velocity_P=tuple(piglet_v_P.tolist()),
+                       previous_basket_P=tuple(basket_P.tolist()))
         state.get_mutable_abstract_state(self._state).set_value(replace(s, **changes))

@@ -102,6 +102,25 @@ def arm_kinematics(release: ReleaseState, t: float):
     return shoulder, axis, _rotation(axis, angle) @ d0, rate
 
 
+SWING_END_S = FOLLOW_THROUGH_S + PULL_BACK_S
+
+
+def _frame_poses(release: ReleaseState, t: float) -> tuple[RigidTransform, RigidTransform]:
+    """World poses of the body frame (at the shoulder) and the arm frame (z along the arm)."""
+    shoulder_P, _, direction_P, _ = arm_kinematics(release, t)
+    shoulder_W = X_WP @ shoulder_P
+    direction_W = paper_to_world_vector(direction_P)
+    z = direction_W / np.linalg.norm(direction_W)
+    return (RigidTransform(shoulder_W),
+            RigidTransform(RotationMatrix.MakeFromOneVector(z, 2), shoulder_W))
+
+
+@functools.lru_cache(maxsize=16)
+def _resting_frame_poses(release: ReleaseState) -> tuple[RigidTransform, RigidTransform]:
+    """The poses at any time after the swing (arm_kinematics' last branch)."""
+    return _frame_poses(release, math.inf)
+
+
 def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rodrigues' rotation matrix."""
     K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
@@ -163,14 +182,14 @@ class ThrowerFigure(LeafSystem):
         return arm_kinematics(release, context.get_time())
 
     def _calc_poses(self, context, output) -> None:
-        shoulder_P, _, direction_P, _ = self._state(context)
-        shoulder_W = X_WP @ shoulder_P
-        direction_W = paper_to_world_vector(direction_P)
+        release = context.get_abstract_parameter(int(self._release)).get_value()
+        t = context.get_time()
+        # After the pull-back the figure stands still: its poses are computed once.
+        X_WB, X_WA = (_resting_frame_poses(release) if t > SWING_END_S
+                      else _frame_poses(release, t))
         poses = FramePoseVector()
-        poses.set_value(self._body_frame, RigidTransform(shoulder_W))
-        z = direction_W / np.linalg.norm(direction_W)
-        poses.set_value(self._arm_frame, RigidTransform(
-            RotationMatrix.MakeFromOneVector(z, 2), shoulder_W))
+        poses.set_value(self._body_frame, X_WB)
+        poses.set_value(self._arm_frame, X_WA)
         output.set_value(poses)
 
     def _calc_reflectors(self, context, output) -> None:
