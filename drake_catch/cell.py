@@ -11,6 +11,7 @@
       v
     VelocityController (1 kHz) -> DifferentialIkCommander -> InverseDynamicsController
       -> Saturation -> plant;    AirDrag -> plant;    CatchJudge reads everything
+    SceneGraph queries -> ContactSensor (Piglet touches anything) -> CatchJudge, Oracle
     MeshcatVisualizer + PlaybackMarkers (optional), FrameWriter (optional)
 
 A predictor is any system with an `intercept` output of `InterceptEstimate | NoEstimate`;

@@ -83,13 +83,12 @@ def test_report_rebuilds_the_same_summary_without_simulating(catch_rate_run):
 def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
     out, _ = catch_rate_run
     before = (out / "records.jsonl").read_bytes()
-    start = time.monotonic()
     result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws", "1",
                      "--pipelines", "oracle", "colour+ekf", "--first-seed", "1000",
                      "--playbacks", "0")
     assert result.returncode == 0, result.stderr
-    assert (out / "records.jsonl").read_bytes() == before
-    assert time.monotonic() - start < 120  # no throw simulated (a generous bound)
+    assert (out / "records.jsonl").read_bytes() == before  # no throw appended
+    assert "catch-rate: 100%" in result.stderr and "4/4" in result.stderr
 
 
 def test_tof_reports_the_papers_table(tmp_path):

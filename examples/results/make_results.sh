@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The published experiments of the README, on the held-out block (seeds 100000 and up).
+# Each command resumes where it stopped; `drake-catch report DIR` rebuilds a report.
+set -euo pipefail
+cd "$(dirname "$0")"
+DC=../../.venv/bin/drake-catch
+$DC experiment catch-rate --out catch_rate --throws 200 --playbacks 2
+$DC experiment tof --out tof --throws 200 --playbacks 1
+$DC experiment sweep --out sweep_latency --param latency_s --values 0 0.05 0.1 0.15 0.2 \
+    --pipelines oracle colour+ekf --throws 10 --playbacks 1
+$DC experiment sweep --out sweep_drag --param drag_coefficient --values 0 0.25 0.5 0.75 1.0 \
+    --pipelines colour+ballistic --throws 10 --playbacks 1
+# Timings: alone on an idle machine.
+$DC experiment latency --out latency --throws 2
