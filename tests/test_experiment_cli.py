@@ -170,13 +170,15 @@ def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_pa
      "--ray 127.0.0.1:9: no Ray cluster answers there"),
     (["experiment", "catch-rate", "--out", "{out}", "--ray", "nonsense"],
      "--ray nonsense: expected auto or HOST:PORT"),
+    (["experiment", "catch-rate", "--out", "{out}/new", "--ray", "auto"],
+     "--ray auto: cannot connect (Could not find any running Ray instance"),
     (["experiment", "tof", "--out", "/proc/version"], "--out /proc/version: is a file"),
     (["report", "{out}"], "no experiment.json; not an experiment folder"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(tmp_path, args, fragment):
     result = run_cli(*[a.format(out=tmp_path) for a in args])
     assert_one_line_error(result, fragment)
-    assert not (tmp_path / "records.jsonl").exists()
+    assert not (tmp_path / "records.jsonl").exists() and not (tmp_path / "new").exists()
 
 
 def test_a_folder_of_another_scenario_or_version_is_refused(catch_rate_run, tmp_path):

@@ -116,13 +116,13 @@ def run_experiment(args) -> int:
         values = [parse_value(v) for v in args.values]
         for value in values:
             set_parameter(scenario, param, value)
+    _check_ray(args.ray)
     check_writable_folder(args.out, "--out")
     from drake_catch.experiments.records import scenario_sha256
     manifest = new_manifest(
         kind, scenario_yaml, scenario_sha256(scenario), param=param, pipelines=pipelines,
         throws=args.throws, first_seed=args.first_seed, values=values)
     manifest["command"] = " ".join(shlex.quote(a) for a in ["experiment", *sys.argv[2:]])
-    _check_ray(args.ray)
     claim_folder(args.out, manifest)
     if block_name(args.first_seed) != "held-out":
         print(f"drake-catch: note: seeds from {args.first_seed} are in the "
