@@ -28,8 +28,12 @@ class StageTimer:
         self.last: dict[str, float] = {}
 
     def wrap(self, owner, attribute: str, stage: str, chain: tuple[str, ...] = (),
-             counts=None) -> None:
-        """Times `owner.attribute`; `counts(first_argument)` picks the calls that count."""
+             counts=None, once_per_input: bool = False) -> None:
+        """Times `owner.attribute`.
+
+        `counts(first_argument)` picks the calls that count; with `once_per_input` a
+        repeated call on the same input object does not count.
+        """
         inner = getattr(owner, attribute)
         previous = [None]
 
@@ -38,7 +42,7 @@ class StageTimer:
             result = inner(*args, **kwargs)
             duration = time.perf_counter() - start
             argument = args[0] if args else None
-            repeated = argument is not None and argument is previous[0]
+            repeated = once_per_input and argument is not None and argument is previous[0]
             previous[0] = argument
             if not repeated and (counts is None or counts(argument)):
                 self.samples[stage].append(duration)
@@ -61,9 +65,9 @@ def instrument(cell) -> StageTimer:
     localisers = [n for n in ("colour_filter", "cnn_localizer") if n in names]
     for name in localisers:  # per rendered frame (not the frames Piglet could not be in)
         timer.wrap(names[name], "locate", f"camera localiser ({name})",
-                   counts=lambda frame: isinstance(frame, CameraFrame))
+                   counts=lambda frame: isinstance(frame, CameraFrame), once_per_input=True)
     if "radar_filter" in names:
-        timer.wrap(names["radar_filter"], "locate", "radar filter")
+        timer.wrap(names["radar_filter"], "locate", "radar filter", once_per_input=True)
     upstream = tuple(f"camera localiser ({n})" for n in localisers)
     upstream += ("radar filter",) if "radar_filter" in names else ()
     predictor = cell.predictor

@@ -237,11 +237,17 @@ def _sweep_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes
             continue
         points = sorted((v, rows[(name, v)]["catch_rate"]) for v in values if (name, v) in rows
                         and isinstance(v, (int, float)) and not isinstance(v, bool))
+        if len(points) < 2:
+            continue  # not a numeric sweep: nothing to interpolate
         crossings[name] = crossing_values(points, PAPER_CATCH_RATE[name])
-        where = (", ".join(f"{param} = {v:.3g}" for v in crossings[name])
-                 or "not within the swept values")
-        lines += ["", f"{name} reaches the paper's {PAPER_CATCH_RATE_TEXT[name]} at {where} "
-                  "(linear interpolation between swept values)."]
+        paper = PAPER_CATCH_RATE_TEXT[name]
+        if crossings[name]:
+            where = ", ".join(f"{param} = {v:.3g}" for v in crossings[name])
+            text = (f"{name} reaches the paper's {paper} at {where} (linear interpolation "
+                    "between swept values).")
+        else:
+            text = f"{name} does not reach the paper's {paper} within the swept values."
+        lines += ["", text]
     figure = f"sweep_{param.replace('.', '_')}.png"
     lines += ["", f"![catch rate against {param}]({figure})"]
     summary = {"param": param, "paper_rate_reached_at": crossings,

@@ -5,6 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")"
 DC=../../.venv/bin/drake-catch
 $DC experiment catch-rate --out catch_rate --throws 200 --playbacks 2
+# tof's 400 throws are the catch-rate run's oracle throws (the same seeds and scenario):
+# here its records.jsonl was started from those records, and the run found them done.
+# Run in an empty folder, it simulates them again and writes the same records.
 $DC experiment tof --out tof --throws 200 --playbacks 1
 $DC experiment sweep --out sweep_latency --param latency_s --values 0 0.05 0.1 0.15 0.2 \
     --pipelines oracle colour+ekf --throws 10 --playbacks 1
@@ -12,3 +15,6 @@ $DC experiment sweep --out sweep_drag --param drag_coefficient --values 0 0.25 0
     --pipelines colour+ballistic --throws 10 --playbacks 1
 # Timings: alone on an idle machine.
 $DC experiment latency --out latency --throws 2
+# Diagnosis of the ballistic fit: a drag-free Piglet, with and without the radar's points.
+$DC experiment sweep --out sweep_radar_no_drag --scenario drag0.yaml --param perception.radar \
+    --values true false --pipelines colour+ballistic --throws 10 --playbacks 0
