@@ -10,10 +10,7 @@ import pytest
 
 from drake_catch.judge import ThrowOutcome
 
-
-def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "drake_catch.cli", *args],
-                          capture_output=True, text=True, cwd=cwd, timeout=600)
+from cli_runner import run_cli
 
 
 @pytest.fixture(scope="module")

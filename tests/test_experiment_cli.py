@@ -12,12 +12,9 @@ import pytest
 from drake_catch import __version__
 from drake_catch.experiments.journal import Journal
 
+from cli_runner import run_cli
+
 EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256"}
-
-
-def run_cli(*args, timeout=900):
-    return subprocess.run([sys.executable, "-m", "drake_catch.cli", *args],
-                          capture_output=True, text=True, timeout=timeout)
 
 
 def assert_one_line_error(result, fragment):

@@ -2,7 +2,6 @@
 
 import json
 
-import engine_faults
 import pytest
 
 from drake_catch.experiments.engine import run_jobs
@@ -14,6 +13,8 @@ from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.seeds import HELD_OUT_START, block_name, seeds_per_distance
 from drake_catch.experiments.statistics import summarise, wilson_interval
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+
+import engine_faults
 
 YAML = dump_scenario(Scenario())
 

@@ -3,13 +3,14 @@
 import os
 from pathlib import Path
 
-import engine_faults
 import pytest
 
 from drake_catch.experiments.engine import run_jobs
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal
 from drake_catch.scenario import Scenario, dump_scenario
+
+import engine_faults
 
 ray = pytest.importorskip("ray")
 YAML = dump_scenario(Scenario())

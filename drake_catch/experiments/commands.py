@@ -133,13 +133,16 @@ def run_experiment(args) -> int:
         return _run_latency(args, manifest)
 
     from drake_catch.experiments.engine import run_jobs
-    from drake_catch.experiments.journal import Journal
+    from drake_catch.experiments.journal import Journal, JournalError
     from drake_catch.experiments.playbacks import write_playbacks
     from drake_catch.experiments.report import build_report, load_results
 
     jobs = plan_jobs(manifest)
-    records = run_jobs(jobs, Journal(args.out / RECORDS), workers=args.workers,
-                       ray_address=args.ray, description=kind)
+    try:
+        records = run_jobs(jobs, Journal(args.out / RECORDS), workers=args.workers,
+                           ray_address=args.ray, description=kind)
+    except JournalError as error:
+        raise UsageError(str(error)) from None
     if args.playbacks:
         _, records, _ = load_results(args.out)
         write_playbacks(args.out, scenario_yaml, records, pipelines, args.playbacks)

@@ -54,6 +54,14 @@ def simulate_job(job: ThrowJob, cells: dict) -> dict:
     return experiment_record(job, throw, cell.simulate(throw), cell.scenario)
 
 
+def _scenario_hash(job: ThrowJob) -> str | None:
+    """The hash of the job's scenario, or None when the scenario cannot be built."""
+    try:
+        return scenario_sha256(job.scenario())
+    except Exception:
+        return None
+
+
 def run_guarded(function: JobFunction, job: ThrowJob, cells: dict) -> dict:
     """The job's record, or an error record if the throw raised (the run goes on)."""
     try:
@@ -61,11 +69,7 @@ def run_guarded(function: JobFunction, job: ThrowJob, cells: dict) -> dict:
     except Exception as error:  # A failed throw is recorded, not fatal.
         lines = str(error).strip().splitlines()
         message = f"{type(error).__name__}: {lines[0] if lines else ''}".strip()
-        try:
-            scenario_hash = scenario_sha256(job.scenario())
-        except Exception:
-            scenario_hash = None
-        record = error_record(job, message, scenario_hash)
+        record = error_record(job, message, _scenario_hash(job))
         record["traceback"] = traceback.format_exc(limit=4)
         return record
 
@@ -99,11 +103,8 @@ class _Worker:
 
 
 def _died_record(job: ThrowJob, detail: str) -> dict:
-    try:
-        scenario_hash = scenario_sha256(job.scenario())
-    except Exception:
-        scenario_hash = None
-    return error_record(job, f"worker died twice during this throw ({detail})", scenario_hash)
+    return error_record(job, f"worker died twice during this throw ({detail})",
+                        _scenario_hash(job))
 
 
 def _run_local(jobs: list[ThrowJob], function: JobFunction, workers: int,

@@ -12,6 +12,10 @@ import os
 from pathlib import Path
 
 
+class JournalError(ValueError):
+    """A results file that is not an experiment's; the message is one line."""
+
+
 class Journal:
     """An append-only JSON Lines file of records, each with a unique `job` key."""
 
@@ -31,10 +35,10 @@ class Journal:
             try:
                 record = json.loads(line)
             except json.JSONDecodeError:
-                raise ValueError(f"{self.path}: line {len(records) + 1} is not a JSON "
+                raise JournalError(f"{self.path}: line {len(records) + 1} is not a JSON "
                                  "record; the file is not an experiment's results") from None
             if not isinstance(record, dict) or "job" not in record:
-                raise ValueError(f"{self.path}: line {len(records) + 1} has no 'job' key; "
+                raise JournalError(f"{self.path}: line {len(records) + 1} has no 'job' key; "
                                  "the file is not an experiment's results")
             records.append(record)
             good_length = position

@@ -6,7 +6,7 @@ ours, and `oracle` the ground truth behind the same latency: the limit of the ce
 
 from __future__ import annotations
 
-from drake_catch.scenario import Scenario, ScenarioError
+from drake_catch.scenario import Scenario, ScenarioError, resolve_localizer
 
 # name -> (perception.localizer, predictor.name)
 PIPELINES: dict[str, tuple[str, str]] = {
@@ -41,7 +41,6 @@ def apply_pipeline(scenario: Scenario, name: str) -> Scenario:
 
 def pipeline_of(scenario: Scenario) -> str:
     """The pipeline name of a scenario's localiser and predictor, or 'localiser+predictor'."""
-    from drake_catch.scenario import resolve_localizer
     pair = (resolve_localizer(scenario), scenario.predictor.name)
     for name, value in PIPELINES.items():
         if value == pair:

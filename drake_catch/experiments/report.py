@@ -10,7 +10,7 @@ import io
 import json
 from pathlib import Path
 
-from drake_catch.experiments.journal import Journal
+from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, read_manifest
 from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
 from drake_catch.experiments.plans import plan_jobs
@@ -50,7 +50,7 @@ def load_results(folder: Path) -> tuple[dict, list[dict], int]:
         raise ReportError(f"{folder}: no experiment.json; not an experiment folder")
     try:
         stored = {r["job"]: r for r in Journal(folder / RECORDS).load()}
-    except ValueError as error:
+    except JournalError as error:
         raise ReportError(str(error)) from None
     jobs = plan_jobs(manifest)
     records = [stored[job.key] for job in jobs if job.key in stored]

@@ -58,20 +58,16 @@ def sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _write_atomically(path: Path, data: bytes) -> None:
-    write_bytes_atomically(path, data)
-
-
 def write_shard(path: Path, arrays: dict[str, np.ndarray]) -> str:
     """Writes one compressed shard atomically; returns its SHA-256."""
     buffer = io.BytesIO()
     np.savez_compressed(buffer, **arrays)
-    _write_atomically(path, buffer.getvalue())
+    write_bytes_atomically(path, buffer.getvalue())
     return hashlib.sha256(buffer.getvalue()).hexdigest()
 
 
 def write_manifest(folder: Path, manifest: dict) -> None:
-    _write_atomically(folder / MANIFEST, (json.dumps(manifest, indent=1) + "\n").encode())
+    write_bytes_atomically(folder / MANIFEST, (json.dumps(manifest, indent=1) + "\n").encode())
 
 
 def read_manifest(folder: Path) -> dict:

@@ -16,7 +16,11 @@ from drake_catch.sensors.camera_model import NoFrame
 
 
 class FrameLocalizer(LeafSystem):
-    """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`."""
+    """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`.
+
+    Subclasses define `locate(frame) -> Detection | NoDetection`, Piglet's location in one
+    frame.
+    """
 
     def __init__(self):
         super().__init__()
@@ -26,10 +30,6 @@ class FrameLocalizer(LeafSystem):
             "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.CAMERA)),
             self._calc_detection,
             prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
-
-    def locate(self, frame) -> Detection | NoDetection:
-        """Piglet's location in one frame; subclasses implement it."""
-        raise NotImplementedError
 
     def _calc_detection(self, context, output) -> None:
         frame = self._frame.Eval(context)
