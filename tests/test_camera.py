@@ -10,8 +10,10 @@ from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import (
     CameraFrame,
     OutOfViewFrame,
+    add_colour_noise,
     apply_motion_blur,
     blur_kernel,
+    depth_noise_field,
     depth_rms_m,
 )
 
@@ -29,6 +31,34 @@ def test_depth_rms_model_matches_facts():
     config = CameraConfig()
     for z, rms in FACTS_RMS_M.items():
         assert float(depth_rms_m(np.array(z), config)) == pytest.approx(rms, abs=0.001)
+
+
+def test_depth_noise_has_the_rms_models_spread_at_each_depth():
+    config = CameraConfig()
+    depth = np.where(np.arange(480)[:, None] < 240, 2.0, 4.0) * np.ones((480, 640), np.float32)
+    noise = depth_noise_field(np.random.default_rng(3), depth.astype(np.float32), config)
+    for z in (2.0, 4.0):
+        sample, rms = noise[depth == z], float(depth_rms_m(np.array(z), config))
+        # 153600 draws: the standard error of the spread is 0.2 %.
+        assert np.std(sample) == pytest.approx(rms, rel=0.02)
+        assert abs(np.mean(sample)) < 0.01 * rms
+
+
+def test_colour_noise_is_rounded_gaussian_and_saturates():
+    rng = np.random.default_rng(4)
+    grey = np.full((480, 640, 3), 128, np.uint8)
+    difference = add_colour_noise(rng, grey, 2.0).astype(float) - 128
+    # Rounding adds a uniform error of variance 1/12 to the Gaussian's 4.
+    for channel in range(3):
+        spread = np.std(difference[..., channel])
+        assert spread == pytest.approx(math.sqrt(4 + 1 / 12), rel=0.01)
+    assert abs(np.mean(difference)) < 0.01
+    assert np.all(difference == np.round(difference))
+    white = add_colour_noise(rng, np.full((10, 10, 3), 255, np.uint8), 2.0)
+    black = add_colour_noise(rng, np.zeros((10, 10, 3), np.uint8), 2.0)
+    assert white.min() < 255 and black.max() > 0 and white.dtype == black.dtype == np.uint8
+    again = add_colour_noise(np.random.default_rng(4), grey, 2.0)
+    assert np.array_equal(again.astype(float) - 128, difference)
 
 
 @pytest.fixture(scope="module")

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from drake_catch.contracts import Detection, Sensor, Track
+from drake_catch.frames import GRAVITY_M_S2
 from drake_catch.prediction.ballistic import ballistic_intercept, robust_ballistic_fit
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig
-from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
+from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
 
 K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
@@ -102,3 +103,19 @@ def test_ekf_error_300_ms_before_arrival_is_at_most_half_the_ballistic_fits(ekf_
                                 float(np.linalg.norm(np.subtract(answer[0], truth))))
     ekf_median, ballistic_median = np.median(errors["ekf"]), np.median(errors["ballistic"])
     assert ekf_median <= 0.5 * ballistic_median, (ekf_median, ballistic_median)
+
+
+def test_ekf_crossing_matches_the_analytic_drag_free_flight_and_a_fine_integration():
+    p, v = np.array([0.3, 1.5, 5.5]), np.array([-0.3, 3.0, -6.5])
+    # Drag-free: Z is linear in time, X and Y follow from it in closed form.
+    t = (-0.4 - p[2]) / v[2]
+    crossing = DragEkf._crossing(np.array([*p, *v, 0.0]))
+    assert crossing.time_to_cross_s == pytest.approx(t, abs=1e-9)
+    expected = p[:2] + v[:2] * t + np.array([0.0, -0.5 * GRAVITY_M_S2 * t * t])
+    assert np.allclose(crossing.position_m[:2], expected, atol=1e-8)
+    # With drag: the same as RK4 at a 1 ms step, to well below a micrometre.
+    k = 0.05
+    fine = propagate_to_plane(p, v, k, -0.4, step_s=0.001)
+    coarse = DragEkf._crossing(np.array([*p, *v, k]))
+    assert np.allclose(coarse.position_m, fine.position_m, atol=1e-7)
+    assert coarse.time_to_cross_s == pytest.approx(fine.time_to_cross_s, abs=1e-8)

@@ -26,6 +26,10 @@ from drake_catch.world.aerodynamics import propagate_to_plane
 # Used when a detection carries no covariance: 5 cm per axis [m].
 DEFAULT_POSITION_STD_M = 0.05
 _MAX_STEP_S = 0.01
+# RK4 step of the predicted flight to the plane: over a 1.5 s drag flight, 20 ms steps
+# land within 1e-9 m of 5 ms steps (far below the 1e-4 finite-difference step of the
+# intercept's sigma), at a quarter of the cost [s].
+_CROSSING_STEP_S = 0.02
 # Detections this close to the interception plane, or behind it, are not used [m].
 _BEHIND_PLANE_MARGIN_M = 0.2
 
@@ -167,7 +171,8 @@ class DragEkf:
 
     @staticmethod
     def _crossing(x: np.ndarray):
-        return propagate_to_plane(x[:3], x[3:6], float(max(x[6], 0.0)), INTERCEPTION_PLANE_Z_M)
+        return propagate_to_plane(x[:3], x[3:6], float(max(x[6], 0.0)), INTERCEPTION_PLANE_Z_M,
+                                  step_s=_CROSSING_STEP_S)
 
     def intercept_std_m(self, result: FilterResult, base=None) -> float:
         """1-sigma of the predicted (X, Y) on the plane, worst axis.

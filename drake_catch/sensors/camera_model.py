@@ -11,7 +11,9 @@ and applies, each switchable in CameraConfig:
 - depth noise: Gaussian with the D435 RMS model sigma = z^2 * subpixel / (f * B);
 - colour noise: Gaussian, in 8-bit levels;
 - capture latency: a frame becomes available `capture_latency_s` after capture.
-Every draw comes from the throw's seed and the frame number.
+Every draw comes from the throw's seed and the frame number. The per-pixel noise fields
+come from OpenCV's generator seeded from that draw: a full frame of normals costs a
+third of what numpy's takes, and the noise is a third of the camera model's time.
 
 A localiser that looks only for Piglet (the colour filter) learns nothing from a frame in
 which Piglet cannot be in view, so unless `render_every_frame` is set such a frame is
@@ -104,6 +106,34 @@ def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) 
 def depth_rms_m(depth_m: np.ndarray, config: CameraConfig) -> np.ndarray:
     """The D435's RMS depth error at each depth (FACTS.md)."""
     return depth_m**2 * config.depth_subpixel / (config.depth_focal_px * config.baseline_m)
+
+
+def seed_opencv_rng(rng: np.random.Generator) -> None:
+    """Seeds OpenCV's (per-thread) generator from rng, so cv2.randn is reproducible."""
+    cv2.setRNGSeed(int(rng.integers(1, 2**31 - 1)))
+
+
+def depth_noise_field(rng: np.random.Generator, depth_m: np.ndarray,
+                      config: CameraConfig) -> np.ndarray:
+    """Zero-mean Gaussian depth errors with the D435's RMS at each pixel's depth [m]."""
+    noise = np.empty(depth_m.shape, np.float32)
+    seed_opencv_rng(rng)
+    cv2.randn(noise, 0.0, 1.0)
+    noise *= depth_rms_m(depth_m, config)
+    return noise
+
+
+def add_colour_noise(rng: np.random.Generator, colour: np.ndarray, std: float) -> np.ndarray:
+    """Adds Gaussian noise of `std` 8-bit levels and rounds, saturating at 0 and 255.
+
+    The image is integer, so rounding the sum equals adding the rounded noise: the
+    noise is drawn straight into int16 and added with saturation.
+    """
+    noise = np.empty(colour.shape, np.int16)
+    seed_opencv_rng(rng)
+    # One channel: cv2.randn gives a multi-channel image std only in its first channel.
+    cv2.randn(noise.reshape(colour.shape[0], -1), 0.0, float(std))
+    return cv2.add(colour, noise, dtype=cv2.CV_8U)
 
 
 def blur_kernel(blur_px: np.ndarray) -> np.ndarray | None:
@@ -225,15 +255,10 @@ class CameraModel(SeededSystem):
         # from the scene itself, then add the (per-pixel) noise to what remains.
         invalid = invalidate_depth(depth, c) <= 0 if c.invalid_depth else depth <= 0
         if c.depth_noise:
-            noise = rng.standard_normal(depth.shape, dtype=np.float32)
-            depth = depth + noise * depth_rms_m(depth, c)
+            depth = depth + depth_noise_field(rng, depth, c)
         depth[invalid] = 0.0
         if c.colour_noise and c.colour_noise_std > 0:
-            noise = rng.standard_normal(colour.shape, dtype=np.float32)
-            noise *= np.float32(c.colour_noise_std)
-            noise += colour
-            noise += np.float32(0.5)
-            colour = np.clip(noise, 0, 255, out=noise).astype(np.uint8)
+            colour = add_colour_noise(rng, np.ascontiguousarray(colour), c.colour_noise_std)
         return colour, depth
 
     def _capture(self, context, state) -> None:
