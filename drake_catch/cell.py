@@ -56,6 +56,7 @@ from drake_catch.prediction.ballistic import make_ballistic_predictor
 from drake_catch.prediction.cnn import make_cnn_predictor
 from drake_catch.prediction.ekf import make_ekf_predictor
 from drake_catch.prediction.oracle import OraclePredictor
+from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.results import ThrowResult, summarise_perception
 from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario, ScenarioError, resolve_localizer
 from drake_catch.seeding import SeededSystem
@@ -298,7 +299,10 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             raise ScenarioError(f"predictor.name = {name!r} needs a localiser; "
                                 "perception.localizer = 'none' gives it no track")
         factory = {"ballistic": lambda: make_ballistic_predictor(scenario.predictor),
-                   "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag),
+                   "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag, PublishPolicy(
+                       scenario.predictor.ekf, scenario.controller,
+                       tuple(scenario.robot.home_xy_m),
+                       scenario.predictor.latency.bounds_s()[1])),
                    "cnn": lambda: make_cnn_predictor(scenario.predictor)}[name]
         predictor = builder.AddNamedSystem(f"{name}_predictor", factory())
         builder.Connect(track.GetOutputPort("track"), predictor.GetInputPort("track"))

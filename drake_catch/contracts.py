@@ -22,6 +22,19 @@ class Sensor(enum.Enum):
 
 
 @dataclass(frozen=True)
+class RadialVelocity:
+    """A Doppler measurement: speed along the line of sight from the sensor's origin.
+
+    Negative when approaching. A pulsed radar knows it only modulo `period_m_s`
+    (2 v_max: faster targets alias); 0 means unambiguous.
+    """
+
+    value_m_s: float
+    std_m_s: float
+    period_m_s: float = 0.0
+
+
+@dataclass(frozen=True)
 class Detection:
     """One located Piglet: when the sensor captured it, where, and by which sensor."""
 
@@ -30,6 +43,10 @@ class Detection:
     sensor: Sensor
     # Optional 3x3 position covariance [m^2], row-major, when the localiser knows it.
     covariance_m2: tuple[float, ...] | None = None
+    # Where the sensor was believed to be (paper frame) [m], when the localiser says.
+    sensor_position_m: tuple[float, float, float] | None = None
+    # The radar's Doppler reading of the same target, when the sensor measures one.
+    radial_velocity: RadialVelocity | None = None
 
 
 @dataclass(frozen=True)

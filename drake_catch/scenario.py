@@ -136,14 +136,27 @@ class LatencyConfig:
 
     preset "paper": each estimate takes a time drawn uniformly from 128-176 ms (the
     paper's measurement), and the pipeline works on one estimate at a time: inputs that
-    arrive while it is busy wait for the next cycle. preset "fixed": every estimate
-    takes `fixed_s`, and estimates overlap. "fixed" with 0 is the physical limit.
+    arrive while it is busy wait for the next cycle. preset "measured": the same, with
+    our own chain's compute time (localisers and predictor per estimate, timed by
+    `drake-catch experiment latency`; the defaults are colour + EKF's median and 95th
+    percentile on a 2-core machine, examples/results/latency). preset "fixed": every
+    estimate takes `fixed_s`, and estimates overlap. "fixed" with 0 is the physical limit.
     """
 
     preset: str = "paper"
     fixed_s: float = 0.0
     paper_min_s: float = 0.128
     paper_max_s: float = 0.176
+    measured_min_s: float = 0.0073
+    measured_max_s: float = 0.0103
+
+    def bounds_s(self) -> tuple[float, float]:
+        """The least and the most one estimate takes under this preset [s]."""
+        if self.preset == "paper":
+            return self.paper_min_s, self.paper_max_s
+        if self.preset == "measured":
+            return self.measured_min_s, self.measured_max_s
+        return self.fixed_s, self.fixed_s
 
 
 @dataclass
@@ -166,9 +179,30 @@ class EkfConfig:
     radar_covariance_scale: float = 4.0
     # Initial velocity uncertainty [m/s].
     initial_velocity_std_m_s: float = 2.0
-    # Publish only once the predicted intercept is known this well (1 sigma, worst
-    # axis) [m]: earlier estimates would send the arm astray.
+    # Publish once the predicted intercept is known this well (1 sigma, worst axis) [m].
     publish_intercept_std_m: float = 0.10
+    # deadline: publish earlier too, once the arm must start moving to arrive in time
+    # and moving beats staying home (prediction/publish_policy.py); sigma: only below
+    # publish_intercept_std_m.
+    publish_policy: str = "deadline"
+    # Slack kept for the arm under the deadline rule [s], and how close to the point
+    # counts as arrived [m] (half the basket's 7.5 cm opening).
+    deadline_margin_s: float = 0.1
+    # Never send the arm after an estimate less certain than this (1 sigma) [m].
+    deadline_max_std_m: float = 0.2
+    arrival_tolerance_m: float = 0.0375
+    # A run of this many rejected detections restarts the filter from them; a flight
+    # that stops coming in restarts it from the last restart_window detections.
+    restart_after_rejections: int = 5
+    restart_window: int = 8
+    # The camera's pixels lie on the surface facing it. For a sphere of radius r seen
+    # head-on, half of the pixels of its disc lie within 0.71 r of its front: the median
+    # depth is 0.71 r in front of the centre. Piglet's body: r = 0.052-0.06 m
+    # (models/piglet.sdf), so 0.04 m.
+    camera_surface_offset_m: float = 0.04
+    # Fuse the radar's Doppler reading, gated at chi-square 1 dof, 99.9 %.
+    use_radial_velocity: bool = True
+    radial_velocity_gate_chi2: float = 10.83
 
 
 @dataclass
@@ -375,7 +409,8 @@ TRACK_PREDICTORS = ("ballistic", "ekf", "cnn")
 LOCALIZERS = ("auto", "colour", "cnn", "none")
 # Localisers that read the camera (the radar filter always runs beside them).
 CAMERA_LOCALIZERS = ("colour", "cnn")
-LATENCY_PRESETS = ("paper", "fixed")
+LATENCY_PRESETS = ("paper", "measured", "fixed")
+PUBLISH_POLICIES = ("deadline", "sigma")
 CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
 
@@ -534,9 +569,29 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              f"one of {', '.join(PREDICTORS)}", s.predictor.name)
     _require(s.predictor.latency.preset in LATENCY_PRESETS, where, "predictor.latency.preset",
              f"one of {', '.join(LATENCY_PRESETS)}", s.predictor.latency.preset)
-    _require(0 <= s.predictor.latency.paper_min_s <= s.predictor.latency.paper_max_s, where,
-             "predictor.latency", "0 <= paper_min_s <= paper_max_s",
-             [s.predictor.latency.paper_min_s, s.predictor.latency.paper_max_s])
+    latency = s.predictor.latency
+    for low, high in (("paper_min_s", "paper_max_s"), ("measured_min_s", "measured_max_s")):
+        bounds = [getattr(latency, low), getattr(latency, high)]
+        _require(all(math.isfinite(v) for v in bounds) and 0 <= bounds[0] <= bounds[1],
+                 where, f"predictor.latency.{low}/{high}", f"0 <= {low} <= {high}", bounds)
+    ekf = s.predictor.ekf
+    for key in ("process_acceleration_psd", "drag_prior_relative_std", "drag_random_walk",
+                "radar_covariance_scale", "initial_velocity_std_m_s", "deadline_margin_s",
+                "camera_surface_offset_m"):
+        value = getattr(ekf, key)
+        _require(math.isfinite(value) and value >= 0, where, f"predictor.ekf.{key}",
+                 "a number >= 0", value)
+    for key in ("gate_chi2", "radial_velocity_gate_chi2", "publish_intercept_std_m",
+                "arrival_tolerance_m", "deadline_max_std_m"):
+        value = getattr(ekf, key)
+        _require(math.isfinite(value) and value > 0, where, f"predictor.ekf.{key}",
+                 "a positive number", value)
+    _require(ekf.publish_policy in PUBLISH_POLICIES, where, "predictor.ekf.publish_policy",
+             f"one of {', '.join(PUBLISH_POLICIES)}", ekf.publish_policy)
+    _require(ekf.restart_after_rejections >= 2, where, "predictor.ekf.restart_after_rejections",
+             "at least 2", ekf.restart_after_rejections)
+    _require(ekf.restart_window >= 4, where, "predictor.ekf.restart_window", "at least 4",
+             ekf.restart_window)
     _require(s.predictor.min_points >= 2, where, "predictor.min_points", "at least 2",
              s.predictor.min_points)
     _require(s.perception.localizer in LOCALIZERS, where, "perception.localizer",

@@ -83,3 +83,22 @@ class VelocityController(LeafSystem):
 
 
 
+
+def time_to_reach_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, config: ControllerConfig,
+                    tolerance_m: float, step_s: float = 0.002, max_time_s: float = 2.0) -> float:
+    """How long this controller takes to bring a basket at rest within tolerance of a goal.
+
+    The same law as the controller (per-axis proportional, 1.7 m/s, 13 m/s^2), with the
+    basket following its command exactly: a lower bound on the real arm's time, which a
+    predictor uses to decide when the arm must start moving.
+    """
+    goal = np.array([goal_xy_m[0], goal_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    p = np.array([start_xy_m[0], start_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    v = np.zeros(3)
+    t = 0.0
+    while np.linalg.norm(goal - p) > tolerance_m and t < max_time_s:
+        step = plane_velocity_command(p, goal[:2], config) - v
+        v = v + clip_norm(step, config.max_acceleration_m_s2 * step_s)
+        p = p + v * step_s
+        t += step_s
+    return t

@@ -94,7 +94,9 @@ class ColourFilterLocalizer(FrameLocalizer):
                               position_m=tuple(float(v) for v in p_P), sensor=Sensor.CAMERA,
                               covariance_m2=self._covariance(median_C[2], len(result.points_C),
                                                              depth_spread,
-                                                             touches_border(result.mask)))
+                                                             touches_border(result.mask)),
+                              sensor_position_m=tuple(float(v)
+                                                      for v in self._X_PC.translation()))
         return detection, result
 
     def project(self, position_P) -> tuple[float, float]:

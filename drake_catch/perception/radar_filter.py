@@ -2,8 +2,9 @@
 
 Drop static targets (zero radial velocity, within half a velocity bin) and targets
 moving away; keep the fastest remaining (most negative radial velocity); convert it to
-the paper frame through the *believed* radar pose. An empty frame, or one with NaNs
-only, gives NoDetection.
+the paper frame through the *believed* radar pose. The detection carries the point's
+Doppler reading too, for predictors that use it. An empty frame, or one with NaNs only,
+gives NoDetection.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_catch.contracts import Detection, NoDetection, Sensor
+from drake_catch.contracts import Detection, NoDetection, RadialVelocity, Sensor
 from drake_catch.scenario import RadarConfig
 from drake_catch.sensors.radar import RadarFrame, RadarPoint
 
@@ -53,9 +54,17 @@ class RadarFilter(LeafSystem):
         if target is None:
             return NoDetection(frame.capture_time_s, Sensor.RADAR, "no moving target")
         p_R = np.array([target.x_m, target.y_m, target.z_m])
+        c = self._config
+        # Noise plus the uniform error of the velocity bins.
+        std = math.hypot(c.velocity_noise_m_s, c.velocity_resolution_m_s / math.sqrt(12.0))
+        doppler = RadialVelocity(
+            value_m_s=float(target.radial_velocity_m_s), std_m_s=std,
+            period_m_s=2.0 * c.max_velocity_m_s)
         return Detection(capture_time_s=frame.capture_time_s,
                          position_m=tuple(float(v) for v in self._X_PR @ p_R),
-                         sensor=Sensor.RADAR, covariance_m2=self._covariance(p_R))
+                         sensor=Sensor.RADAR, covariance_m2=self._covariance(p_R),
+                         sensor_position_m=tuple(float(v) for v in self._X_PR.translation()),
+                         radial_velocity=doppler)
 
     def _covariance(self, p_R: np.ndarray) -> tuple[float, ...]:
         """Range, azimuth and elevation noise mapped to Cartesian, in the paper frame."""

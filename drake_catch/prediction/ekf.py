@@ -4,22 +4,27 @@ State x = [p (3), v (3), k] in the paper frame, with dynamics p' = v,
 v' = g - k |v| v (quadratic drag, k = rho Cd A / 2m), k' = white noise. Each detection
 is fused with its own covariance (from the localiser's sensor model, or a default) and
 gated by its Mahalanobis distance. The intercept comes from integrating the drag
-dynamics forward from the filtered state. The filter reruns over the whole track on each
-update, in capture-time order, so late-arriving detections are used where they belong.
-This is how the best catching systems predict (DLR's ball catcher; CushionCatch).
+dynamics forward from the filtered state, with its 1-sigma from the state covariance.
+A radar detection's Doppler reading is fused too (line-of-sight speed, de-aliased
+against the prediction). A filter that loses the flight (a run of rejections, or a
+flight that stops coming in) restarts from the recent detections. The filter reruns
+over the whole track on each update, in capture-time order, so late-arriving detections
+are used where they belong. This is how the best catching systems predict (DLR's ball
+catcher; CushionCatch). When to publish is the PublishPolicy's decision.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_P_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.prediction.ballistic import robust_ballistic_fit
-from drake_catch.prediction.track_predictor import TrackPredictor
+from drake_catch.prediction.publish_policy import PublishPolicy
+from drake_catch.prediction.track_predictor import Prediction, TrackPredictor
 from drake_catch.scenario import EkfConfig, PredictorConfig
 from drake_catch.world.aerodynamics import propagate_to_plane
 
@@ -34,6 +39,9 @@ _CROSSING_STEP_S = 0.02
 _BEHIND_PLANE_MARGIN_M = 0.2
 
 
+_POSITION_H = np.hstack([np.eye(3), np.zeros((3, 4))])
+
+
 @dataclass(frozen=True)
 class FilterResult:
     time_s: float
@@ -41,6 +49,16 @@ class FilterResult:
     P: np.ndarray
     used: int
     rejected: int
+    restarts: int = 0
+
+
+def _joseph_update(x: np.ndarray, P: np.ndarray, H: np.ndarray, innovation: np.ndarray,
+                   R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The Kalman update in Joseph form, which keeps P symmetric positive definite."""
+    S = H @ P @ H.T + R
+    K = P @ H.T @ np.linalg.inv(S)
+    I_KH = np.eye(len(x)) - K @ H
+    return x + K @ innovation, I_KH @ P @ I_KH.T + K @ R @ K.T
 
 
 def _flow(x: np.ndarray) -> np.ndarray:
@@ -85,6 +103,19 @@ class DragEkf:
             P = Phi @ P @ Phi.T + Q
         return x, P
 
+    def _position_measurement(self, d: Detection, x: np.ndarray) -> np.ndarray:
+        """The detection, moved from the visible surface to the toy's centre.
+
+        A camera sees the surface that faces it: the median of its pixels lies in front
+        of the centre by about `camera_surface_offset_m` along the line of sight.
+        """
+        p = np.asarray(d.position_m, dtype=float)
+        offset = self._config.camera_surface_offset_m
+        if d.sensor != Sensor.CAMERA or d.sensor_position_m is None or offset == 0:
+            return p
+        line = p - np.asarray(d.sensor_position_m)
+        return p + offset * line / max(float(np.linalg.norm(line)), 1e-9)
+
     def _covariance(self, d: Detection) -> np.ndarray:
         if d.covariance_m2 is not None:
             covariance = np.asarray(d.covariance_m2, dtype=float).reshape(3, 3)
@@ -110,14 +141,12 @@ class DragEkf:
         velocity = inverse[1, 1] * variance + self._config.initial_velocity_std_m_s ** 2
         return np.concatenate([position, velocity])
 
-    def run(self, track: Track, init_points: int = 4) -> FilterResult | None:
-        """Filters the whole track; None if it is too short to start."""
-        detections = track.detections
-        if len(detections) < max(3, init_points):
-            return None
-        # Start from a robust drag-free fit of the track so far, at its first inlier,
-        # so that early ghosts and clutter cannot steer the start.
-        robust = robust_ballistic_fit(track)
+    def _start(self, detections: tuple[Detection, ...]):
+        """(x, P, t, index of the first detection to filter) from a robust drag-free fit.
+
+        The fit starts at its first inlier, so early ghosts and clutter cannot steer it.
+        """
+        robust = robust_ballistic_fit(Track(detections))
         if robust is None:
             return None
         (p0, v0, t0), inliers = robust
@@ -126,13 +155,31 @@ class DragEkf:
         p0 = p0 + v0 * t_first + 0.5 * GRAVITY_P_M_S2 * t_first**2
         v0 = v0 + GRAVITY_P_M_S2 * t_first
         t0 = detections[first].capture_time_s
-        detections = detections[first:]
         x = np.concatenate([p0, v0, [self._k0]])
-        P = np.diag([*self._fit_variances(track, inliers, t0),
+        P = np.diag([*self._fit_variances(Track(detections), inliers, t0),
                      (self._config.drag_prior_relative_std * self._k0) ** 2])
-        t, used, rejected = t0, 0, 0
-        H = np.hstack([np.eye(3), np.zeros((3, 4))])
-        for d in detections:
+        return x, P, t0, first
+
+    def run(self, track: Track, init_points: int = 4,
+            late_restart: bool = True) -> FilterResult | None:
+        """Filters the whole track; None if it is too short to start.
+
+        A filter that rejects `restart_after_rejections` detections in a row has lost
+        the flight: it restarts from those detections. One whose flight no longer
+        reaches the plane restarts from the last `restart_window` detections.
+        """
+        # In capture-time order, whatever order they arrived in (stable for ties).
+        detections = tuple(sorted(track.detections, key=lambda d: d.capture_time_s))
+        if len(detections) < max(3, init_points):
+            return None
+        start = self._start(detections)
+        if start is None:
+            return None
+        x, P, t, i = start
+        used = rejected = run = restarts = 0
+        while i < len(detections):
+            d = detections[i]
+            i += 1
             if d.position_m[2] < INTERCEPTION_PLANE_Z_M + _BEHIND_PLANE_MARGIN_M:
                 rejected += 1  # at or behind the robot: not the incoming flight
                 continue
@@ -141,33 +188,69 @@ class DragEkf:
                 if x_next[2] < INTERCEPTION_PLANE_Z_M:
                     break  # the filtered flight has reached the plane: it is over
                 x, P, t = x_next, P_next, d.capture_time_s
-            innovation = np.asarray(d.position_m) - x[:3]
-            R = self._covariance(d)
-            S = P[:3, :3] + R
-            if (used >= self._config.gate_after_updates
-                    and innovation @ np.linalg.solve(S, innovation) > self._config.gate_chi2):
-                rejected += 1
+            accepted, x, P = self._update(x, P, d,
+                                          gate=used >= self._config.gate_after_updates)
+            if accepted:
+                used, run = used + 1, 0
                 continue
-            K = P @ H.T @ np.linalg.inv(S)
-            x = x + K @ innovation
-            I_KH = np.eye(7) - K @ H
-            P = I_KH @ P @ I_KH.T + K @ R @ K.T  # Joseph form
-            x[6] = max(x[6], 0.0)  # drag cannot push forward
-            used += 1
-        return FilterResult(t, x, P, used, rejected)
+            rejected, run = rejected + 1, run + 1
+            if run >= self._config.restart_after_rejections:
+                window = detections[i - run:i]
+                restart = self._start(window)
+                if restart is not None:
+                    x, P, t, first = restart
+                    i, run, restarts = i - run + first, 0, restarts + 1
+        if (late_restart and x[5] >= 0 and restarts == 0
+                and len(detections) >= self._config.restart_window):
+            # The filtered flight no longer comes toward the robot: start again late.
+            recent = Track(detections[-self._config.restart_window:])
+            result = self.run(recent, init_points, late_restart=False)
+            if result is not None:
+                return replace(result, used=used + result.used,
+                               rejected=rejected + result.rejected, restarts=restarts + 1)
+        return FilterResult(t, x, P, used, rejected, restarts)
 
-    def intercept(self, track: Track, init_points: int = 4):
-        """((X, Y), arrival time) from the filtered state, or None."""
+    def _update(self, x: np.ndarray, P: np.ndarray, d: Detection, gate: bool = True):
+        """(accepted, x, P) after fusing one detection's position, then its Doppler."""
+        innovation = self._position_measurement(d, x) - x[:3]
+        R = self._covariance(d)
+        S = P[:3, :3] + R
+        if gate and innovation @ np.linalg.solve(S, innovation) > self._config.gate_chi2:
+            return False, x, P
+        x, P = _joseph_update(x, P, _POSITION_H, innovation, R)
+        doppler = d.radial_velocity
+        if (doppler is not None and d.sensor_position_m is not None
+                and self._config.use_radial_velocity):
+            line = x[:3] - np.asarray(d.sensor_position_m)
+            r = float(np.linalg.norm(line))
+            u = line / r
+            predicted = float(u @ x[3:6])
+            measured = doppler.value_m_s
+            if doppler.period_m_s > 0:  # the alias nearest the prediction
+                measured += doppler.period_m_s * round((predicted - measured)
+                                                      / doppler.period_m_s)
+            H = np.zeros((1, 7))
+            H[0, 0:3] = (x[3:6] - predicted * u) / r
+            H[0, 3:6] = u
+            R_v = np.array([[doppler.std_m_s ** 2]])
+            innovation_v = np.array([measured - predicted])
+            S_v = float((H @ P @ H.T + R_v)[0, 0])
+            if innovation_v[0] ** 2 / S_v <= self._config.radial_velocity_gate_chi2:
+                x, P = _joseph_update(x, P, H, innovation_v, R_v)
+        x[6] = max(x[6], 0.0)  # drag cannot push forward
+        return True, x, P
+
+    def intercept(self, track: Track, init_points: int = 4) -> Prediction | None:
+        """The predicted crossing with its 1-sigma, from the filtered state; or None."""
         result = self.run(track, init_points)
         if result is None or result.x[5] >= 0:
             return None
         crossing = self._crossing(result.x)
         if crossing is None:
             return None
-        if self.intercept_std_m(result, crossing) > self._config.publish_intercept_std_m:
-            return None  # not converged yet: an estimate now would send the arm astray
-        return ((float(crossing.position_m[0]), float(crossing.position_m[1])),
-                result.time_s + crossing.time_to_cross_s)
+        return Prediction((float(crossing.position_m[0]), float(crossing.position_m[1])),
+                          result.time_s + crossing.time_to_cross_s,
+                          self.intercept_std_m(result, crossing))
 
     @staticmethod
     def _crossing(x: np.ndarray):
@@ -193,8 +276,9 @@ class DragEkf:
         return float(np.sqrt(np.max(np.diag(J @ result.P @ J.T))))
 
 
-def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float) -> TrackPredictor:
-    """The drag-aware EKF on the predictor port."""
+def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float,
+                       policy: PublishPolicy) -> TrackPredictor:
+    """The drag-aware EKF on the predictor port, publishing by `policy`."""
     ekf = DragEkf(config.ekf, nominal_drag_per_m)
     return TrackPredictor("ekf", config,
-                          lambda track: ekf.intercept(track, config.min_points))
+                          lambda track: ekf.intercept(track, config.min_points), policy)

@@ -2,7 +2,8 @@
 
 An estimate computed at time t becomes available at t + latency (LatencyConfig): a
 fixed latency, or the paper's preset (128-176 ms, drawn per estimate, and one estimate
-in flight at a time: a predictor that is still busy skips new inputs). The output is the
+in flight at a time: a predictor that is still busy skips new inputs), or the same with
+our own chain's measured compute time. The output is the
 newest estimate that has become available, or NoEstimate.
 """
 
@@ -53,16 +54,16 @@ class InterceptPublisher(SeededSystem):
         return context.get_abstract_state(self._publisher_state).get_value()
 
     def busy(self, context) -> bool:
-        """With the paper preset, whether an estimate is still being computed."""
+        """With a one-at-a-time preset, whether an estimate is still being computed."""
         now = context.get_time()
-        return self._latency.preset == "paper" and any(
+        return self._latency.preset != "fixed" and any(
             e.available_time_s > now for e in self.publisher_state(context).pending)
 
     def latency_s(self, context, cycle: int) -> float:
-        if self._latency.preset == "fixed":
-            return self._latency.fixed_s
-        return float(self.generator(context, cycle).uniform(self._latency.paper_min_s,
-                                                            self._latency.paper_max_s))
+        low, high = self._latency.bounds_s()
+        if low == high:
+            return low
+        return float(self.generator(context, cycle).uniform(low, high))
 
     def publish(self, context, state, point_m: tuple[float, float], arrival_time_s: float) -> None:
         """Queues an estimate read from the inputs at the current time."""

@@ -2,12 +2,14 @@
 
 It checks its `track` input periodically; when the track holds new detections, at
 least `min_points` of them, and the pipeline is not busy (latency preset), it asks its
-estimator for an interception point and publishes it with the modelled latency.
+estimator for an interception point and publishes it with the modelled latency, if its
+publish policy (for predictors that know their uncertainty) says the point is worth it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 from pydrake.common.value import AbstractValue
 
@@ -15,17 +17,27 @@ from drake_catch.contracts import Track
 from drake_catch.prediction.publisher import InterceptPublisher
 from drake_catch.scenario import PredictorConfig
 
-# A track in; ((X, Y) on the plane, arrival time) out, or None when there is no answer.
-Estimator = Callable[[Track], "tuple[tuple[float, float], float] | None"]
+
+class Prediction(NamedTuple):
+    """A predicted crossing of the interception plane, with its 1-sigma if known."""
+
+    point_m: tuple[float, float]
+    arrival_time_s: float
+    std_m: float | None = None  # worst axis [m]
+
+
+# A track in; ((X, Y) on the plane, arrival time[, sigma]) out, or None: no answer.
+Estimator = Callable[[Track], "Prediction | tuple | None"]
 
 
 class TrackPredictor(InterceptPublisher):
     """Input `track`; output `intercept`, from the given estimator."""
 
     def __init__(self, name: str, config: PredictorConfig, estimator: Estimator,
-                 check_rate_hz: float = 200.0):
+                 policy=None, check_rate_hz: float = 200.0):
         super().__init__(name, config.latency)
         self.estimate = estimator
+        self._policy = policy
         self._min_points = config.min_points
         self._track = self.DeclareAbstractInputPort("track", AbstractValue.Make(Track()))
         self._used = self.DeclareAbstractState(AbstractValue.Make(0))
@@ -39,6 +51,15 @@ class TrackPredictor(InterceptPublisher):
             return
         state.get_mutable_abstract_state(self._used).set_value(n)
         result = self.estimate(track)
+        if result is None:
+            return
+        prediction = Prediction(*result)
+        now = context.get_time()
         # A crossing predicted in the past says nothing about this flight any more.
-        if result is not None and result[1] > context.get_time():
-            self.publish(context, state, result[0], result[1])
+        if prediction.arrival_time_s <= now:
+            return
+        if self._policy is not None and not self._policy.should_publish(
+                prediction.point_m, prediction.arrival_time_s, prediction.std_m, now,
+                published_before=self.publisher_state(context).cycles > 0):
+            return
+        self.publish(context, state, prediction.point_m, prediction.arrival_time_s)

@@ -18,3 +18,10 @@ $DC experiment latency --out latency --throws 2
 # Diagnosis of the ballistic fit: a drag-free Piglet, with and without the radar's points.
 $DC experiment sweep --out sweep_radar_no_drag --scenario drag0.yaml --param perception.radar \
     --values true false --pipelines colour+ballistic --throws 10 --playbacks 0
+# drake-catch 0.3.0 (issue 9): the sensors against ground truth on the same held-out
+# throws: the oracle, colour + EKF (paper latency, then our measured latency) and the
+# paper's ballistic fit.
+$DC experiment catch-rate --out sensors_vs_oracle --throws 200 \
+    --pipelines oracle colour+ekf colour+ballistic --playbacks 2
+$DC experiment sweep --out sweep_measured_latency --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 1

@@ -1,0 +1,227 @@
+"""The drag-aware EKF against numbers computed another way, and its publish policy."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from drake_catch.contracts import Detection, RadialVelocity, Sensor, Track
+from drake_catch.control.velocity_controller import time_to_reach_s
+from drake_catch.frames import GRAVITY_P_M_S2
+from drake_catch.prediction.ekf import DragEkf, _flow, _jacobian
+from drake_catch.prediction.publish_policy import PublishPolicy
+from drake_catch.scenario import (
+    AerodynamicsConfig,
+    ControllerConfig,
+    EkfConfig,
+    Scenario,
+    ScenarioError,
+    ThrowConfig,
+    validate_scenario,
+)
+from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
+from drake_catch.world.thrower import sample_throw
+
+K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
+TIMES = np.arange(0.0, 0.6, 1 / 30)
+
+
+def _flight(seed: int, k: float = K, distance_m: float = 6.70):
+    return sample_throw(ThrowConfig(), distance_m, [0.0, 0.3], k, seed=seed)
+
+
+def _detections(throw, k, times, std_m, rng, sensor=Sensor.CAMERA):
+    covariance = tuple((std_m**2 * np.eye(3)).ravel())
+    out = []
+    for t in times:
+        p, _ = propagate(throw.position_m, throw.velocity_m_s, k, float(t))
+        noisy = p + rng.normal(0.0, std_m, 3) if std_m else p
+        out.append(Detection(float(t), tuple(map(float, noisy)), sensor, covariance))
+    return out
+
+
+def test_jacobian_matches_finite_differences_of_the_flow():
+    x = np.array([0.1, 1.2, 4.0, -0.4, 3.1, -7.5, 0.03])
+    numeric = np.zeros((7, 7))
+    for i in range(7):
+        step = np.zeros(7)
+        step[i] = 1e-6
+        numeric[:, i] = (_flow(x + step) - _flow(x - step)) / 2e-6
+    assert np.allclose(_jacobian(x), numeric, atol=1e-7)
+
+
+def test_without_drag_or_process_noise_the_filter_is_the_weighted_least_squares_fit():
+    config = EkfConfig(process_acceleration_psd=0.0, drag_random_walk=0.0,
+                       gate_chi2=1e9, camera_surface_offset_m=0.0)
+    ekf = DragEkf(config, 0.0)  # k = 0 with zero prior spread: drag-free
+    rng = np.random.default_rng(2)
+    throw = _flight(4, k=0.0)
+    detections = _detections(throw, 0.0, TIMES, 0.0, rng)
+    # Different noise per point, so that the weighting matters.
+    stds = rng.uniform(0.01, 0.05, len(detections))
+    detections = tuple(dataclasses.replace(
+        d, position_m=tuple(np.asarray(d.position_m) + rng.normal(0, s, 3)),
+        covariance_m2=tuple((s**2 * np.eye(3)).ravel())) for d, s in zip(detections, stds))
+    result = ekf.run(Track(detections))
+    # The same problem in one solve: the start's prior plus every detection, on the
+    # unknown (p, v) at the start time; gravity known.
+    x0, P0, t0, first = ekf._start(detections)
+    rows, rhs, weights = [np.eye(6)], [x0[:6]], [np.linalg.inv(P0[:6, :6])]
+    for d, s in zip(detections[first:], stds[first:]):
+        dt = d.capture_time_s - t0
+        rows.append(np.hstack([np.eye(3), dt * np.eye(3)]))
+        rhs.append(np.asarray(d.position_m) - 0.5 * GRAVITY_P_M_S2 * dt * dt)
+        weights.append(np.eye(3) / s**2)
+    normal = sum(A.T @ W @ A for A, W in zip(rows, weights))
+    theta = np.linalg.solve(normal, sum(A.T @ W @ b for A, W, b in zip(rows, weights, rhs)))
+    dt = result.time_s - t0
+    p = theta[:3] + theta[3:] * dt + 0.5 * GRAVITY_P_M_S2 * dt * dt
+    v = theta[3:] + GRAVITY_P_M_S2 * dt
+    assert np.allclose(result.x[:3], p, atol=1e-6)
+    assert np.allclose(result.x[3:6], v, atol=1e-6)
+
+
+def test_normalised_estimation_error_is_within_its_chi_square_bounds():
+    # Flights with exactly the filter's model: drag at the nominal k, 2 cm noise, no
+    # unmodelled acceleration, so the process noise is switched off too.
+    config = EkfConfig(process_acceleration_psd=0.0, drag_random_walk=1e-6,
+                       camera_surface_offset_m=0.0)
+    ekf = DragEkf(config, K)
+    nees = []
+    for seed in range(60):
+        rng = np.random.default_rng(100 + seed)
+        throw = _flight(seed, distance_m=(5.12, 6.70)[seed % 2])
+        result = ekf.run(Track(tuple(_detections(throw, K, TIMES, 0.02, rng))))
+        p, v = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+        error = result.x[:6] - np.concatenate([p, v])
+        nees.append(error @ np.linalg.solve(result.P[:6, :6], error))
+    # Mean of 60 chi-square(6) draws: 95 % of such means lie in [4.7, 7.5].
+    assert 4.7 <= np.mean(nees) <= 7.5
+
+
+def test_a_filter_started_on_ghosts_restarts_on_the_flight():
+    rng = np.random.default_rng(5)
+    throw = _flight(7)
+    flight = _detections(throw, K, TIMES, 0.02, rng)
+    # Five consistent ghost points first (a reflection moving the wrong way), so the
+    # robust start locks onto them if it must choose among the first points.
+    ghosts = [Detection(float(t), (1.0 + t, 0.2, 3.0 + 0.5 * t), Sensor.RADAR,
+                        tuple((0.02**2 * np.eye(3)).ravel())) for t in TIMES[:5] - 0.2]
+    ekf = DragEkf(EkfConfig(), K)
+    locked = ekf.run(Track(tuple(ghosts + flight[:8])))
+    result = ekf.run(Track(tuple(ghosts + flight)))
+    truth, _ = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+    assert result.restarts >= 1
+    assert np.linalg.norm(result.x[:3] - truth) < 0.05
+    assert locked is not None
+
+
+def test_out_of_order_detections_give_the_same_estimate_as_sorted_ones():
+    rng = np.random.default_rng(6)
+    detections = _detections(_flight(8), K, TIMES, 0.02, rng)
+    shuffled = list(detections)
+    rng.shuffle(shuffled)
+    ekf = DragEkf(EkfConfig(), K)
+    a, b = ekf.intercept(Track(tuple(detections))), ekf.intercept(Track(tuple(shuffled)))
+    assert a == b
+
+
+RADAR_POSITION_M = np.array([0.08, -0.05, 0.0])
+
+
+def _radar_track(throw, rng, period_m_s, alias: float):
+    """Radar detections (5 cm) with Doppler readings (0.15 m/s), shifted by `alias`."""
+    radar = RADAR_POSITION_M
+    plain, doppler = [], []
+    for d in _detections(throw, K, TIMES, 0.05, rng, Sensor.RADAR):
+        p, v = propagate(throw.position_m, throw.velocity_m_s, K, d.capture_time_s)
+        u = (p - radar) / np.linalg.norm(p - radar)
+        reading = float(u @ v + rng.normal(0.0, 0.15)) + alias
+        base = dataclasses.replace(d, sensor_position_m=tuple(radar))
+        plain.append(base)
+        doppler.append(dataclasses.replace(
+            base, radial_velocity=RadialVelocity(reading, 0.15, period_m_s)))
+    return Track(tuple(plain)), Track(tuple(doppler))
+
+
+def test_doppler_cuts_the_velocity_error_along_the_line_of_sight():
+    ekf = DragEkf(EkfConfig(), K)
+    errors, sigmas = {"plain": [], "doppler": []}, {"plain": [], "doppler": []}
+    for seed in range(20):
+        throw = _flight(seed)
+        plain, doppler = _radar_track(throw, np.random.default_rng(seed), 0.0, 0.0)
+        for name, track in (("plain", plain), ("doppler", doppler)):
+            result = ekf.run(track)
+            p, v = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+            u = (p - RADAR_POSITION_M) / np.linalg.norm(p - RADAR_POSITION_M)
+            errors[name].append(float(u @ (result.x[3:6] - v)))
+            sigmas[name].append(float(np.sqrt(u @ result.P[3:6, 3:6] @ u)))
+    rms = {name: float(np.sqrt(np.mean(np.square(e)))) for name, e in errors.items()}
+    assert rms["doppler"] < 0.8 * rms["plain"]
+    assert np.median(sigmas["doppler"]) < 0.6 * np.median(sigmas["plain"])
+
+
+def test_an_aliased_doppler_reading_gives_the_same_estimate():
+    throw = _flight(3)
+    _, direct = _radar_track(throw, np.random.default_rng(1), 16.2, 0.0)
+    _, aliased = _radar_track(throw, np.random.default_rng(1), 16.2, -16.2)
+    ekf = DragEkf(EkfConfig(), K)
+    assert np.allclose(ekf.run(direct).x, ekf.run(aliased).x)
+
+
+POLICY = PublishPolicy(EkfConfig(), ControllerConfig(), (0.0, 0.3), latency_s=0.176)
+
+
+@pytest.mark.parametrize("std_m, arrival_s, published, expected", [
+    (0.05, 1.0, False, True),  # known well enough
+    (None, 1.0, False, True),  # a predictor without a sigma
+    (math.inf, 0.5, True, False),  # no sigma at all
+    (0.15, 1.0, False, False),  # uncertain, and there is still time
+    (0.15, 0.5, False, True),  # uncertain, but the arm must start now
+    (0.25, 0.6, False, False),  # moving would not beat staying home (0.2 m away)
+    (0.15, 1.0, True, True),  # after the first, every estimate refines the goal
+    (0.25, 1.0, True, False),  # but none less certain than deadline_max_std_m
+])
+def test_publish_policy(std_m, arrival_s, published, expected):
+    assert POLICY.should_publish((0.0, 0.1), arrival_s, std_m, 0.0, published) is expected
+
+
+def test_the_sigma_policy_publishes_only_below_its_threshold():
+    policy = dataclasses.replace(POLICY, config=EkfConfig(publish_policy="sigma"))
+    assert not policy.should_publish((0.0, 0.1), 0.3, 0.15, 0.0, True)
+    assert policy.should_publish((0.0, 0.1), 0.3, 0.09, 0.0, False)
+
+
+def test_time_to_reach_matches_the_closed_form_without_an_acceleration_limit():
+    config = ControllerConfig(max_acceleration_m_s2=1e9)
+    # Saturated at 1.7 m/s until the proportional command drops below it, then an
+    # exponential approach at 8/s down to the tolerance.
+    d, tolerance = 0.4, 0.03
+    knee = config.max_speed_m_s / config.gain_per_s
+    expected = (d - knee) / config.max_speed_m_s + math.log(knee / tolerance) / config.gain_per_s
+    got = time_to_reach_s(np.zeros(2), np.array([d, 0.0]), config, tolerance, step_s=1e-4)
+    assert got == pytest.approx(expected, abs=0.003)
+
+
+@pytest.mark.parametrize("key, value", [
+    ("latency.measured_min_s", -0.01), ("latency.paper_max_s", math.nan),
+    ("latency.measured_max_s", math.inf), ("ekf.radar_covariance_scale", -1.0),
+    ("ekf.publish_intercept_std_m", 0.0), ("ekf.publish_policy", "sometimes"),
+    ("ekf.restart_window", 2), ("ekf.camera_surface_offset_m", math.nan),
+])
+def test_bad_predictor_settings_are_scenario_errors(key, value):
+    scenario = Scenario()
+    section, name = key.split(".")
+    setattr(getattr(scenario.predictor, section), name, value)
+    with pytest.raises(ScenarioError, match=name):
+        validate_scenario(scenario)
+
+
+def test_a_flight_that_stops_coming_in_restarts_once_from_the_recent_detections():
+    # Points that recede (+Z): no start can make them an incoming flight.
+    receding = tuple(Detection(float(t), (0.0, 1.0, 2.0 + 3.0 * t), Sensor.CAMERA,
+                               tuple((0.02**2 * np.eye(3)).ravel())) for t in TIMES)
+    result = DragEkf(EkfConfig(), K).run(Track(receding))
+    assert result.restarts == 1 and result.x[5] > 0
+    assert DragEkf(EkfConfig(), K).intercept(Track(receding)) is None
