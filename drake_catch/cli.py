@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -21,6 +22,7 @@ from drake_catch.arguments import UsageError, check_writable_folder, whole_numbe
 from drake_catch.experiments.commands import add_commands as add_experiment_commands
 from drake_catch.experiments.commands import run_experiment, run_report
 from drake_catch.experiments.records import throw_record
+from drake_catch.files import write_text_atomically
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
 from drake_catch.learning.errors import WeightsError
@@ -32,6 +34,7 @@ from drake_catch.scenario import (
     TRACK_PREDICTORS,
     Scenario,
     ScenarioError,
+    dump_scenario,
     load_scenario,
     resolve_localizer,
     validate_distance,
@@ -103,9 +106,40 @@ def make_parser() -> argparse.ArgumentParser:
     diagram.add_argument("--predictor-weights", type=Path, help="as for simulate")
     diagram.add_argument("--out", type=Path, default=Path("diagrams"),
                          help="output folder (default diagrams/)")
+    calibrate = commands.add_parser("calibrate", help=(
+        "calibrate the camera's pose against a surveyed target; write the scenario with "
+        "the calibration error that remains"))
+    calibrate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    calibrate.add_argument("--out", type=Path, required=True,
+                           help="the calibrated scenario YAML to write")
+    calibrate.add_argument("--stations", type=whole_number(4), default=80,
+                           help="surveyed target positions (default 80)")
+    calibrate.add_argument("--seed", type=whole_number(0), default=0,
+                           help="seed of the stations and of the sensor noise (default 0)")
     add_learning_commands(commands)
     add_experiment_commands(commands)
     return parser
+
+
+def _pose_error_text(error) -> str:
+    return (f"{math.hypot(*error.translation_m) * 100:.1f} cm, "
+            f"{max(abs(v) for v in error.rotation_deg):.2f} deg")
+
+
+def run_calibrate(args) -> int:
+    scenario = _scenario_from(args.scenario)
+    _check_writable_file(args.out, "--out")
+    from drake_catch.sensors.calibration import calibrate_camera
+
+    before = scenario.camera.calibration_error
+    result = calibrate_camera(scenario, stations=args.stations, seed=args.seed)
+    scenario.camera.calibration_error = result.residual_error
+    write_text_atomically(args.out, dump_scenario(scenario))
+    print(f"camera: believed pose off by {_pose_error_text(before)} (largest angle); "
+          f"after calibration on {result.stations_used} of {args.stations} stations: "
+          f"{_pose_error_text(result.residual_error)} (fit residual "
+          f"{result.rms_residual_m * 100:.1f} cm RMS); wrote {args.out}")
+    return 0
 
 
 def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
@@ -253,6 +287,8 @@ def main(argv: list[str] | None = None) -> int:
             return run_experiment(args)
         if args.command == "report":
             return run_report(args)
+        if args.command == "calibrate":
+            return run_calibrate(args)
         return run_diagram(args)
     except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)

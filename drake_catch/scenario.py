@@ -411,6 +411,9 @@ LOCALIZERS = ("auto", "colour", "cnn", "none")
 CAMERA_LOCALIZERS = ("colour", "cnn")
 LATENCY_PRESETS = ("paper", "measured", "fixed")
 PUBLISH_POLICIES = ("deadline", "sigma")
+# The largest believed-minus-true mounting error a scenario may state [m], [deg].
+MAX_CALIBRATION_OFFSET_M = 0.10
+MAX_CALIBRATION_ANGLE_DEG = 10.0
 CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
 
@@ -610,10 +613,14 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
                  "a frame rate in (0, 1000] Hz", sensor.fps)
         _require(len(sensor.position_m) == 3, where, f"{name}.position_m",
                  "three numbers [X, Y, Z]", sensor.position_m)
-        for key in ("translation_m", "rotation_deg"):
+        for key, limit in (("translation_m", MAX_CALIBRATION_OFFSET_M),
+                           ("rotation_deg", MAX_CALIBRATION_ANGLE_DEG)):
             value = getattr(sensor.calibration_error, key)
-            _require(len(value) == 3, where, f"{name}.calibration_error.{key}",
-                     "three numbers", value)
+            _require(len(value) == 3 and all(math.isfinite(v) and abs(v) <= limit
+                                             for v in value),
+                     where, f"{name}.calibration_error.{key}",
+                     f"three numbers of at most {limit:g} each (a sensor further from where "
+                     "it is believed to be is mis-mounted, not mis-calibrated)", value)
     _require(16 <= s.camera.width <= 4096 and 16 <= s.camera.height <= 4096, where,
              "camera.width/height", "16 to 4096 pixels", [s.camera.width, s.camera.height])
     _require(0 < s.camera.min_depth_m < s.camera.max_depth_m, where, "camera.max_depth_m",

@@ -275,6 +275,10 @@ class CameraModel(SeededSystem):
         state.get_mutable_abstract_state(self._state).set_value(
             _CameraState(frames=(*delivered[-1:], *kept, frame)))
 
+    def render_frame(self, context, index: int) -> CameraFrame:
+        """Renders and processes one frame of the current scene (frame number `index`)."""
+        return self._render_and_process(context, context.get_time(), index)
+
     def _render_and_process(self, context, t: float, index: int) -> CameraFrame:
         colour = np.array(self._colour.Eval(context).data[:, :, :3])
         depth = np.array(self._depth.Eval(context).data[:, :, 0], dtype=np.float32)
