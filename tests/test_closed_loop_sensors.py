@@ -17,13 +17,16 @@ def ballistic_outcomes():
             for seed in SENSOR_SEEDS]
 
 
-def test_both_predictors_catch_some_and_ekf_at_least_as_many(ekf_runs, ballistic_outcomes):
+def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_fit(
+        ekf_runs, ballistic_outcomes):
     _, runs = ekf_runs
     ekf_caught = sum(outcome.caught for _, outcome, _, _, _ in runs)
     ballistic_caught = sum(result.outcome.caught for result in ballistic_outcomes)
-    assert ballistic_caught >= 1
-    assert ekf_caught >= ballistic_caught
-    assert ekf_caught >= 1
+    # Measured on these 20 seeds (drake-catch 0.3.0): EKF 18, ballistic 1. The 0.2.0
+    # filter's held-out rate (66 %) would give about 13.
+    assert ekf_caught >= 16
+    assert ballistic_caught <= 4
+    assert ekf_caught >= ballistic_caught + 12
 
 
 def test_every_throw_records_its_detections(ballistic_outcomes):

@@ -179,12 +179,18 @@ POLICY = PublishPolicy(EkfConfig(), ControllerConfig(), (0.0, 0.3), latency_s=0.
     (math.inf, 0.5, True, False),  # no sigma at all
     (0.15, 1.0, False, False),  # uncertain, and there is still time
     (0.15, 0.5, False, True),  # uncertain, but the arm must start now
-    (0.25, 0.6, False, False),  # moving would not beat staying home (0.2 m away)
+    (0.25, 0.5, False, False),  # the arm must start, but the estimate is too uncertain
     (0.15, 1.0, True, True),  # after the first, every estimate refines the goal
     (0.25, 1.0, True, False),  # but none less certain than deadline_max_std_m
 ])
 def test_publish_policy(std_m, arrival_s, published, expected):
     assert POLICY.should_publish((0.0, 0.1), arrival_s, std_m, 0.0, published) is expected
+
+
+def test_a_point_near_home_is_published_once_the_deadline_comes():
+    # 2 cm from home: the arm needs no time, so only the latency and margin count.
+    assert not POLICY.should_publish((0.0, 0.28), 0.30, 0.15, 0.0, False)
+    assert POLICY.should_publish((0.0, 0.28), 0.27, 0.15, 0.0, False)
 
 
 def test_the_sigma_policy_publishes_only_below_its_threshold():

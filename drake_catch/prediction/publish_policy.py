@@ -2,11 +2,11 @@
 
 A prediction that carries its 1-sigma is published when it is known well enough
 (sigma <= `publish_intercept_std_m`), or, under the "deadline" policy, as soon as the
-arm must start moving to arrive in time and moving is expected to beat staying home:
-the time left before arrival, less the predictor's latency and the time the velocity
-controller needs from home to the point (Franka's 1.7 m/s, 13 m/s^2), falls below a
-margin, and sigma is smaller than the point's distance from home and than
-`deadline_max_std_m`. Once one estimate is out, every later one within
+arm must start moving to arrive in time: the time left before arrival, less the
+predictor's latency and the time the velocity controller needs from home to the point
+(Franka's 1.7 m/s, 13 m/s^2), falls below a margin, and sigma is under
+`deadline_max_std_m` (an estimate less certain than that would send the arm astray more
+often than staying home). Once one estimate is out, every later one within
 `deadline_max_std_m` refines the goal. The "sigma" policy publishes only below the
 threshold (the earlier behaviour). Predictions without a sigma are always published.
 """
@@ -44,8 +44,6 @@ class PublishPolicy:
         if published_before:
             return True
         home = np.asarray(self.home_xy_m, dtype=float)
-        if std_m >= float(np.linalg.norm(np.asarray(point_m) - home)):
-            return False  # staying home is expected to be as good
         travel = time_to_reach_s(home, np.asarray(point_m), self.controller,
                                  self.config.arrival_tolerance_m)
         slack = arrival_time_s - now_s - self.latency_s - travel
