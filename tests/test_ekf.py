@@ -5,16 +5,20 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
 
 from drake_catch.contracts import Detection, RadialVelocity, Sensor, Track
 from drake_catch.control.velocity_controller import time_to_reach_s
 from drake_catch.frames import GRAVITY_P_M_S2
 from drake_catch.prediction.ekf import DragEkf, _flow, _jacobian
 from drake_catch.prediction.publish_policy import PublishPolicy
+from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import (
     AerodynamicsConfig,
     ControllerConfig,
     EkfConfig,
+    PredictorConfig,
     Scenario,
     ScenarioError,
     ThrowConfig,
@@ -231,3 +235,23 @@ def test_a_flight_that_stops_coming_in_restarts_once_from_the_recent_detections(
     result = DragEkf(EkfConfig(), K).run(Track(receding))
     assert result.restarts == 1 and result.x[5] > 0
     assert DragEkf(EkfConfig(), K).intercept(Track(receding)) is None
+
+
+def test_a_held_back_prediction_is_published_when_its_deadline_comes():
+    config = PredictorConfig(name="ekf")
+    config.latency.preset = "fixed"
+    # One detection burst at t = 0, then nothing: an uncertain point 20 cm from home
+    # whose deadline (arrival 0.6 s, travel 0.29 s, margin 0.1 s) is about t = 0.21 s.
+    track = Track(tuple(Detection(0.0, (0.0, 1.0, 4.0), Sensor.CAMERA) for _ in range(4)))
+    predictor = TrackPredictor("ekf", config, lambda _: ((0.0, 0.1), 0.6, 0.15),
+                               dataclasses.replace(POLICY, latency_s=0.0))
+    builder = DiagramBuilder()
+    builder.AddSystem(predictor)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = predictor.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    predictor.GetInputPort("track").FixValue(context, track)
+    simulator.AdvanceTo(0.15)
+    assert predictor.publisher_state(context).cycles == 0
+    simulator.AdvanceTo(0.3)
+    assert predictor.publisher_state(context).cycles == 1
