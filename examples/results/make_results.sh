@@ -21,13 +21,13 @@ $DC experiment sweep --out sweep_radar_no_drag --scenario drag0.yaml --param per
 # drake-catch 0.3.0 (issue 9): the sensors against ground truth on the same held-out
 # throws: the oracle, colour + EKF (paper latency, then our measured latency) and the
 # paper's ballistic fit. The oracle and ballistic records were simulated at commit
-# f985d4a, whose code for those two pipelines is the same as caea8d2's, which simulated
+# f985d4a, whose code for those two pipelines is the same as 7552edb's, which simulated
 # the colour + EKF records (its publish policy differs); the run resumed from them.
 $DC experiment catch-rate --out sensors_vs_oracle --throws 200 \
     --pipelines oracle colour+ekf colour+ballistic --playbacks 2
 $DC experiment sweep --out sweep_measured_latency --param predictor.latency.preset \
     --values measured --pipelines colour+ekf --throws 200 --playbacks 1
-# What each error source costs colour + EKF (off, then the default).
+# What each error source costs colour + EKF (off, then the default); made at caea8d2.
 for p in "calibration_error_scale 0 1" "depth_noise_scale 0 1" "exposure_s 0 0.01"; do
     set -- $p
     $DC experiment sweep --out "sweep_error_$1" --param "$1" --values "$2" "$3" \
