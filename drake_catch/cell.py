@@ -59,7 +59,7 @@ from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.results import ThrowResult, summarise_perception
 from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario, ScenarioError, resolve_localizer
-from drake_catch.seeding import SeededSystem
+from drake_catch.seeding import seed_all
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
 from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
@@ -113,9 +113,7 @@ class CatchCell:
         context = simulator.get_mutable_context()
         self.diagram.SetDefaultContext(context)
         context.SetTime(0.0)
-        for system in self.diagram.GetSystems():
-            if isinstance(system, SeededSystem):
-                system.set_seed(system.GetMyMutableContextFromRoot(context), throw.seed)
+        seed_all(self.diagram, context, throw.seed)
         self.figure.set_release(self.figure.GetMyMutableContextFromRoot(context),
                                 ReleaseState(tuple(throw.position_m), tuple(throw.velocity_m_s)))
         plant_context = self.plant.GetMyMutableContextFromRoot(context)

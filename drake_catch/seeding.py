@@ -30,3 +30,10 @@ class SeededSystem(LeafSystem):
 
     def generator(self, context, event_index: int) -> np.random.Generator:
         return np.random.default_rng([self._salt, self.seed(context), int(event_index)])
+
+
+def seed_all(diagram, root_context, seed: int) -> None:
+    """Gives every SeededSystem of the diagram the same throw seed."""
+    for system in diagram.GetSystems():
+        if isinstance(system, SeededSystem):
+            system.set_seed(system.GetMyMutableContextFromRoot(root_context), seed)

@@ -14,7 +14,7 @@ threshold (the earlier behaviour). Predictions without a sigma are always publis
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,6 +30,8 @@ class PublishPolicy:
     controller: ControllerConfig
     home_xy_m: tuple[float, float]
     latency_s: float  # the predictor's (worst-case) compute latency
+    # The arm's travel time per point: a held prediction is asked again at every check.
+    _travel_s: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
     def should_publish(self, point_m, arrival_time_s: float, std_m: float | None,
                        now_s: float, published_before: bool) -> bool:
@@ -43,8 +45,11 @@ class PublishPolicy:
             return False
         if published_before:
             return True
-        home = np.asarray(self.home_xy_m, dtype=float)
-        travel = time_to_reach_s(home, np.asarray(point_m), self.controller,
-                                 self.config.arrival_tolerance_m)
+        key = (float(point_m[0]), float(point_m[1]))
+        if key not in self._travel_s:
+            self._travel_s[key] = time_to_reach_s(
+                np.asarray(self.home_xy_m, dtype=float), np.asarray(key), self.controller,
+                self.config.arrival_tolerance_m)
+        travel = self._travel_s[key]
         slack = arrival_time_s - now_s - self.latency_s - travel
         return slack <= self.config.deadline_margin_s

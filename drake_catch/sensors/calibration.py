@@ -13,8 +13,9 @@ as the residual calibration error (new belief minus truth), which the scenario k
 
 from __future__ import annotations
 
+import copy
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
@@ -23,7 +24,7 @@ from pydrake.multibody.math import SpatialVelocity
 from drake_catch.contracts import Detection
 from drake_catch.frames import X_WP
 from drake_catch.scenario import CalibrationErrorConfig, Scenario
-from drake_catch.seeding import SeededSystem
+from drake_catch.seeding import seed_all
 from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper
 
 
@@ -75,7 +76,7 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
     """Locates a surveyed Piglet at `stations` points and fits the camera's pose."""
     from drake_catch.cell import build_cell
 
-    cell_scenario = replace(scenario)
+    cell_scenario = copy.deepcopy(scenario)  # the caller's scenario keeps its pipeline
     cell_scenario.perception.localizer = "colour"
     cell_scenario.predictor.name = "ekf"
     cell = build_cell(cell_scenario)
@@ -84,9 +85,7 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
     X_PC_believed = believed_pose(X_PC_true, scenario.camera.calibration_error)
     localizer = cell.diagram.GetSubsystemByName("colour_filter")
     context = cell.diagram.CreateDefaultContext()
-    for system in cell.diagram.GetSystems():
-        if isinstance(system, SeededSystem):
-            system.set_seed(system.GetMyMutableContextFromRoot(context), seed)
+    seed_all(cell.diagram, context, seed)
     plant_context = cell.plant.GetMyMutableContextFromRoot(context)
     camera_context = cell.camera_model.GetMyContextFromRoot(context)
     offset = scenario.predictor.ekf.camera_surface_offset_m
