@@ -14,6 +14,10 @@
     SceneGraph queries -> ContactSensor (Piglet touches anything) -> CatchJudge, Oracle
     MeshcatVisualizer + PlaybackMarkers (optional), FrameWriter (optional)
 
+The RgbdSensor renders a second SceneGraph that holds a never-simulated twin of the
+plant, posed from the plant's state by MultibodyPositionToGeometryPose, and the figure's
+perception geometry (sensors.render_scene: renders only cost pose updates when taken).
+
 A predictor is any system with an `intercept` output of `InterceptEstimate | NoEstimate`;
 a localiser any system with a `detection` output of `Detection | NoDetection`.
 """
@@ -64,10 +68,11 @@ from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
 from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
 from drake_catch.sensors.radar import RadarModel
+from drake_catch.sensors.render_scene import RenderScene, add_render_scene
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.contact import ContactSensor
-from drake_catch.world.models import BASKET_CENTER_FRAME, add_cell, add_piglet, add_robot
+from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
@@ -89,6 +94,7 @@ class CatchCell:
     camera_model: CameraModel | None = None
     meshcat: Meshcat | None = None
     visualizer: MeshcatVisualizer | None = None
+    render_scene: RenderScene | None = None
     _simulator: Simulator | None = field(default=None, repr=False)
 
     @property
@@ -198,12 +204,11 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             use_sampled_output_ports=False),
         builder)
     plant.set_name("plant")
-    robot = add_robot(plant)
-    piglet_instance = add_piglet(plant)
-    cell_instance = add_cell(plant)
+    instances = add_catching_cell_models(plant)
+    robot, cell_instance = instances.robot, instances.cell
     plant.Finalize()
     _exclude_robot_collisions(plant, scene_graph, robot, cell_instance)
-    piglet = plant.GetBodyByName("piglet", piglet_instance)
+    piglet = plant.GetBodyByName("piglet", instances.piglet)
     basket = plant.GetBodyByName("basket", robot.basket)
     X_BC = plant.GetFrameByName(BASKET_CENTER_FRAME).GetFixedPoseInBodyFrame()
 
@@ -227,17 +232,24 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     builder.Connect(scene_graph.get_query_output_port(),
                     piglet_contact.get_input_port())
 
+    # The camera renders a twin of the cell on its own SceneGraph (sensors.render_scene).
+    localizer = resolve_localizer(scenario)
+    render = (add_render_scene(builder, plant) if localizer in CAMERA_LOCALIZERS else None)
+
     # The thrower, seen by the sensors (geometry only).
-    figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(scene_graph))
+    figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(
+        scene_graph, render.scene_graph if render else None))
     builder.Connect(figure.GetOutputPort("geometry_pose"),
                     scene_graph.get_source_pose_port(figure.source_id))
+    if render is not None:
+        builder.Connect(figure.GetOutputPort("render_geometry_pose"),
+                        render.scene_graph.get_source_pose_port(figure.render_source_id))
 
     # Sensors and localisers publish time-stamped detections into the track.
-    localizer = resolve_localizer(scenario)
     detection_ports = []
     camera_model = None
-    if localizer in CAMERA_LOCALIZERS:
-        rgbd = add_rgbd_sensor(builder, scene_graph, scenario.camera)
+    if render is not None:
+        rgbd = add_rgbd_sensor(builder, render.scene_graph, scenario.camera)
         X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
         # The colour filter learns nothing from a frame without Piglet in view; the CNN
         # (which must tell that Piglet is absent) and the frame writer see every frame.
@@ -358,4 +370,5 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     return CatchCell(scenario=scenario, diagram=diagram, plant=plant, judge=judge,
                      predictor=predictor, controller=controller, q_home=q_home,
                      drag_constant_per_m=k_drag, figure=figure, track=track,
-                     camera_model=camera_model, meshcat=meshcat, visualizer=visualizer)
+                     camera_model=camera_model, meshcat=meshcat, visualizer=visualizer,
+                     render_scene=render)

@@ -48,3 +48,21 @@ def add_piglet(plant: MultibodyPlant) -> ModelInstanceIndex:
 def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Floor, walls and pedestal (a static model)."""
     return Parser(plant).AddModels(str(CELL_SDF))[0]
+
+
+@dataclass(frozen=True)
+class CellInstances:
+    robot: RobotInstances
+    piglet: ModelInstanceIndex
+    cell: ModelInstanceIndex
+
+
+def add_catching_cell_models(plant: MultibodyPlant) -> CellInstances:
+    """Robot, Piglet and the static cell, always in this order.
+
+    Two plants loaded with it have the same bodies, body indices (render labels) and
+    state layout.
+    """
+    robot = add_robot(plant)
+    piglet = add_piglet(plant)
+    return CellInstances(robot=robot, piglet=piglet, cell=add_cell(plant))

@@ -127,69 +127,103 @@ def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
 
 
+@dataclass(frozen=True)
+class _Registration:
+    """The figure's source and frames in one SceneGraph."""
+
+    source_id: object
+    body_frame: object
+    arm_frame: object
+
+
 class ThrowerFigure(LeafSystem):
     """Poses of the figure's body and arm frames for SceneGraph; its radar reflectors."""
 
-    def __init__(self, scene_graph: SceneGraph):
+    def __init__(self, scene_graph: SceneGraph, render_scene_graph: SceneGraph | None = None):
+        """Registers the figure in `scene_graph`, and in `render_scene_graph` if given.
+
+        With a render SceneGraph (sensors.render_scene), the perception geometry goes
+        there instead, posed by the `render_geometry_pose` output.
+        """
         super().__init__()
-        self._source = scene_graph.RegisterSource("thrower")
-        self._body_frame = scene_graph.RegisterFrame(self._source, GeometryFrame("thrower_body"))
-        self._arm_frame = scene_graph.RegisterFrame(self._source, GeometryFrame("thrower_arm"))
-        # Body geometry in the body frame B: origin at the shoulder, axes as world's,
-        # for a person with shoulders 1.50 m above the floor.
-        shoulder_height = 1.50
-        legs_m = shoulder_height - 0.57
-        parts = [
-            ("torso", Box(0.25, 0.40, 0.62), [0.0, -0.2, -0.26], SHIRT),
-            ("head", Sphere(0.11), [0.0, -0.2, 0.2], SKIN),
-            ("legs", Box(0.22, 0.34, legs_m), [0.0, -0.2, -0.57 - legs_m / 2], TROUSERS),
-        ]
-        for name, shape, xyz, colour in parts:
-            self._add(scene_graph, self._body_frame, name, shape, RigidTransform(xyz), colour)
-        # Arm geometry in the arm frame A: origin at the shoulder, z along the arm.
-        self._add(scene_graph, self._arm_frame, "upper_arm", Capsule(0.05, 0.28),
-                  RigidTransform([0, 0, 0.16]), SHIRT)
-        self._add(scene_graph, self._arm_frame, "forearm", Capsule(0.04, 0.26),
-                  RigidTransform([0, 0, 0.43]), SKIN)
-        self._add(scene_graph, self._arm_frame, "hand", Sphere(0.05),
-                  RigidTransform([0, 0, ARM_LENGTH_M]), SKIN)
         self._release = self.DeclareAbstractParameter(AbstractValue.Make(ReleaseState()))
+        self._main = self._register(scene_graph, illustration=True,
+                                    perception=render_scene_graph is None)
         self.DeclareAbstractOutputPort(
-            "geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self._calc_poses)
+            "geometry_pose", lambda: AbstractValue.Make(FramePoseVector()),
+            lambda context, output: self._calc_poses(context, output, self._main))
         self.DeclareAbstractOutputPort(
             "reflectors", lambda: AbstractValue.Make([]), self._calc_reflectors)
+        self._render = None
+        if render_scene_graph is not None:
+            self._render = self._register(render_scene_graph, illustration=False,
+                                          perception=True)
+            self.DeclareAbstractOutputPort(
+                "render_geometry_pose", lambda: AbstractValue.Make(FramePoseVector()),
+                lambda context, output: self._calc_poses(context, output, self._render))
 
     @property
     def source_id(self):
-        return self._source
+        return self._main.source_id
+
+    @property
+    def render_source_id(self):
+        """The source in the render SceneGraph, or None without one."""
+        return None if self._render is None else self._render.source_id
 
     def set_release(self, context, release: ReleaseState) -> None:
         context.get_mutable_abstract_parameter(int(self._release)).set_value(release)
 
-    def _add(self, scene_graph, frame, name, shape, X, colour) -> None:
-        instance = GeometryInstance(X, shape, f"thrower_{name}")
-        illustration = IllustrationProperties()
-        illustration.AddProperty("phong", "diffuse", colour)
-        instance.set_illustration_properties(illustration)
-        perception = PerceptionProperties()
-        perception.AddProperty("phong", "diffuse", colour)
-        perception.AddProperty("label", "id", THROWER_LABEL)
-        instance.set_perception_properties(perception)
-        scene_graph.RegisterGeometry(self._source, frame, instance)
+    @staticmethod
+    def _register(scene_graph: SceneGraph, illustration: bool,
+                  perception: bool) -> _Registration:
+        """The figure's source, frames and geometry (with the given roles) in one graph."""
+        source = scene_graph.RegisterSource("thrower")
+        registration = _Registration(
+            source, scene_graph.RegisterFrame(source, GeometryFrame("thrower_body")),
+            scene_graph.RegisterFrame(source, GeometryFrame("thrower_arm")))
+        # Body geometry in the body frame B: origin at the shoulder, axes as world's,
+        # for a person with shoulders 1.50 m above the floor.
+        shoulder_height = 1.50
+        legs_m = shoulder_height - 0.57
+        B, A = registration.body_frame, registration.arm_frame
+        parts = [
+            (B, "torso", Box(0.25, 0.40, 0.62), RigidTransform([0.0, -0.2, -0.26]), SHIRT),
+            (B, "head", Sphere(0.11), RigidTransform([0.0, -0.2, 0.2]), SKIN),
+            (B, "legs", Box(0.22, 0.34, legs_m),
+             RigidTransform([0.0, -0.2, -0.57 - legs_m / 2]), TROUSERS),
+            # Arm geometry in the arm frame A: origin at the shoulder, z along the arm.
+            (A, "upper_arm", Capsule(0.05, 0.28), RigidTransform([0, 0, 0.16]), SHIRT),
+            (A, "forearm", Capsule(0.04, 0.26), RigidTransform([0, 0, 0.43]), SKIN),
+            (A, "hand", Sphere(0.05), RigidTransform([0, 0, ARM_LENGTH_M]), SKIN),
+        ]
+        for frame, name, shape, X, colour in parts:
+            instance = GeometryInstance(X, shape, f"thrower_{name}")
+            if illustration:
+                properties = IllustrationProperties()
+                properties.AddProperty("phong", "diffuse", colour)
+                instance.set_illustration_properties(properties)
+            if perception:
+                properties = PerceptionProperties()
+                properties.AddProperty("phong", "diffuse", colour)
+                properties.AddProperty("label", "id", THROWER_LABEL)
+                instance.set_perception_properties(properties)
+            scene_graph.RegisterGeometry(source, frame, instance)
+        return registration
 
     def _state(self, context):
         release = context.get_abstract_parameter(int(self._release)).get_value()
         return arm_kinematics(release, context.get_time())
 
-    def _calc_poses(self, context, output) -> None:
+    def _calc_poses(self, context, output, registration: _Registration) -> None:
         release = context.get_abstract_parameter(int(self._release)).get_value()
         t = context.get_time()
         # After the pull-back the figure stands still: its poses are computed once.
         X_WB, X_WA = (_resting_frame_poses(release) if t > SWING_END_S
                       else _frame_poses(release, t))
         poses = FramePoseVector()
-        poses.set_value(self._body_frame, X_WB)
-        poses.set_value(self._arm_frame, X_WA)
+        poses.set_value(registration.body_frame, X_WB)
+        poses.set_value(registration.arm_frame, X_WA)
         output.set_value(poses)
 
     def _calc_reflectors(self, context, output) -> None:
