@@ -625,9 +625,15 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              "camera.width/height", "16 to 4096 pixels", [s.camera.width, s.camera.height])
     _require(0 < s.camera.min_depth_m < s.camera.max_depth_m, where, "camera.max_depth_m",
              "greater than camera.min_depth_m > 0", s.camera.max_depth_m)
-    _require(s.camera.exposure_s >= 0 and s.camera.capture_latency_s >= 0, where,
-             "camera.exposure_s/capture_latency_s", "numbers >= 0",
-             [s.camera.exposure_s, s.camera.capture_latency_s])
+    _require(s.camera.exposure_s >= 0 and s.camera.depth_exposure_s >= 0
+             and s.camera.capture_latency_s >= 0, where,
+             "camera.exposure_s/depth_exposure_s/capture_latency_s", "numbers >= 0",
+             [s.camera.exposure_s, s.camera.depth_exposure_s, s.camera.capture_latency_s])
+    frame_s = 1.0 / s.camera.fps if s.camera.fps > 0 else math.inf
+    _require(s.camera.exposure_s < frame_s and s.camera.depth_exposure_s < frame_s, where,
+             "camera.exposure_s/depth_exposure_s",
+             f"exposures shorter than the frame period 1/camera.fps = {frame_s:.4g} s",
+             [s.camera.exposure_s, s.camera.depth_exposure_s])
     _require(len(s.perception.hsv_lower) == 3 and len(s.perception.hsv_upper) == 3, where,
              "perception.hsv_lower/hsv_upper", "three integers each (H 0-179, S, V 0-255)",
              [s.perception.hsv_lower, s.perception.hsv_upper])

@@ -39,6 +39,9 @@ def test_yaml_overrides_and_round_trip(tmp_path):
     ("controller:\n  max_speed_m_s: 3\n", "at most Franka's Cartesian limit"),
     ("simulation:\n  time_step_s: 0.01\n", "simulation.time_step_s"),
     ("a: [\n", "not valid YAML"),
+    ("camera:\n  fps: 120\n  exposure_s: 0.01\n",
+     "exposures shorter than the frame period 1/camera.fps = 0.008333 s"),
+    ("camera:\n  depth_exposure_s: -0.001\n", "camera.exposure_s/depth_exposure_s"),
 ])
 def test_bad_scenarios_name_the_key(tmp_path, text, fragment):
     path = tmp_path / "bad.yaml"
