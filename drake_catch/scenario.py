@@ -174,6 +174,9 @@ class EkfConfig:
     # robust start makes gating safe from the first one).
     gate_chi2: float = 16.27
     gate_after_updates: int = 0
+    # Start from the camera alone, and let radar detections in only after this many
+    # camera updates (0: start from both sensors and fuse the radar from the first).
+    radar_after_camera_updates: int = 3
     # Radar covariances are scaled by this: the detected-object list hides range-bin
     # quantisation, multipath and calibration errors that its noise model does not.
     radar_covariance_scale: float = 4.0
@@ -591,6 +594,9 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
                  "a positive number", value)
     _require(ekf.publish_policy in PUBLISH_POLICIES, where, "predictor.ekf.publish_policy",
              f"one of {', '.join(PUBLISH_POLICIES)}", ekf.publish_policy)
+    _require(0 <= ekf.radar_after_camera_updates <= 1000, where,
+             "predictor.ekf.radar_after_camera_updates", "a count from 0 to 1000",
+             ekf.radar_after_camera_updates)
     _require(ekf.restart_after_rejections >= 2, where, "predictor.ekf.restart_after_rejections",
              "at least 2", ekf.restart_after_rejections)
     _require(ekf.restart_window >= 4, where, "predictor.ekf.restart_window", "at least 4",

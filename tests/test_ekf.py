@@ -112,13 +112,46 @@ def test_a_filter_started_on_ghosts_restarts_on_the_flight():
     # robust start locks onto them if it must choose among the first points.
     ghosts = [Detection(float(t), (1.0 + t, 0.2, 3.0 + 0.5 * t), Sensor.RADAR,
                         tuple((0.02**2 * np.eye(3)).ravel())) for t in TIMES[:5] - 0.2]
-    ekf = DragEkf(EkfConfig(), K)
+    # Both sensors from the start, so the ghosts reach the robust start.
+    ekf = DragEkf(EkfConfig(radar_after_camera_updates=0), K)
     locked = ekf.run(Track(tuple(ghosts + flight[:8])))
     result = ekf.run(Track(tuple(ghosts + flight)))
     truth, _ = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
     assert result.restarts >= 1
     assert np.linalg.norm(result.x[:3] - truth) < 0.05
     assert locked is not None
+
+
+def test_a_camera_first_start_keeps_early_radar_ghosts_out():
+    """The same ghosts, with the default camera-first start: the flight starts from the
+    camera, the ghosts come before the radar may join, and no restart is needed."""
+    rng = np.random.default_rng(5)
+    throw = _flight(7)
+    flight = _detections(throw, K, TIMES, 0.02, rng)
+    ghosts = [Detection(float(t), (1.0 + t, 0.2, 3.0 + 0.5 * t), Sensor.RADAR,
+                        tuple((0.02**2 * np.eye(3)).ravel())) for t in TIMES[:5] - 0.2]
+    config = EkfConfig()
+    assert config.radar_after_camera_updates > 0
+    result = DragEkf(config, K).run(Track(tuple(ghosts + flight)))
+    truth, _ = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+    assert result.restarts == 0
+    assert result.used == len(flight)
+    assert np.linalg.norm(result.x[:3] - truth) < 0.05
+
+
+def test_radar_joins_after_the_configured_camera_updates():
+    """Radar detections interleaved with the camera's: the first ones, captured before
+    `radar_after_camera_updates` camera updates, are not fused."""
+    rng = np.random.default_rng(9)
+    throw = _flight(4)
+    camera = _detections(throw, K, TIMES, 0.01, rng)
+    radar = _detections(throw, K, TIMES + 0.005, 0.01, rng, sensor=Sensor.RADAR)
+    # Radar detection k comes 5 ms after camera detection k, so k + 1 camera updates
+    # precede it: it is fused when k + 1 >= wait.
+    for wait, expected_radar in ((0, len(radar)), (3, len(radar) - 2), (6, len(radar) - 5)):
+        result = DragEkf(EkfConfig(radar_after_camera_updates=wait), K).run(
+            Track(tuple(camera + radar)))
+        assert result.used == len(camera) + expected_radar, wait
 
 
 def test_out_of_order_detections_give_the_same_estimate_as_sorted_ones():

@@ -141,6 +141,27 @@ class DragEkf:
         velocity = inverse[1, 1] * variance + self._config.initial_velocity_std_m_s ** 2
         return np.concatenate([position, velocity])
 
+    def _camera_first_start(self, detections: tuple[Detection, ...], init_points: int):
+        """The start, and how many camera updates the radar waits for.
+
+        Near the release the radar cannot resolve Piglet from the thrower's hand (its
+        angular resolution is metres at that range; FACTS.md) and its positions are ten
+        times coarser than the camera's: with `init_points` camera detections the flight
+        starts from them alone, and radar detections join once
+        `radar_after_camera_updates` camera detections have been fused, so the gate,
+        not the start, judges them. A track with fewer camera detections starts from all.
+        """
+        wait = self._config.radar_after_camera_updates
+        if wait > 0:
+            camera = tuple(d for d in detections if d.sensor == Sensor.CAMERA)
+            if len(camera) >= max(3, init_points):
+                start = self._start(camera)
+                if start is not None:
+                    x, P, t0, first = start
+                    index = next(i for i, d in enumerate(detections) if d is camera[first])
+                    return (x, P, t0, index), wait
+        return self._start(detections), 0
+
     def _start(self, detections: tuple[Detection, ...]):
         """(x, P, t, index of the first detection to filter) from a robust drag-free fit.
 
@@ -172,17 +193,19 @@ class DragEkf:
         detections = tuple(sorted(track.detections, key=lambda d: d.capture_time_s))
         if len(detections) < max(3, init_points):
             return None
-        start = self._start(detections)
+        start, radar_wait = self._camera_first_start(detections, init_points)
         if start is None:
             return None
         x, P, t, i = start
-        used = rejected = run = restarts = 0
+        used = rejected = run = restarts = camera_used = 0
         while i < len(detections):
             d = detections[i]
             i += 1
             if d.position_m[2] < INTERCEPTION_PLANE_Z_M + _BEHIND_PLANE_MARGIN_M:
                 rejected += 1  # at or behind the robot: not the incoming flight
                 continue
+            if d.sensor == Sensor.RADAR and camera_used < radar_wait:
+                continue  # the flight is not yet known well enough to gate the radar
             if d.capture_time_s > t:
                 x_next, P_next = self._predict(x, P, d.capture_time_s - t)
                 if x_next[2] < INTERCEPTION_PLANE_Z_M:
@@ -192,6 +215,7 @@ class DragEkf:
                                           gate=used >= self._config.gate_after_updates)
             if accepted:
                 used, run = used + 1, 0
+                camera_used += d.sensor == Sensor.CAMERA
                 continue
             rejected, run = rejected + 1, run + 1
             if run >= self._config.restart_after_rejections:
