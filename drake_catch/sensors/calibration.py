@@ -1,4 +1,4 @@
-"""Camera calibration against surveyed target positions (extrinsics only; ours).
+"""Sensor extrinsics: the camera against surveyed targets, the radar against the camera.
 
 The real procedure: Piglet on a stand is placed at surveyed points across the throwing
 volume; the camera pipeline locates it through the pose it currently believes; the
@@ -9,6 +9,13 @@ closed loop. The camera's pixels lie on the surface facing it, so each measured 
 is moved back along its line of sight by the EKF's surface offset before the fit. The
 fit is Kabsch's least-squares rigid transform. In the simulator the result is written
 as the residual calibration error (new belief minus truth), which the scenario keeps.
+
+A radar does not see a still target (it finds Piglet by its Doppler), so the radar is
+calibrated from throws: each throw's camera detections, moved to the toy's centre and
+smoothed by a cubic per axis over the camera's span, give where Piglet was at each radar
+capture; the radar's own measurements (in its believed frame) are fitted onto those
+points by Kabsch, trimming outliers (the radar's elevation is coarse, and it sometimes
+picks the thrower's hand). Only the radar and camera detections are used, as in a lab.
 """
 
 from __future__ import annotations
@@ -21,11 +28,15 @@ import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 
-from drake_catch.contracts import Detection
+from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import X_WP
 from drake_catch.scenario import CalibrationErrorConfig, Scenario
 from drake_catch.seeding import seed_all
-from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper
+from drake_catch.sensors.mounting import (
+    believed_pose,
+    camera_pose_in_paper,
+    radar_pose_in_paper,
+)
 
 
 @dataclass(frozen=True)
@@ -35,6 +46,17 @@ class CameraCalibration:
     X_PC_fitted: RigidTransform
     residual_error: CalibrationErrorConfig
     stations_used: int
+    rms_residual_m: float
+
+
+@dataclass(frozen=True)
+class RadarCalibration:
+    """The fitted radar pose, the residual error it leaves, and the points it used."""
+
+    X_PR_fitted: RigidTransform
+    residual_error: CalibrationErrorConfig
+    throws_used: int
+    points_used: int
     rms_residual_m: float
 
 
@@ -115,3 +137,106 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
                                + X_PC_fitted.translation() - surveyed, axis=1)
     return CameraCalibration(X_PC_fitted, calibration_error_between(X_PC_true, X_PC_fitted),
                              len(measured), float(np.sqrt(np.mean(residuals**2))))
+
+
+def _camera_reference(track: Track, surface_offset_m: float, degree: int = 3):
+    """A smooth flight through a track's camera detections (surface moved to the centre).
+
+    Returns (t_min, t_max, coefficients per axis), or None with too few detections.
+    """
+    camera = [d for d in track.detections if d.sensor == Sensor.CAMERA
+              and d.sensor_position_m is not None]
+    if len(camera) < degree + 4:
+        return None
+    t = np.array([d.capture_time_s for d in camera])
+    points = []
+    for d in camera:
+        p, sensor = np.asarray(d.position_m), np.asarray(d.sensor_position_m)
+        line = p - sensor
+        points.append(p + surface_offset_m * line / np.linalg.norm(line))
+    points = np.array(points)
+    keep = np.ones(len(t), dtype=bool)
+    for _ in range(3):  # drop the few blurred or border-cut frames
+        coefficients = [np.polyfit(t[keep], points[keep, axis], degree) for axis in range(3)]
+        fitted = np.column_stack([np.polyval(c, t) for c in coefficients])
+        residual = np.linalg.norm(points - fitted, axis=1)
+        keep = residual <= max(3.0 * float(np.median(residual[keep])), 0.01)
+        if keep.sum() < degree + 4:
+            return None
+    return float(t[keep].min()), float(t[keep].max()), coefficients
+
+
+def radar_to_camera_pairs(track: Track, X_PR_believed: RigidTransform,
+                          surface_offset_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(radar points in its believed frame, camera reference points in P), N x 3 each.
+
+    Only radar captures inside the camera's span are paired: no extrapolation.
+    """
+    reference = _camera_reference(track, surface_offset_m)
+    if reference is None:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    t_min, t_max, coefficients = reference
+    X_RP = X_PR_believed.inverse()
+    radar, camera = [], []
+    for d in track.detections:
+        if d.sensor != Sensor.RADAR or not t_min <= d.capture_time_s <= t_max:
+            continue
+        radar.append(X_RP @ np.asarray(d.position_m))
+        camera.append([np.polyval(c, d.capture_time_s) for c in coefficients])
+    return np.array(radar).reshape(-1, 3), np.array(camera).reshape(-1, 3)
+
+
+def fit_radar_pose(radar_R: np.ndarray, camera_P: np.ndarray,
+                   trim_iterations: int = 4) -> tuple[RigidTransform, np.ndarray]:
+    """Kabsch of radar-frame points onto camera points, trimming at 3 robust sigmas.
+
+    Returns the pose and the mask of the pairs it kept.
+    """
+    keep = np.ones(len(radar_R), dtype=bool)
+    for _ in range(trim_iterations):
+        if keep.sum() < 4:
+            raise ValueError(f"only {int(keep.sum())} radar-camera pairs left; at least "
+                             "4 are needed")
+        X = kabsch(radar_R[keep], camera_P[keep])
+        residual = np.linalg.norm((X.rotation().matrix() @ radar_R.T).T + X.translation()
+                                  - camera_P, axis=1)
+        keep = residual <= 3.0 * 1.4826 * float(np.median(residual[keep]))
+    return X, keep
+
+
+def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> RadarCalibration:
+    """Fits the radar's pose to the camera's view of `throws` simulated throws.
+
+    The scenario's camera calibration is the one the reference comes through, so
+    calibrate the camera first.
+    """
+    from drake_catch.cell import build_cell
+
+    cell_scenario = copy.deepcopy(scenario)
+    cell_scenario.perception.localizer = "colour"
+    cell_scenario.perception.radar = True
+    cell_scenario.predictor.name = "ekf"
+    cell = build_cell(cell_scenario)
+    X_PR_true = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
+    X_PR_believed = believed_pose(X_PR_true, scenario.radar.calibration_error)
+    offset = scenario.predictor.ekf.camera_surface_offset_m
+    distances = scenario.throw.distances_m
+    radar_points, camera_points, used = [], [], 0
+    for i in range(throws):
+        throw = cell.sample_throw(distances[(seed + i) % len(distances)], seed + i)
+        cell.simulate(throw)
+        track = cell.final_track(cell.simulator().get_context())
+        radar_R, camera_P = radar_to_camera_pairs(track, X_PR_believed, offset)
+        if len(radar_R):
+            radar_points.append(radar_R)
+            camera_points.append(camera_P)
+            used += 1
+    if not radar_points:
+        raise ValueError(f"none of the {throws} calibration throws was seen by both the "
+                         "camera and the radar")
+    radar_R, camera_P = np.concatenate(radar_points), np.concatenate(camera_points)
+    X_PR_fitted, keep = fit_radar_pose(radar_R, camera_P)
+    residual = np.linalg.norm((X_PR_fitted.rotation().matrix() @ radar_R[keep].T).T
+                              + X_PR_fitted.translation() - camera_P[keep], axis=1)
+    return RadarCalibration(X_PR_fitted, calibration_error_between(X_PR_true, X_PR_fitted),
+                            used, int(keep.sum()), float(np.sqrt(np.mean(residual**2))))
