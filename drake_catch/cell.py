@@ -4,6 +4,7 @@
       | body poses, velocities, contacts     ^ applied forces     ^ Panda actuation
       v                                      |                    |
     RgbdSensor -> CameraModel -> ColourFilterLocalizer | CnnLocalizer --+   |
+    side RgbdSensor -> CameraModel -> ColourFilterLocalizer (optional) --+   |
     RadarModel <- thrower reflectors -> RadarFilter --------------------+-> TrackCollector
                                                                            | track
     OraclePredictor | Ballistic | Ekf | Cnn (TrackPredictor) <-------------+
@@ -66,7 +67,7 @@ from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario, ScenarioError, res
 from drake_catch.seeding import seed_all
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
+from drake_catch.sensors.mounting import believed_pose, camera_mount, radar_pose_in_paper
 from drake_catch.sensors.radar import RadarModel
 from drake_catch.sensors.render_scene import RenderScene, add_render_scene
 from drake_catch.world.aerodynamics import drag_constant_per_m
@@ -189,6 +190,22 @@ def _connect_kinematics(builder: DiagramBuilder, plant: MultibodyPlant, system) 
                     system.GetInputPort("body_spatial_velocities"))
 
 
+def _add_camera(builder: DiagramBuilder, render: RenderScene, plant: MultibodyPlant, piglet,
+                config, prefix: str, render_every_frame: bool) -> CameraModel:
+    """An RgbdSensor on the render scene and its CameraModel, at the configured mount."""
+    rgbd = add_rgbd_sensor(builder, render.scene_graph, config, name=f"{prefix}rgbd_sensor")
+    camera_model = builder.AddNamedSystem(f"{prefix}camera_model", CameraModel(
+        # MultibodyPlant labels each body's geometry with the body's index.
+        config, X_WP @ camera_mount(config), piglet.index(), int(piglet.index()),
+        render_every_frame=render_every_frame, salt=f"{prefix}camera"))
+    builder.Connect(rgbd.color_image_output_port(), camera_model.GetInputPort("color_image"))
+    builder.Connect(rgbd.depth_image_32F_output_port(),
+                    camera_model.GetInputPort("depth_image_32f"))
+    builder.Connect(rgbd.label_image_output_port(), camera_model.GetInputPort("label_image"))
+    _connect_kinematics(builder, plant, camera_model)
+    return camera_model
+
+
 def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
                frames_dir: Path | None = None) -> CatchCell:
     """Adds every system of the catching cell and makes every connection."""
@@ -249,22 +266,14 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     detection_ports = []
     camera_model = None
     if render is not None:
-        rgbd = add_rgbd_sensor(builder, render.scene_graph, scenario.camera)
-        X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
         # The colour filter learns nothing from a frame without Piglet in view; the CNN
         # (which must tell that Piglet is absent) and the frame writer see every frame.
-        render_every_frame = (scenario.camera.render_every_frame or localizer == "cnn"
-                              or frames_dir is not None)
-        camera_model = builder.AddNamedSystem("camera_model", CameraModel(
-            # MultibodyPlant labels each body's geometry with the body's index.
-            scenario.camera, X_WP @ X_PC, piglet.index(), int(piglet.index()),
-            render_every_frame=render_every_frame))
-        builder.Connect(rgbd.color_image_output_port(), camera_model.GetInputPort("color_image"))
-        builder.Connect(rgbd.depth_image_32F_output_port(),
-                        camera_model.GetInputPort("depth_image_32f"))
-        builder.Connect(rgbd.label_image_output_port(), camera_model.GetInputPort("label_image"))
-        _connect_kinematics(builder, plant, camera_model)
-        X_PC_believed = believed_pose(X_PC, scenario.camera.calibration_error)
+        camera_model = _add_camera(builder, render, plant, piglet, scenario.camera, "",
+                                   render_every_frame=(scenario.camera.render_every_frame
+                                                       or localizer == "cnn"
+                                                       or frames_dir is not None))
+        X_PC_believed = believed_pose(camera_mount(scenario.camera),
+                                      scenario.camera.calibration_error)
         if localizer == "colour":
             camera_localizer = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
                 scenario.perception, scenario.camera, X_PC_believed))
@@ -278,6 +287,19 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             writer = builder.AddNamedSystem("frame_writer", FrameWriter(
                 frames_dir, scenario.camera, camera_localizer))
             builder.Connect(camera_model.GetOutputPort("frame"), writer.GetInputPort("frame"))
+    if render is not None and scenario.perception.side_camera:
+        if localizer != "colour":
+            raise ScenarioError("perception.side_camera = true needs perception.localizer "
+                                f"colour, not {localizer!r} (the CNN localiser knows only "
+                                "the main camera's view)")
+        side = scenario.side_camera
+        side_model = _add_camera(builder, render, plant, piglet, side, "side_",
+                                 render_every_frame=side.render_every_frame)
+        side_filter = builder.AddNamedSystem("side_colour_filter", ColourFilterLocalizer(
+            scenario.perception, side, believed_pose(camera_mount(side), side.calibration_error),
+            sensor=Sensor.SIDE_CAMERA))
+        builder.Connect(side_model.GetOutputPort("frame"), side_filter.GetInputPort("frame"))
+        detection_ports.append((Sensor.SIDE_CAMERA, side_filter.GetOutputPort("detection")))
     if localizer != "none" and scenario.perception.radar:
         X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
         radar = builder.AddNamedSystem("radar", RadarModel(

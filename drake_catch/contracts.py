@@ -19,6 +19,12 @@ class Sensor(enum.Enum):
 
     CAMERA = "camera"
     RADAR = "radar"
+    # The optional second D435 beside the interception plane (scenario.side_camera).
+    SIDE_CAMERA = "side_camera"
+
+
+# The sensors that see Piglet's surface in an image (their localisers are camera ones).
+CAMERA_SENSORS = (Sensor.CAMERA, Sensor.SIDE_CAMERA)
 
 
 @dataclass(frozen=True)

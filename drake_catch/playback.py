@@ -14,7 +14,7 @@ from pydrake.geometry import Box, Cylinder, Meshcat, Rgba, Sphere
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_catch.contracts import InterceptEstimate, Sensor, Track, intercept_model_value
+from drake_catch.contracts import CAMERA_SENSORS, InterceptEstimate, Track, intercept_model_value
 from drake_catch.files import write_text_atomically
 from drake_catch.frames import X_WP, plane_point_to_world
 
@@ -88,7 +88,7 @@ def add_detections(meshcat: Meshcat, track: Track) -> None:
     """Each detection of the track as a small marker, shown from its capture time."""
     for i, detection in enumerate(track.detections):
         path = f"{DETECTIONS_PATH}/{detection.sensor.value}/{i:04d}"
-        colour = CAMERA_COLOUR if detection.sensor == Sensor.CAMERA else RADAR_COLOUR
+        colour = CAMERA_COLOUR if detection.sensor in CAMERA_SENSORS else RADAR_COLOUR
         meshcat.SetObject(path, Sphere(0.015), colour)
         meshcat.SetTransform(path, RigidTransform(X_WP @ np.asarray(detection.position_m)))
         meshcat.SetProperty(path, "visible", False, 0.0)

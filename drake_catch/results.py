@@ -19,6 +19,8 @@ class PerceptionSummary:
     # Distance from the final published point to the true plane crossing [m].
     final_intercept_error_m: float | None
     final_estimate_time_s: float | None
+    # The optional side camera's (perception.side_camera).
+    detections_side_camera: int = 0
 
 
 @dataclass(frozen=True)
@@ -42,4 +44,5 @@ def summarise_perception(track: Track, estimate, judge_state: JudgeState) -> Per
     return PerceptionSummary(detections_camera=counts[Sensor.CAMERA],
                              detections_radar=counts[Sensor.RADAR],
                              final_intercept_xy_m=point, final_intercept_error_m=error,
-                             final_estimate_time_s=computed)
+                             final_estimate_time_s=computed,
+                             detections_side_camera=counts[Sensor.SIDE_CAMERA])

@@ -265,6 +265,8 @@ class CameraConfig:
     # before the catch (the toy passes above it at the end).
     position_m: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     pitch_deg: float = 30.0
+    # Turned about the vertical from +Z (the thrower) [deg]: +90 looks along +X.
+    yaw_deg: float = 0.0
     # Depth range about 0.11 m to 10 m.
     min_depth_m: float = 0.11
     max_depth_m: float = 10.0
@@ -292,6 +294,19 @@ class CameraConfig:
     # `--frames` always get every frame.
     render_every_frame: bool = False
     calibration_error: CalibrationErrorConfig = field(default_factory=_camera_calibration_error)
+
+
+def _side_camera() -> CameraConfig:
+    """A second D435 beside the flight's end, 1.5 m to +X, looking across it (along -X).
+
+    Its 55 x 43 deg view spans Z -0.45 to 1.15 m and Y about 0 to 1.1 m at X = 0: the
+    last 1.6 m of the flight and the interception plane, where the main camera has lost
+    Piglet. Its calibration error is another draw of the paper's 1-1.5 cm, 0.4-0.9 deg.
+    """
+    return CameraConfig(position_m=[1.5, 0.55, 0.35], pitch_deg=0.0, yaw_deg=-90.0,
+                        calibration_error=CalibrationErrorConfig(
+                            translation_m=[-0.010, 0.012, 0.009],
+                            rotation_deg=[-0.5, 0.6, 0.7]))
 
 
 @dataclass
@@ -333,6 +348,9 @@ class PerceptionConfig:
     # auto: colour for track predictors.
     localizer: str = "auto"
     radar: bool = True
+    # A second camera beside the interception plane (scenario.side_camera), located by
+    # the colour filter; off as in the paper.
+    side_camera: bool = False
     # OpenCV HSV range of Piglet's pink (H in 0-180): hue 331 deg -> H 165.
     hsv_lower: list[int] = field(default_factory=lambda: [155, 80, 50])
     hsv_upper: list[int] = field(default_factory=lambda: [179, 255, 255])
@@ -397,6 +415,8 @@ class Scenario:
     joint_control: JointControlConfig = field(default_factory=JointControlConfig)
     predictor: PredictorConfig = field(default_factory=PredictorConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
+    # Used when perception.side_camera is on.
+    side_camera: CameraConfig = field(default_factory=_side_camera)
     radar: RadarConfig = field(default_factory=RadarConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     judge: JudgeConfig = field(default_factory=JudgeConfig)
@@ -516,6 +536,25 @@ def validate_distance(distance_m: float, where: str, key: str) -> None:
         "(the cell is 9 m long)", distance_m)
 
 
+def _validate_camera(camera: CameraConfig, name: str, where: str) -> None:
+    """The image, depth range, exposure and latency of one camera."""
+    _require(16 <= camera.width <= 4096 and 16 <= camera.height <= 4096, where,
+             f"{name}.width/height", "16 to 4096 pixels", [camera.width, camera.height])
+    _require(0 < camera.min_depth_m < camera.max_depth_m, where, f"{name}.max_depth_m",
+             f"greater than {name}.min_depth_m > 0", camera.max_depth_m)
+    _require(camera.exposure_s >= 0 and camera.depth_exposure_s >= 0
+             and camera.capture_latency_s >= 0, where,
+             f"{name}.exposure_s/depth_exposure_s/capture_latency_s", "numbers >= 0",
+             [camera.exposure_s, camera.depth_exposure_s, camera.capture_latency_s])
+    frame_s = 1.0 / camera.fps
+    _require(camera.exposure_s < frame_s and camera.depth_exposure_s < frame_s, where,
+             f"{name}.exposure_s/depth_exposure_s",
+             f"exposures shorter than the frame period 1/{name}.fps = {frame_s:.4g} s",
+             [camera.exposure_s, camera.depth_exposure_s])
+    _require(math.isfinite(camera.yaw_deg) and math.isfinite(camera.pitch_deg), where,
+             f"{name}.pitch_deg/yaw_deg", "finite angles", [camera.pitch_deg, camera.yaw_deg])
+
+
 def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     """Checks ranges the YAML types cannot express; raises ScenarioError."""
     _require(s.seed >= 0, where, "seed", "a non-negative integer", s.seed)
@@ -614,7 +653,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     for key, threads in (("perception.cnn_threads", s.perception.cnn_threads),
                          ("predictor.cnn_threads", s.predictor.cnn_threads)):
         _require(1 <= threads <= 256, where, key, "1 to 256 threads", threads)
-    for name, sensor in (("camera", s.camera), ("radar", s.radar)):
+    for name, sensor in (("camera", s.camera), ("side_camera", s.side_camera),
+                         ("radar", s.radar)):
         _require(math.isfinite(sensor.fps) and 0 < sensor.fps <= 1000, where, f"{name}.fps",
                  "a frame rate in (0, 1000] Hz", sensor.fps)
         _require(len(sensor.position_m) == 3, where, f"{name}.position_m",
@@ -627,19 +667,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
                      where, f"{name}.calibration_error.{key}",
                      f"three numbers of at most {limit:g} each (a sensor further from where "
                      "it is believed to be is mis-mounted, not mis-calibrated)", value)
-    _require(16 <= s.camera.width <= 4096 and 16 <= s.camera.height <= 4096, where,
-             "camera.width/height", "16 to 4096 pixels", [s.camera.width, s.camera.height])
-    _require(0 < s.camera.min_depth_m < s.camera.max_depth_m, where, "camera.max_depth_m",
-             "greater than camera.min_depth_m > 0", s.camera.max_depth_m)
-    _require(s.camera.exposure_s >= 0 and s.camera.depth_exposure_s >= 0
-             and s.camera.capture_latency_s >= 0, where,
-             "camera.exposure_s/depth_exposure_s/capture_latency_s", "numbers >= 0",
-             [s.camera.exposure_s, s.camera.depth_exposure_s, s.camera.capture_latency_s])
-    frame_s = 1.0 / s.camera.fps if s.camera.fps > 0 else math.inf
-    _require(s.camera.exposure_s < frame_s and s.camera.depth_exposure_s < frame_s, where,
-             "camera.exposure_s/depth_exposure_s",
-             f"exposures shorter than the frame period 1/camera.fps = {frame_s:.4g} s",
-             [s.camera.exposure_s, s.camera.depth_exposure_s])
+    for name, camera in (("camera", s.camera), ("side_camera", s.side_camera)):
+        _validate_camera(camera, name, where)
     _require(len(s.perception.hsv_lower) == 3 and len(s.perception.hsv_upper) == 3, where,
              "perception.hsv_lower/hsv_upper", "three integers each (H 0-179, S, V 0-255)",
              [s.perception.hsv_lower, s.perception.hsv_upper])

@@ -15,7 +15,7 @@ from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import camera_pose_in_paper
+from drake_catch.sensors.mounting import camera_mount
 from drake_catch.world.models import add_cell, add_piglet
 
 
@@ -59,7 +59,7 @@ def make_camera_rig(camera: CameraConfig | None = None, latency: bool = False) -
     plant.Finalize()
     piglet = plant.GetBodyByName("piglet", instance)
     rgbd = add_rgbd_sensor(builder, scene_graph, camera)
-    X_PC = camera_pose_in_paper(camera.position_m, camera.pitch_deg)
+    X_PC = camera_mount(camera)
     model = builder.AddSystem(CameraModel(camera, X_WP @ X_PC, piglet.index(),
                                           int(piglet.index())))
     builder.Connect(rgbd.color_image_output_port(), model.GetInputPort("color_image"))

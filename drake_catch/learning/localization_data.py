@@ -31,7 +31,7 @@ from drake_catch.learning.shards import ShardPlan, sample_seed
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame
-from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper
+from drake_catch.sensors.mounting import believed_pose, camera_mount
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
 from drake_catch.world.thrower_figure import ReleaseState
@@ -90,8 +90,7 @@ class LocalizationSampler:
         self._environments = [Environment((), ())] + [
             sample_environment(rng) for _ in range(config.environments)]
         self._rigs: dict[int, FrameRig] = {}
-        self.X_PC_true = camera_pose_in_paper(scenario.camera.position_m,
-                                              scenario.camera.pitch_deg)
+        self.X_PC_true = camera_mount(scenario.camera)
         self.X_PC_believed = believed_pose(self.X_PC_true, scenario.camera.calibration_error)
         self._colour_filter = ColourFilterLocalizer(scenario.perception, scenario.camera,
                                                     self.X_PC_believed)
@@ -167,7 +166,7 @@ class LocalizationSampler:
 
 def label_pose(scenario: Scenario, config: LocalizationDataConfig) -> RigidTransform:
     """The camera pose through which labels are made: true for truth, believed for colour."""
-    X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+    X_PC = camera_mount(scenario.camera)
     if config.labels == "truth":
         return X_PC
     return believed_pose(X_PC, scenario.camera.calibration_error)
@@ -175,7 +174,7 @@ def label_pose(scenario: Scenario, config: LocalizationDataConfig) -> RigidTrans
 
 def manifest_config(scenario: Scenario, config: LocalizationDataConfig) -> dict:
     """The config as the manifest records it, with the camera and its poses."""
-    X_PC = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+    X_PC = camera_mount(scenario.camera)
     believed = believed_pose(X_PC, scenario.camera.calibration_error)
     return {**asdict(config), "camera": asdict(scenario.camera),
             "X_PC_label": label_pose(scenario, config).GetAsMatrix4().tolist(),

@@ -43,7 +43,7 @@ from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera import camera_info
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import camera_pose_in_paper
+from drake_catch.sensors.mounting import camera_mount
 from drake_catch.world.models import add_cell, add_piglet, add_robot
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
@@ -145,7 +145,7 @@ class FrameRig:
         builder.Connect(self._figure.GetOutputPort("geometry_pose"),
                         scene_graph.get_source_pose_port(self._figure.source_id))
         camera = scenario.camera
-        self.X_PC = camera_pose_in_paper(camera.position_m, camera.pitch_deg)
+        self.X_PC = camera_mount(camera)
         scene_graph.AddRenderer("environment", MakeRenderEngineVtk(
             RenderEngineVtkParams(lights=list(environment.lights))))
         source = scene_graph.RegisterSource("backdrop")

@@ -44,7 +44,7 @@ from drake_catch.learning.trajectory_data import (
 )
 from drake_catch.learning.weights import build_network, load_weights, save_weights
 from drake_catch.scenario import CameraConfig, PredictorConfig
-from drake_catch.sensors.mounting import camera_pose_in_paper
+from drake_catch.sensors.mounting import camera_mount
 
 AUGMENT_COPIES = 5
 AUGMENT_SHIFT_STD_M = (0.15, 0.15)
@@ -189,7 +189,7 @@ def localizer_covariance_P(weights: Path) -> np.ndarray:
     if "residual_covariance_C" not in metadata:
         raise DatasetError(f"{weights}: records no residual covariance to augment with")
     camera = CameraConfig()
-    R = camera_pose_in_paper(camera.position_m, camera.pitch_deg).rotation().matrix()
+    R = camera_mount(camera).rotation().matrix()
     return R @ np.asarray(metadata["residual_covariance_C"]) @ R.T
 
 

@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from drake_catch.contracts import Detection, Sensor, Track
+from drake_catch.contracts import CAMERA_SENSORS, Detection, Sensor, Track
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import ShardPlan, sample_seed
 from drake_catch.scenario import Scenario
@@ -50,7 +50,7 @@ class TrajectoryDataConfig:
 
 def track_to_array(track: Track) -> np.ndarray:
     """(n, 5): capture time, X, Y, Z, sensor flag (camera 1, radar 0)."""
-    return np.array([(d.capture_time_s, *d.position_m, 1.0 if d.sensor is Sensor.CAMERA else 0.0)
+    return np.array([(d.capture_time_s, *d.position_m, 1.0 if d.sensor in CAMERA_SENSORS else 0.0)
                      for d in track.detections], dtype=np.float64).reshape(-1, 5)
 
 

@@ -62,8 +62,9 @@ class ColourFilterLocalizer(FrameLocalizer):
     """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`."""
 
     def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
-                 X_PC_believed: RigidTransform, min_pixels: int = 3):
-        super().__init__()
+                 X_PC_believed: RigidTransform, min_pixels: int = 3,
+                 sensor: Sensor = Sensor.CAMERA):
+        super().__init__(sensor)
         self._perception = perception
         self._camera = camera
         self._X_PC = X_PC_believed
@@ -78,20 +79,20 @@ class ColourFilterLocalizer(FrameLocalizer):
         """The localisation and the mask it came from (None for a broken image)."""
         if isinstance(frame, OutOfViewFrame):
             # No pixel could show Piglet, so none is in its colour range.
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "Piglet out of view"), None
+            return NoDetection(frame.capture_time_s, self.sensor, "Piglet out of view"), None
         if not isinstance(frame, CameraFrame):
-            return NoDetection(0.0, Sensor.CAMERA, "no frame"), None
+            return NoDetection(0.0, self.sensor, "no frame"), None
         result = colour_mask(frame, self._perception, self._camera)
         if result is None:
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image"), None
+            return NoDetection(frame.capture_time_s, self.sensor, "unusable image"), None
         if len(result.points_C) < self._min_pixels:
             reason = "no pixel in range" if not result.mask.any() else "no valid depth"
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, reason), result
+            return NoDetection(frame.capture_time_s, self.sensor, reason), result
         median_C = np.median(result.points_C, axis=0)
         p_P = self._X_PC @ median_C
         depth_spread = 1.4826 * float(np.median(np.abs(result.points_C[:, 2] - median_C[2])))
         detection = Detection(capture_time_s=frame.capture_time_s,
-                              position_m=tuple(float(v) for v in p_P), sensor=Sensor.CAMERA,
+                              position_m=tuple(float(v) for v in p_P), sensor=self.sensor,
                               covariance_m2=self._covariance(median_C[2], len(result.points_C),
                                                              depth_spread,
                                                              touches_border(result.mask)),

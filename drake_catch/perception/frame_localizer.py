@@ -22,12 +22,13 @@ class FrameLocalizer(LeafSystem):
     frame.
     """
 
-    def __init__(self):
+    def __init__(self, sensor: Sensor = Sensor.CAMERA):
         super().__init__()
+        self.sensor = sensor
         self._frame = self.DeclareAbstractInputPort("frame", AbstractValue.Make(NoFrame()))
         self._memo: tuple[object, Detection | NoDetection] | None = None
         self.DeclareAbstractOutputPort(
-            "detection", lambda: AbstractValue.Make(NoDetection(0.0, Sensor.CAMERA)),
+            "detection", lambda: AbstractValue.Make(NoDetection(0.0, sensor)),
             self._calc_detection,
             prerequisites_of_calc={self.input_port_ticket(self._frame.get_index())})
 

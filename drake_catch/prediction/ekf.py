@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from drake_catch.contracts import Detection, Sensor, Track
+from drake_catch.contracts import CAMERA_SENSORS, Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_P_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.prediction.ballistic import robust_ballistic_fit
 from drake_catch.prediction.publish_policy import PublishPolicy
@@ -111,7 +111,7 @@ class DragEkf:
         """
         p = np.asarray(d.position_m, dtype=float)
         offset = self._config.camera_surface_offset_m
-        if d.sensor != Sensor.CAMERA or d.sensor_position_m is None or offset == 0:
+        if d.sensor not in CAMERA_SENSORS or d.sensor_position_m is None or offset == 0:
             return p
         line = p - np.asarray(d.sensor_position_m)
         return p + offset * line / max(float(np.linalg.norm(line)), 1e-9)
@@ -153,7 +153,7 @@ class DragEkf:
         """
         wait = self._config.radar_after_camera_updates
         if wait > 0:
-            camera = tuple(d for d in detections if d.sensor == Sensor.CAMERA)
+            camera = tuple(d for d in detections if d.sensor in CAMERA_SENSORS)
             if len(camera) >= max(3, init_points):
                 start = self._start(camera)
                 if start is not None:
@@ -215,7 +215,7 @@ class DragEkf:
                                           gate=used >= self._config.gate_after_updates)
             if accepted:
                 used, run = used + 1, 0
-                camera_used += d.sensor == Sensor.CAMERA
+                camera_used += d.sensor in CAMERA_SENSORS
                 continue
             rejected, run = rejected + 1, run + 1
             if run >= self._config.restart_after_rejections:

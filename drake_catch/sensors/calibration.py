@@ -34,7 +34,7 @@ from drake_catch.scenario import CalibrationErrorConfig, Scenario
 from drake_catch.seeding import seed_all
 from drake_catch.sensors.mounting import (
     believed_pose,
-    camera_pose_in_paper,
+    camera_mount,
     radar_pose_in_paper,
 )
 
@@ -103,7 +103,7 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
     cell_scenario.predictor.name = "ekf"
     cell = build_cell(cell_scenario)
     rng = np.random.default_rng(seed)
-    X_PC_true = camera_pose_in_paper(scenario.camera.position_m, scenario.camera.pitch_deg)
+    X_PC_true = camera_mount(scenario.camera)
     X_PC_believed = believed_pose(X_PC_true, scenario.camera.calibration_error)
     localizer = cell.diagram.GetSubsystemByName("colour_filter")
     context = cell.diagram.CreateDefaultContext()

@@ -18,7 +18,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from drake_catch.frames import X_WP
 from drake_catch.scenario import CameraConfig
-from drake_catch.sensors.mounting import camera_pose_in_paper
+from drake_catch.sensors.mounting import camera_mount
 
 RENDERER = "vtk"
 
@@ -30,7 +30,7 @@ def camera_info(config: CameraConfig) -> CameraInfo:
 
 
 def add_rgbd_sensor(builder: DiagramBuilder, scene_graph: SceneGraph,
-                    config: CameraConfig) -> RgbdSensor:
+                    config: CameraConfig, name: str = "rgbd_sensor") -> RgbdSensor:
     """Adds the renderer (once) and an RgbdSensor at the camera's true mounting."""
     if not scene_graph.HasRenderer(RENDERER):
         scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
@@ -38,9 +38,9 @@ def add_rgbd_sensor(builder: DiagramBuilder, scene_graph: SceneGraph,
                             RigidTransform())
     # Render the full range; the camera model applies the D435's limits.
     sensor = RgbdSensor(scene_graph.world_frame_id(),
-                        X_WP @ camera_pose_in_paper(config.position_m, config.pitch_deg),
+                        X_WP @ camera_mount(config),
                         ColorRenderCamera(core, False),
                         DepthRenderCamera(core, DepthRange(0.06, 29.0)))
-    builder.AddNamedSystem("rgbd_sensor", sensor)
+    builder.AddNamedSystem(name, sensor)
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
     return sensor

@@ -195,8 +195,10 @@ class CameraModel(SeededSystem):
     """Rendered images in; `frame` (CameraFrame | NoFrame) out, at the camera's rate."""
 
     def __init__(self, config: CameraConfig, X_WC: RigidTransform, piglet_body_index,
-                 piglet_label: int, render_every_frame: bool | None = None):
-        super().__init__(salt="camera")
+                 piglet_label: int, render_every_frame: bool | None = None,
+                 salt: str = "camera"):
+        # A second camera takes another salt, so its noise is not the first one's.
+        super().__init__(salt=salt)
         self._config = config
         self._render_every_frame = (config.render_every_frame if render_every_frame is None
                                     else render_every_frame)

@@ -2,7 +2,8 @@
 
 Camera frame C (Drake's RgbdSensor): x right, y down, z along the view. Radar frame R
 (TI's convention): x right, y along the boresight, z up. Both look along the paper's +Z,
-toward the thrower, pitched up by their configured angle.
+toward the thrower, pitched up by their configured angle; a camera may also be turned
+about the vertical (the side camera looks across the interception plane).
 """
 
 from __future__ import annotations
@@ -17,10 +18,20 @@ _R_P_CAMERA = RotationMatrix(np.array([[-1.0, 0, 0], [0, -1.0, 0], [0, 0, 1.0]])
 _R_P_RADAR = RotationMatrix(np.array([[-1.0, 0, 0], [0, 0, 1.0], [0, 1.0, 0]]))
 
 
-def camera_pose_in_paper(position_m, pitch_deg: float) -> RigidTransform:
-    """X_PC of the camera: view axis along +Z, pitched up by pitch_deg."""
-    return RigidTransform(_R_P_CAMERA @ RotationMatrix.MakeXRotation(np.radians(pitch_deg)),
-                          np.asarray(position_m, dtype=float))
+def camera_pose_in_paper(position_m, pitch_deg: float, yaw_deg: float = 0.0) -> RigidTransform:
+    """X_PC of a camera: view along +Z, pitched up, then turned about the vertical.
+
+    yaw_deg +90 looks along +X.
+    """
+    R_yaw = RotationMatrix.MakeYRotation(np.radians(yaw_deg))
+    return RigidTransform(
+        R_yaw @ _R_P_CAMERA @ RotationMatrix.MakeXRotation(np.radians(pitch_deg)),
+        np.asarray(position_m, dtype=float))
+
+
+def camera_mount(config) -> RigidTransform:
+    """X_PC of a configured camera (a CameraConfig: position_m, pitch_deg, yaw_deg)."""
+    return camera_pose_in_paper(config.position_m, config.pitch_deg, config.yaw_deg)
 
 
 def radar_pose_in_paper(position_m, pitch_deg: float) -> RigidTransform:
