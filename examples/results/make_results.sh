@@ -33,3 +33,14 @@ for p in "calibration_error_scale 0 1" "depth_noise_scale 0 1" "exposure_s 0 0.0
     $DC experiment sweep --out "sweep_error_$1" --param "$1" --values "$2" "$3" \
         --pipelines colour+ekf --throws 20 --playbacks 0
 done
+# drake-catch 0.4.0 (issue 9): the camera-first EKF on the same held-out throws, paper
+# latency (with the oracle again) and our measured latency; then the hardware options
+# (the first 40 throws per distance), each against the default on the same seeds.
+$DC experiment catch-rate --out sensors_vs_oracle_0.4 --throws 200 --pipelines oracle colour+ekf \
+    --playbacks 2
+$DC experiment sweep --out sweep_measured_latency_0.4 --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 1
+for cfg in side_camera camera_60fps calibrated_camera; do
+    $DC experiment catch-rate --out "option_$cfg" --scenario "$cfg.yaml" --throws 40 \
+        --pipelines colour+ekf --playbacks 1
+done
