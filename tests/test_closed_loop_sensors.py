@@ -22,7 +22,7 @@ def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_
     _, runs = ekf_runs
     ekf_caught = sum(outcome.caught for _, outcome, _, _, _ in runs)
     ballistic_caught = sum(result.outcome.caught for result in ballistic_outcomes)
-    # Measured on these 20 seeds (drake-catch 0.3.0): EKF 18, ballistic 1. The 0.2.0
+    # Measured on these 20 seeds (drake-catch 0.3.0 and 0.4.0): EKF 18, ballistic 1. The 0.2.0
     # filter's held-out rate (66 %) would give about 13.
     assert ekf_caught >= 16
     assert ballistic_caught <= 4
