@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import os
 import shutil
@@ -67,6 +68,9 @@ def _distance(text: str) -> float:
 def make_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="drake-catch", description=(
         "Simulate a Franka Panda catching a thrown Piglet (Catal et al.) in Drake."))
+    parser.add_argument("--verbose", action="store_true", help=(
+        "show Drake's INFO messages (such as Meshcat's address); may come anywhere on the "
+        "command line"))
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     simulate = commands.add_parser("simulate", help="simulate throws and judge the catches")
@@ -293,9 +297,16 @@ def run_diagram(args) -> int:
     return 0
 
 
+def _quiet_drake(argv: list[str]) -> list[str]:
+    """Drake's INFO lines (Meshcat's address, ...) only with --verbose, wherever it is."""
+    verbose = "--verbose" in argv
+    logging.getLogger("drake").setLevel(logging.INFO if verbose else logging.WARNING)
+    return [arg for arg in argv if arg != "--verbose"]
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
-        args = make_parser().parse_args(argv)
+        args = make_parser().parse_args(_quiet_drake(sys.argv[1:] if argv is None else argv))
         if args.command == "simulate":
             return run_simulate(args)
         if args.command == "dataset":

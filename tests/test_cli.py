@@ -183,3 +183,15 @@ def test_python_example_runs():
                             timeout=600)
     assert result.returncode == 0, result.stderr
     assert "outcome: " in result.stdout and "last estimate: InterceptEstimate" in result.stdout
+
+
+def test_drake_info_lines_only_with_verbose(tmp_path):
+    """Meshcat's "listening for connections" INFO line is Drake's, not the user's: it
+    shows only with --verbose, which may come anywhere on the command line."""
+    html = str(tmp_path / "p.html")
+    quiet = run_cli("simulate", "--throws", "1", "--html", html)
+    assert quiet.returncode == 0, quiet.stderr
+    assert "Meshcat listening" not in quiet.stdout + quiet.stderr
+    verbose = run_cli("simulate", "--throws", "1", "--html", html, "--verbose")
+    assert verbose.returncode == 0, verbose.stderr
+    assert "Meshcat listening" in verbose.stdout + verbose.stderr
