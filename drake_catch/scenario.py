@@ -511,7 +511,21 @@ def check_value(value, expected, where: str, name: str) -> None:
             bool: isinstance(value, bool),
         }[expected]
         if not ok:
-            raise ScenarioError(f"{where}: {name} = {value!r}, expected {_TYPE_NAMES[expected]}")
+            hint = ""
+            if expected in (float, int) and isinstance(value, str) and _is_number(value):
+                # YAML 1.1 reads 1e9 (no dot, no exponent sign) as a string.
+                hint = (f" (YAML reads {value} as text: write it with a dot and a signed "
+                        "exponent, such as 1.0e+9)")
+            raise ScenarioError(
+                f"{where}: {name} = {value!r}, expected {_TYPE_NAMES[expected]}{hint}")
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def dump_scenario(scenario: Scenario) -> str:

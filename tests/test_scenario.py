@@ -42,6 +42,9 @@ def test_yaml_overrides_and_round_trip(tmp_path):
     ("camera:\n  fps: 120\n  exposure_s: 0.01\n",
      "exposures shorter than the frame period 1/camera.fps = 0.008333 s"),
     ("camera:\n  depth_exposure_s: -0.001\n", "camera.exposure_s/depth_exposure_s"),
+    ("judge:\n  timeout_s: 3e0\n",
+     "judge.timeout_s = '3e0', expected a number (YAML reads 3e0 as text: write it with a "
+     "dot and a signed exponent, such as 1.0e+9)"),
 ])
 def test_bad_scenarios_name_the_key(tmp_path, text, fragment):
     path = tmp_path / "bad.yaml"
