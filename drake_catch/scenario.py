@@ -2,7 +2,7 @@
 
 Loaded from YAML with `pydrake.common.yaml.yaml_load_typed`; every key has a default,
 so an empty file is the paper's set-up. Positions are in the paper frame
-(drake_catch.frames), all units SI. Each default names its source (FACTS.md).
+(drake_catch.frames), all units SI. Each default names its source (docs/sources.md).
 """
 
 
@@ -67,13 +67,13 @@ class ThrowConfig:
 
 @dataclass
 class AerodynamicsConfig:
-    """Quadratic drag F = -1/2 rho Cd A |v| v (FACTS.md, "A thrown plush toy")."""
+    """Quadratic drag F = -1/2 rho Cd A |v| v (docs/sources.md, "A thrown plush toy")."""
 
     # Air at 20 C, sea level [kg/m^3].
     air_density_kg_m3: float = 1.2
     # Fuzzy tumbling body: 0.8-1.2 is plausible (sphere 0.45, flat plate 1.28).
     drag_coefficient: float = 1.0
-    # Mean projected area of the tumbling toy [m^2] (FACTS.md calc uses 0.015).
+    # Mean projected area of the tumbling toy [m^2] (docs/sources.md calc uses 0.015).
     reference_area_m2: float = 0.015
 
 
@@ -166,7 +166,7 @@ class EkfConfig:
     # White-noise acceleration of the tumbling toy, beyond the drag model [m/s^2/sqrt(Hz)].
     process_acceleration_psd: float = 0.3
     # Prior on k = rho Cd A / (2 m): the nominal toy's value, +-25 % (1 sigma), the
-    # spread of Cd 0.8-1.2 (FACTS.md).
+    # spread of Cd 0.8-1.2 (docs/sources.md).
     drag_prior_relative_std: float = 0.25
     # Random walk of k [1/m/sqrt(s)].
     drag_random_walk: float = 0.01
@@ -251,7 +251,7 @@ def _radar_calibration_error() -> CalibrationErrorConfig:
 
 @dataclass
 class CameraConfig:
-    """Intel RealSense D435 at 640x480 (FACTS.md), depth aligned to colour."""
+    """Intel RealSense D435 at 640x480 (docs/sources.md), depth aligned to colour."""
 
     fps: float = 30.0
     width: int = 640
@@ -311,7 +311,7 @@ def _side_camera() -> CameraConfig:
 
 @dataclass
 class RadarConfig:
-    """TI IWR1443 detected-object output with the short-chirp configuration (FACTS.md)."""
+    """TI IWR1443 detected-object output with the short-chirp configuration (docs/sources.md)."""
 
     fps: float = 30.0
     # Beside the camera; its boresight along +Z, tilted up.

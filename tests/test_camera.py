@@ -19,7 +19,7 @@ from drake_catch.sensors.camera_model import (
 
 from sensor_rig import make_camera_rig
 
-FACTS_RMS_M = {2.0: 0.017, 4.0: 0.066}  # FACTS.md, f = 385 px
+FACTS_RMS_M = {2.0: 0.017, 4.0: 0.066}  # docs/sources.md, f = 385 px
 
 
 def _on_axis(rig, distance_m):

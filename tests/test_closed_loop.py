@@ -68,7 +68,7 @@ def test_piglet_flies_under_gravity_and_drag(default_cell):
                              default_cell.drag_constant_per_m, 0.5)
     vacuum = throw.position_m + 0.5 * throw.velocity_m_s + 0.5 * np.array([0, -9.81, 0]) * 0.25
     assert np.linalg.norm(p - with_drag) < 0.005  # semi-implicit Euler at 1 ms
-    assert np.linalg.norm(p - vacuum) > 0.2  # drag matters a lot (FACTS.md)
+    assert np.linalg.norm(p - vacuum) > 0.2  # drag matters a lot (docs/sources.md)
 
 
 def test_a_goal_offset_on_purpose_is_judged_missed():

@@ -23,7 +23,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_catch.scenario import DiffIkConfig
 
-# Franka's joint acceleration limits [rad/s^2] (datasheet, FACTS.md).
+# Franka's joint acceleration limits [rad/s^2] (datasheet, docs/sources.md).
 PANDA_ACCELERATION_LIMITS_RAD_S2 = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 
 

@@ -17,7 +17,7 @@ PIPELINES: dict[str, tuple[str, str]] = {
     "cnn+ballistic": ("cnn", "ballistic"),
     "cnn+cnn": ("cnn", "cnn"),
 }
-# The paper's catch rates over 20 throws (section V.B; FACTS.md), by our pipeline names.
+# The paper's catch rates over 20 throws (section V.B; docs/sources.md), by our pipeline names.
 PAPER_CATCH_RATE = {"cnn+cnn": 0.80, "colour+cnn": 0.75, "colour+ballistic": 0.50,
                     "cnn+ballistic": 0.50}
 PAPER_CATCH_RATE_TEXT = {"cnn+cnn": "80 %", "colour+cnn": "75 %",

@@ -47,7 +47,7 @@ class LocalizationDataConfig:
 
     seed: int = 1
     labels: str = "truth"
-    # The paper's split (FACTS.md).
+    # The paper's split (docs/sources.md).
     train: int = 5437
     validation: int = 376
     test: int = 483

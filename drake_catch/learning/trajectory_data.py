@@ -37,7 +37,7 @@ class TrajectoryDataConfig:
     """What the dataset holds; the manifest records it, and a resume must match it."""
 
     seed: int = 1
-    # The paper's split (FACTS.md).
+    # The paper's split (docs/sources.md).
     train: int = 379
     validation: int = 40
     test: int = 40

@@ -145,7 +145,7 @@ class DragEkf:
         """The start, and how many camera updates the radar waits for.
 
         Near the release the radar cannot resolve Piglet from the thrower's hand (its
-        angular resolution is metres at that range; FACTS.md) and its positions are ten
+        angular resolution is metres at that range; docs/sources.md) and its positions are ten
         times coarser than the camera's: with `init_points` camera detections the flight
         starts from them alone, and radar detections join once
         `radar_after_camera_updates` camera detections have been fused, so the gate,

@@ -104,7 +104,7 @@ def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) 
 
 
 def depth_rms_m(depth_m: np.ndarray, config: CameraConfig) -> np.ndarray:
-    """The D435's RMS depth error at each depth (FACTS.md)."""
+    """The D435's RMS depth error at each depth (docs/sources.md)."""
     return depth_m**2 * config.depth_subpixel / (config.depth_focal_px * config.baseline_m)
 
 

@@ -1,6 +1,6 @@
 """Quadratic air drag on a thrown body, and its flight integrated forward.
 
-Drag law (FACTS.md, "A thrown plush toy"): F = -1/2 rho Cd A |v| v. At Reynolds
+Drag law (docs/sources.md, "A thrown plush toy"): F = -1/2 rho Cd A |v| v. At Reynolds
 numbers near 8e4, Cd is nearly flat, so a constant Cd is the right model. The same
 law drives the plant (AirDrag), the thrower's aim and the oracle's prediction.
 Flight functions work in the paper frame, where gravity is -Y.
