@@ -63,7 +63,13 @@ from drake_catch.prediction.ekf import make_ekf_predictor
 from drake_catch.prediction.oracle import OraclePredictor
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.results import ThrowResult, summarise_perception
-from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario, ScenarioError, resolve_localizer
+from drake_catch.scenario import (
+    CAMERA_LOCALIZERS,
+    CameraConfig,
+    Scenario,
+    ScenarioError,
+    resolve_localizer,
+)
 from drake_catch.seeding import seed_all
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
@@ -191,7 +197,7 @@ def _connect_kinematics(builder: DiagramBuilder, plant: MultibodyPlant, system) 
 
 
 def _add_camera(builder: DiagramBuilder, render: RenderScene, plant: MultibodyPlant, piglet,
-                config, prefix: str, render_every_frame: bool) -> CameraModel:
+                config: CameraConfig, prefix: str, render_every_frame: bool) -> CameraModel:
     """An RgbdSensor on the render scene and its CameraModel, at the configured mount."""
     rgbd = add_rgbd_sensor(builder, render.scene_graph, config, name=f"{prefix}rgbd_sensor")
     camera_model = builder.AddNamedSystem(f"{prefix}camera_model", CameraModel(
@@ -251,7 +257,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
 
     # The camera renders a twin of the cell on its own SceneGraph (sensors.render_scene).
     localizer = resolve_localizer(scenario)
-    render = (add_render_scene(builder, plant) if localizer in CAMERA_LOCALIZERS else None)
+    render = add_render_scene(builder, plant) if localizer in CAMERA_LOCALIZERS else None
 
     # The thrower, seen by the sensors (geometry only).
     figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(

@@ -26,6 +26,7 @@ from drake_catch.prediction.ballistic import robust_ballistic_fit
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.prediction.track_predictor import Prediction, TrackPredictor
 from drake_catch.scenario import EkfConfig, PredictorConfig
+from drake_catch.sensors.mounting import surface_to_centre
 from drake_catch.world.aerodynamics import propagate_to_plane
 
 # Used when a detection carries no covariance: 5 cm per axis [m].
@@ -109,12 +110,10 @@ class DragEkf:
         A camera sees the surface that faces it: the median of its pixels lies in front
         of the centre by about `camera_surface_offset_m` along the line of sight.
         """
-        p = np.asarray(d.position_m, dtype=float)
         offset = self._config.camera_surface_offset_m
         if d.sensor not in CAMERA_SENSORS or d.sensor_position_m is None or offset == 0:
-            return p
-        line = p - np.asarray(d.sensor_position_m)
-        return p + offset * line / max(float(np.linalg.norm(line)), 1e-9)
+            return np.asarray(d.position_m, dtype=float)
+        return surface_to_centre(d.position_m, d.sensor_position_m, offset)
 
     def _covariance(self, d: Detection) -> np.ndarray:
         if d.covariance_m2 is not None:

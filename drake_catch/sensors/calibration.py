@@ -36,6 +36,7 @@ from drake_catch.sensors.mounting import (
     believed_pose,
     camera_mount,
     radar_pose_in_paper,
+    surface_to_centre,
 )
 
 
@@ -124,7 +125,7 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
             detection = localizer.locate(cell.camera_model.render_frame(camera_context, index))
             if isinstance(detection, Detection):
                 p_C = X_PC_believed.inverse() @ np.asarray(detection.position_m)
-                points_C.append(p_C + offset * p_C / np.linalg.norm(p_C))
+                points_C.append(surface_to_centre(p_C, np.zeros(3), offset))
         if points_C:
             measured.append(np.mean(points_C, axis=0))
             surveyed.append(p_P + rng.normal(0.0, survey_noise_m, 3))
@@ -149,12 +150,8 @@ def _camera_reference(track: Track, surface_offset_m: float, degree: int = 3):
     if len(camera) < degree + 4:
         return None
     t = np.array([d.capture_time_s for d in camera])
-    points = []
-    for d in camera:
-        p, sensor = np.asarray(d.position_m), np.asarray(d.sensor_position_m)
-        line = p - sensor
-        points.append(p + surface_offset_m * line / np.linalg.norm(line))
-    points = np.array(points)
+    points = np.array([surface_to_centre(d.position_m, d.sensor_position_m, surface_offset_m)
+                       for d in camera])
     keep = np.ones(len(t), dtype=bool)
     for _ in range(3):  # drop the few blurred or border-cut frames
         coefficients = [np.polyfit(t[keep], points[keep, axis], degree) for axis in range(3)]

@@ -34,6 +34,16 @@ def camera_mount(config) -> RigidTransform:
     return camera_pose_in_paper(config.position_m, config.pitch_deg, config.yaw_deg)
 
 
+def surface_to_centre(point_m, sensor_position_m, offset_m: float) -> np.ndarray:
+    """A camera's point moved `offset_m` further along its line of sight.
+
+    A camera's pixels lie on the surface facing it; the toy's centre lies behind them.
+    """
+    p = np.asarray(point_m, dtype=float)
+    line = p - np.asarray(sensor_position_m, dtype=float)
+    return p + offset_m * line / max(float(np.linalg.norm(line)), 1e-9)
+
+
 def radar_pose_in_paper(position_m, pitch_deg: float) -> RigidTransform:
     """X_PR of the radar: boresight along +Z, pitched up by pitch_deg."""
     return RigidTransform(_R_P_RADAR @ RotationMatrix.MakeXRotation(np.radians(pitch_deg)),
