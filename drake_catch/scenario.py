@@ -94,9 +94,19 @@ class ControllerConfig:
 
     # The paper's controller period (1000 Hz) [Hz].
     rate_hz: float = 1000.0
+    # How the distance to the goal becomes a speed. proportional: the paper's, per axis,
+    # gain_per_s times the distance. braking (ours): along the straight line to the
+    # goal, the fastest speed that can still stop there at braking_deceleration_m_s2,
+    # and braking_gain_per_s times the distance in the last centimetres.
+    approach: str = "proportional"
     # Per-axis proportional gain from distance to velocity [1/s]. 7.6/s is where a
     # 1.7 m/s command can still stop at 13 m/s^2; 8/s keeps the approach brisk.
     gain_per_s: float = 8.0
+    # The braking approach: a deceleration kept under Franka's 13 m/s^2, so that the
+    # rate limit never cuts a stop short, and the final linear zone's gain, well under
+    # the joint controller's 30 rad/s bandwidth [m/s^2, 1/s].
+    braking_deceleration_m_s2: float = 10.0
+    braking_gain_per_s: float = 15.0
     # Franka Cartesian limits: 1.7 m/s, 13 m/s^2, 2.5 rad/s.
     max_speed_m_s: float = 1.7
     max_acceleration_m_s2: float = 13.0
@@ -433,6 +443,7 @@ LOCALIZERS = ("auto", "colour", "cnn", "none")
 # Localisers that read the camera (the radar filter always runs beside them).
 CAMERA_LOCALIZERS = ("colour", "cnn")
 LATENCY_PRESETS = ("paper", "measured", "fixed")
+CONTROLLER_APPROACHES = ("proportional", "braking")
 PUBLISH_POLICIES = ("deadline", "sigma")
 # The largest believed-minus-true mounting error a scenario may state [m], [deg].
 MAX_CALIBRATION_OFFSET_M = 0.10
@@ -581,6 +592,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         "aerodynamics.reference_area_m2": s.aerodynamics.reference_area_m2,
         "controller.rate_hz": s.controller.rate_hz,
         "controller.gain_per_s": s.controller.gain_per_s,
+        "controller.braking_deceleration_m_s2": s.controller.braking_deceleration_m_s2,
+        "controller.braking_gain_per_s": s.controller.braking_gain_per_s,
         "controller.max_speed_m_s": s.controller.max_speed_m_s,
         "controller.max_acceleration_m_s2": s.controller.max_acceleration_m_s2,
         "controller.max_angular_speed_rad_s": s.controller.max_angular_speed_rad_s,
@@ -609,6 +622,12 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.diff_ik.velocity_limit_fraction)
     for key, value in non_negative.items():
         _require(math.isfinite(value) and value >= 0, where, key, "a number >= 0", value)
+    _require(s.controller.approach in CONTROLLER_APPROACHES, where, "controller.approach",
+             f"one of {', '.join(CONTROLLER_APPROACHES)}", s.controller.approach)
+    _require(s.controller.braking_deceleration_m_s2 <= s.controller.max_acceleration_m_s2,
+             where, "controller.braking_deceleration_m_s2",
+             f"at most controller.max_acceleration_m_s2 ({s.controller.max_acceleration_m_s2})",
+             s.controller.braking_deceleration_m_s2)
     _require(s.controller.max_speed_m_s <= 1.7, where, "controller.max_speed_m_s",
              "at most Franka's Cartesian limit of 1.7 m/s", s.controller.max_speed_m_s)
     _require(s.simulation.time_step_s <= 0.002, where, "simulation.time_step_s",

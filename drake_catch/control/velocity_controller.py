@@ -1,9 +1,10 @@
 """VelocityController: the paper's 1 kHz controller, from goal to Cartesian velocity.
 
-Each period it measures the basket centre, takes the per-axis distance to the goal on
-the interception plane (the latest published interception point, or home when there
-is none), and turns it into a velocity command: proportional per axis, saturated per
-axis and in norm at Franka's 1.7 m/s, and rate-limited at its 13 m/s^2. The depth axis
+Each period it measures the basket centre, takes the distance to the goal on the
+interception plane (the latest published interception point, or home when there is
+none), and turns it into a velocity command: the paper's, proportional per axis and
+saturated per axis and in norm at Franka's 1.7 m/s, or (`approach: braking`) the fastest
+speed that can still stop at the goal; either is rate-limited at Franka's 13 m/s^2. The depth axis
 is held on the plane and the basket's orientation at home. Goals are clamped to a
 window around home (`workspace_half_extent_m`).
 """
@@ -32,9 +33,24 @@ def clip_norm(vector: np.ndarray, limit: float) -> np.ndarray:
 
 def plane_velocity_command(p_P: np.ndarray, goal_xy_m: np.ndarray,
                            config: ControllerConfig) -> np.ndarray:
-    """Per-axis saturated proportional command toward (goal X, goal Y, plane Z) [m/s]."""
+    """The velocity command toward (goal X, goal Y, plane Z), by `config.approach` [m/s].
+
+    proportional (the paper's): per axis, gain times distance, saturated per axis and in
+    norm. braking (ours): along the line to the goal, min(v_max, sqrt(2 a d), k d), the
+    fastest speed from which a deceleration a still stops at the goal (the time-optimal
+    profile under a speed and an acceleration limit), linear in the last centimetres.
+    """
     goal = np.array([goal_xy_m[0], goal_xy_m[1], INTERCEPTION_PLANE_Z_M])
-    per_axis = np.clip(config.gain_per_s * (goal - p_P), -config.max_speed_m_s,
+    error = goal - p_P
+    if config.approach == "braking":
+        distance = float(np.linalg.norm(error))
+        if distance == 0.0:
+            return np.zeros(3)
+        speed = min(config.max_speed_m_s,
+                    np.sqrt(2.0 * config.braking_deceleration_m_s2 * distance),
+                    config.braking_gain_per_s * distance)
+        return error * (speed / distance)
+    per_axis = np.clip(config.gain_per_s * error, -config.max_speed_m_s,
                        config.max_speed_m_s)
     return clip_norm(per_axis, config.max_speed_m_s)
 
