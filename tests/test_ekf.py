@@ -288,3 +288,50 @@ def test_a_held_back_prediction_is_published_when_its_deadline_comes():
     assert predictor.publisher_state(context).cycles == 0
     simulator.AdvanceTo(0.3)
     assert predictor.publisher_state(context).cycles == 1
+
+
+@pytest.mark.parametrize("drag_factor", [0.7, 1.4])
+def test_the_drag_estimate_converges_toward_the_true_drag(drag_factor):
+    # Flights with 30 % less or 40 % more drag than the filter's nominal toy (beyond the
+    # prior's 25 %), seen at 60 Hz with 5 mm noise for 0.85 s.
+    times = np.arange(0.0, 0.85, 1 / 60)
+    errors = []
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        throw = _flight(seed, k=drag_factor * K)
+        track = Track(tuple(_detections(throw, drag_factor * K, times, 0.005, rng)))
+        result = DragEkf(EkfConfig(camera_surface_offset_m=0.0), K).run(track)
+        errors.append(abs(result.x[6] / (drag_factor * K) - 1.0))
+    nominal_error = abs(1.0 / drag_factor - 1.0)  # 0.43 and 0.29
+    assert np.median(errors) < 0.1
+    assert max(errors) < 0.5 * nominal_error
+
+
+def test_detections_at_or_behind_the_plane_margin_are_rejected_and_change_nothing():
+    rng = np.random.default_rng(8)
+    throw = _flight(8)
+    flight = _detections(throw, K, TIMES, 0.02, rng)
+    covariance = flight[0].covariance_m2
+    # Points near the robot (Z = -0.25 to -0.6: the arm, the basket, a bounce), mixed in.
+    near_robot = [Detection(float(t), (0.0, 0.3, z), Sensor.CAMERA, covariance)
+                  for t, z in zip(TIMES[5::4], np.linspace(-0.25, -0.6, 8))]
+    ekf = DragEkf(EkfConfig(), K)
+    clean = ekf.run(Track(tuple(flight)))
+    mixed = ekf.run(Track(tuple(flight + near_robot)))
+    assert mixed.rejected == clean.rejected + len(near_robot)
+    assert np.allclose(mixed.x, clean.x) and np.allclose(mixed.P, clean.P)
+
+
+def test_a_non_finite_detection_is_rejected_and_changes_nothing():
+    rng = np.random.default_rng(9)
+    throw = _flight(9)
+    flight = _detections(throw, K, TIMES, 0.02, rng)
+    broken = [dataclasses.replace(flight[3], position_m=(math.nan, 1.0, 3.0)),
+              dataclasses.replace(flight[7], capture_time_s=math.inf)]
+    ekf = DragEkf(EkfConfig(), K)
+    clean = ekf.run(Track(tuple(flight)))
+    mixed = ekf.run(Track(tuple(flight[:5] + broken + flight[5:])))
+    assert np.all(np.isfinite(mixed.x))
+    assert mixed.rejected == clean.rejected + 2
+    assert np.allclose(mixed.x, clean.x) and np.allclose(mixed.P, clean.P)
+    assert ekf.intercept(Track(tuple(flight[:5] + broken + flight[5:]))) is not None

@@ -1,12 +1,15 @@
 """CatchJudge decisions on fixed inputs: at rest in the basket, on the floor, moving."""
 
+from dataclasses import dataclass, field
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
-from drake_catch.contracts import NoEstimate
+from drake_catch.contracts import InterceptEstimate, NoEstimate
+from drake_catch.frames import paper_to_world_point, paper_to_world_vector, world_to_paper_vector
 from drake_catch.judge import BASKET_DEPTH_M, BASKET_INNER_RADIUS_M, CatchJudge, in_basket
 from drake_catch.scenario import JudgeConfig
 
@@ -62,3 +65,219 @@ def test_near_the_floor_is_missed_at_once():
     judge_floor = JudgeConfig(floor_height_m=2.0)  # Piglet is 1.65 m up here
     outcome = run_judge([0.0, 0.3, 0.3], config=judge_floor)
     assert outcome.outcome == "floor" and outcome.decided_time_s == 0.0
+
+
+# --- Scripted scenes: each branch of the judge against an answer known by hand ---------
+# A scene gives, at each time t, Piglet's and the basket's state in the paper frame, the
+# contact flag, the joint velocities and the published estimate. Poses and velocities
+# are turned into the world frame the judge reads, one 1 ms sample at a time.
+
+G_P = np.array([0.0, -9.81, 0.0])  # gravity in the paper frame (Y up)
+LIMITS = np.array([2.62, 2.62, 2.62, 2.62, 5.26, 4.18, 5.26])  # Franka's [rad/s]
+R_WC_UP = RotationMatrix()  # basket opening toward world +z (paper +Y)
+
+
+@dataclass
+class Sample:
+    piglet_P: np.ndarray
+    piglet_v_P: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    basket_P: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.3, -0.4]))
+    basket_v_P: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    basket_w_W: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    contact: bool = False
+    joint_v: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    estimate: object = field(default_factory=NoEstimate)
+
+
+def run_scene(scene, until_s: float, config: JudgeConfig | None = None,
+              drag_per_m: float = 0.0, R_WC: RotationMatrix = R_WC_UP):
+    """The judge's outcome and state after sampling `scene(t)` every 1 ms to `until_s`."""
+    config = config or JudgeConfig(timeout_s=until_s + 1.0)
+    judge = CatchJudge(config, PIGLET, BASKET, RigidTransform(), LIMITS, 0.001, drag_per_m)
+    simulator = Simulator(judge)
+    simulator.set_monitor(judge.monitor)
+    context = simulator.get_mutable_context()
+    for k in range(int(round(until_s / 0.001)) + 1):
+        s = scene(k * 0.001)
+        X_WC = RigidTransform(R_WC, paper_to_world_point(s.basket_P))
+        X_WPig = RigidTransform(paper_to_world_point(s.piglet_P))
+        judge.GetInputPort("body_poses").FixValue(context, [RigidTransform(), X_WPig, X_WC])
+        judge.GetInputPort("body_spatial_velocities").FixValue(context, [
+            SpatialVelocity.Zero(),
+            SpatialVelocity(w=np.zeros(3), v=paper_to_world_vector(s.piglet_v_P)),
+            SpatialVelocity(w=s.basket_w_W, v=paper_to_world_vector(s.basket_v_P))])
+        judge.GetInputPort("panda_state").FixValue(context, np.concatenate([np.zeros(7),
+                                                                            s.joint_v]))
+        judge.GetInputPort("intercept").FixValue(context, s.estimate)
+        judge.GetInputPort("piglet_contact").FixValue(context, [float(s.contact)])
+        # The update at k ms runs within this advance, on the values just fixed.
+        simulator.AdvanceTo(k * 0.001 + 0.0005)
+        if judge.decided(context):
+            break
+    return judge.outcome(context), judge.judge_state(context)
+
+
+def in_basket_at(basket_P, depth_m=0.05):
+    """A point `depth_m` below the opening of an upright basket at basket_P (paper)."""
+    return np.asarray(basket_P) + np.array([0.0, -depth_m, 0.0])
+
+
+def test_the_plane_crossing_is_interpolated_between_samples():
+    # A straight flight at 7 m/s toward the robot, crossing Z = -0.4 at t = 3/70 s,
+    # between the 42 and 43 ms samples; the basket sits 5 cm to +X of the crossing.
+    p0, v = np.array([0.1, 0.2, -0.1]), np.array([0.7, -0.35, -7.0])
+    basket = np.array([0.1 + 0.7 * 3 / 70 + 0.05, 0.2 - 0.35 * 3 / 70, -0.4])
+    outcome, _ = run_scene(lambda t: Sample(p0 + v * t, v, basket_P=basket), 0.08)
+    assert outcome.crossed_plane
+    assert outcome.time_of_flight_s == pytest.approx(3 / 70, abs=1e-9)
+    assert outcome.crossing_xy_m == pytest.approx([0.1 + 0.7 * 3 / 70, 0.2 - 0.35 * 3 / 70],
+                                                  abs=1e-9)
+    assert outcome.miss_distance_m == pytest.approx(0.05, abs=1e-9)
+
+
+def test_contact_before_the_plane_continues_the_free_flight_to_it():
+    # Free flight under gravity (no drag) that touches the basket's lip at 30 ms, at
+    # Z = -0.31, and stops there. The crossing is that of the free flight continued from
+    # the last sample before the contact: analytic, t = 0.4 / 7 s.
+    p0, v0 = np.array([0.0, 0.4, 0.0]), np.array([0.0, 1.0, -7.0])
+    t_contact = 0.030
+
+    def scene(t):
+        if t < t_contact:
+            return Sample(p0 + v0 * t + 0.5 * G_P * t * t, v0 + G_P * t)
+        stopped = p0 + v0 * t_contact + 0.5 * G_P * t_contact ** 2
+        return Sample(stopped, contact=True)
+
+    outcome, _ = run_scene(scene, 0.06)
+    t_cross = 0.4 / 7.0
+    assert outcome.first_contact_time_s == pytest.approx(t_contact, abs=1e-9)
+    assert outcome.time_of_flight_s == pytest.approx(t_cross, abs=2e-3)
+    expected_y = 0.4 + 1.0 * t_cross - 0.5 * 9.81 * t_cross ** 2
+    assert outcome.crossing_xy_m == pytest.approx([0.0, expected_y], abs=1e-3)
+
+
+def test_a_throw_that_never_reaches_the_plane_is_measured_where_it_came_nearest():
+    # Piglet falls straight down at Z = -0.3, 10 cm short of the plane, 20 cm to +X of
+    # the basket: no crossing, and the miss distance is taken at its nearest sample.
+    outcome, _ = run_scene(
+        lambda t: Sample(np.array([0.2, 0.3 - 2.0 * t, -0.3]), np.array([0.0, -2.0, 0.0])),
+        0.05)
+    assert not outcome.crossed_plane and outcome.time_of_flight_s is None
+    assert outcome.miss_distance_m == pytest.approx(0.2, abs=1e-9)
+
+
+def test_in_the_basket_then_out_of_it_is_left_basket():
+    # In the basket, moving (not at rest), then leaving upward at 10 m/s: it is 25 cm
+    # from the basket's centre after 25 ms more, and the judge says left_basket then.
+    basket = np.array([0.0, 0.3, -0.4])
+    inside = in_basket_at(basket)
+
+    def scene(t):
+        if t < 0.02:
+            return Sample(inside, np.array([0.0, 1.0, 0.0]), basket_P=basket)
+        return Sample(inside + np.array([0.0, 10.0 * (t - 0.02), 0.0]),
+                      np.array([0.0, 10.0, 0.0]), basket_P=basket)
+
+    outcome, _ = run_scene(scene, 0.2)
+    assert outcome.outcome == "left_basket" and not outcome.caught
+    # |p_C| = 0.05 m below the opening, then 10 m/s up: 0.25 m away 30 ms after 20 ms.
+    assert outcome.decided_time_s == pytest.approx(0.050, abs=1.5e-3)
+
+
+@pytest.mark.parametrize("height_above_opening_m, caught", [(0.035, True), (0.045, False)])
+def test_a_centre_just_above_the_opening_counts_within_the_margin(height_above_opening_m,
+                                                                  caught):
+    basket = np.array([0.0, 0.3, -0.4])
+    piglet = basket + np.array([0.0, height_above_opening_m, 0.0])
+    outcome, _ = run_scene(lambda t: Sample(piglet, basket_P=basket), 0.4,
+                           JudgeConfig(timeout_s=0.4))
+    assert outcome.caught is caught
+
+
+def test_a_rest_that_is_interrupted_starts_again():
+    # At rest from 0 to 0.2 s, jolted for 10 ms, at rest again from 0.21 s: caught at
+    # 0.51 s (0.3 s of unbroken rest), not at 0.3 s.
+    basket = np.array([0.0, 0.3, -0.4])
+    inside = in_basket_at(basket)
+
+    def scene(t):
+        jolt = 0.2 <= t < 0.21
+        return Sample(inside, np.array([0.0, 0.5 if jolt else 0.0, 0.0]), basket_P=basket)
+
+    outcome, _ = run_scene(scene, 1.0)
+    assert outcome.caught
+    assert outcome.decided_time_s == pytest.approx(0.51, abs=1.5e-3)
+
+
+@pytest.mark.parametrize("piglet_turns_with_the_basket, caught", [(True, True), (False, False)])
+def test_rest_is_measured_against_the_rotating_basket(piglet_turns_with_the_basket, caught):
+    # The basket turns at 4 rad/s about world x, through its own origin; Piglet sits
+    # 5 cm inside it, where the basket moves at |w x r| = 0.2 m/s, above the 0.15 m/s
+    # rest speed: at rest only if Piglet turns with it.
+    basket = np.array([0.0, 0.3, -0.4])
+    inside = in_basket_at(basket)
+    w_W = np.array([4.0, 0.0, 0.0])
+    r_W = paper_to_world_point(inside) - paper_to_world_point(basket)
+    v_W = np.cross(w_W, r_W)  # the basket's velocity at Piglet's centre
+    v_P = np.asarray(world_to_paper_vector(v_W)) if piglet_turns_with_the_basket else np.zeros(3)
+    outcome, _ = run_scene(lambda t: Sample(inside, v_P, basket_P=basket, basket_w_W=w_W),
+                           0.4, JudgeConfig(timeout_s=0.4))
+    assert np.linalg.norm(v_W) == pytest.approx(0.2)
+    assert outcome.caught is caught
+
+
+def test_the_goal_is_reached_when_the_basket_comes_within_tolerance_of_it():
+    # The goal is 10 cm to +X of home; the basket moves there at 1 m/s from t = 0: it
+    # is within the 1 cm tolerance from t = 0.09 s.
+    goal = InterceptEstimate("test", 0.0, 0.0, (0.1, 0.3), 0.5)
+    outcome, _ = run_scene(lambda t: Sample(
+        np.array([0.0, 1.0, 2.0]), basket_P=np.array([min(t, 0.1), 0.3, -0.4]),
+        basket_v_P=np.array([1.0, 0.0, 0.0]), estimate=goal), 0.2)
+    assert outcome.time_to_goal_s == pytest.approx(0.09, abs=1.5e-3)
+
+
+def test_peak_joint_speeds_are_relative_to_the_limits_and_split_at_first_contact():
+    # Joint 5 at 2.09 rad/s (0.5 of its 4.18) before the contact at 50 ms, joint 1 at
+    # 2.62 rad/s (1.0 of its limit) after it.
+    def scene(t):
+        v = np.zeros(7)
+        if t < 0.05:
+            v[5] = -2.09
+            return Sample(np.array([0.0, 1.0, 2.0]), joint_v=v)
+        v[1] = 2.62
+        return Sample(np.array([0.0, 1.0, 2.0]), joint_v=v, contact=True)
+
+    outcome, _ = run_scene(scene, 0.1)
+    assert outcome.peak_joint_speed_ratio == pytest.approx([0, 1.0, 0, 0, 0, 0.5, 0])
+    assert outcome.peak_joint_speed_ratio_in_flight == pytest.approx([0, 0, 0, 0, 0, 0.5, 0])
+
+
+def test_caught_comes_before_floor_and_floor_before_left_basket():
+    # Basket and Piglet sink together at 0.1 m/s (at rest relative to each other) and
+    # Piglet's centre reaches the floor height in the step where its 0.3 s of rest end.
+    start = np.array([0.0, 0.3, -0.4])
+    down = np.array([0.0, -0.1, 0.0])
+    z0_W = paper_to_world_point(in_basket_at(start))[2]
+
+    def sinking(t):
+        basket = start + down * t
+        return Sample(in_basket_at(basket), down, basket_P=basket, basket_v_P=down)
+
+    both = JudgeConfig(timeout_s=1.0, floor_height_m=z0_W - 0.1 * 0.29995)
+    outcome, _ = run_scene(sinking, 0.5, both)
+    assert outcome.outcome == "caught"
+    assert outcome.decided_time_s == pytest.approx(0.3, abs=1e-9)
+    earlier = JudgeConfig(timeout_s=1.0, floor_height_m=z0_W - 0.1 * 0.2495)
+    outcome, _ = run_scene(sinking, 0.5, earlier)
+    assert outcome.outcome == "floor"
+    assert outcome.decided_time_s == pytest.approx(0.25, abs=1e-9)
+
+    # Having been in the basket, now far from it and at the floor: floor, not left_basket.
+    def dropped(t):
+        if t < 0.01:
+            return Sample(in_basket_at(start), np.array([0.0, 1.0, 0.0]), basket_P=start)
+        return Sample(np.array([0.0, -1.5, 0.0]), basket_P=start)
+
+    outcome, _ = run_scene(dropped, 0.1, JudgeConfig(timeout_s=1.0))
+    assert outcome.outcome == "floor"
+    assert outcome.decided_time_s == pytest.approx(0.01, abs=1e-9)

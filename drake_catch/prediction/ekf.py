@@ -188,15 +188,19 @@ class DragEkf:
         the flight: it restarts from those detections. One whose flight no longer
         reaches the plane restarts from the last `restart_window` detections.
         """
-        # In capture-time order, whatever order they arrived in (stable for ties).
-        detections = tuple(sorted(track.detections, key=lambda d: d.capture_time_s))
+        # In capture-time order, whatever order they arrived in (stable for ties). A
+        # detection with a non-finite time or position says nothing: it is rejected.
+        finite = [d for d in track.detections
+                  if math.isfinite(d.capture_time_s) and np.all(np.isfinite(d.position_m))]
+        detections = tuple(sorted(finite, key=lambda d: d.capture_time_s))
         if len(detections) < max(3, init_points):
             return None
         start, radar_wait = self._camera_first_start(detections, init_points)
         if start is None:
             return None
         x, P, t, i = start
-        used = rejected = run = restarts = camera_used = 0
+        used = run = restarts = camera_used = 0
+        rejected = len(track.detections) - len(detections)
         while i < len(detections):
             d = detections[i]
             i += 1
