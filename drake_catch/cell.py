@@ -25,6 +25,7 @@ a localiser any system with a `detection` output of `Detection | NoDetection`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,7 +43,7 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamicsController
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Saturation
 
 from drake_catch.contracts import Sensor, Track
@@ -137,10 +138,27 @@ class CatchCell:
             SpatialVelocity(w=paper_to_world_vector(throw.angular_velocity_rad_s),
                             v=paper_to_world_vector(throw.velocity_m_s)))
 
-    def simulate(self, throw: Throw, record: bool = False) -> ThrowResult:
-        """Runs one throw until the judge decides; records to Meshcat if asked."""
+    def simulate(self, throw: Throw, record: bool = False,
+                 observer: Callable[[Context], None] | None = None) -> ThrowResult:
+        """Runs one throw until the judge decides; records to Meshcat if asked.
+
+        `observer`, if given, is called with the root context after every simulator
+        step, to look at signals the result does not keep (tests, diagnostics).
+        """
         self.reset(throw)
         simulator = self.simulator()
+        if observer is not None:
+            def monitor(root_context):
+                observer(root_context)
+                return self.judge.monitor(root_context)
+            simulator.set_monitor(monitor)
+        try:
+            return self._run(simulator, record)
+        finally:
+            if observer is not None:
+                simulator.set_monitor(self.judge.monitor)
+
+    def _run(self, simulator: Simulator, record: bool) -> ThrowResult:
         if record:
             if self.meshcat is None:
                 raise ValueError("this cell was built without Meshcat; pass meshcat=")

@@ -9,6 +9,8 @@ import pytest
 from drake_catch.cell import build_cell
 from drake_catch.scenario import Scenario
 
+from conftest import simulate_seed
+
 CNN_SEEDS = range(6)
 
 
@@ -20,8 +22,7 @@ def test_cnn_localiser_and_cnn_predictor_catch_seeded_throws(record_property):
     scenario.predictor.name = "cnn"
     scenario.perception.localizer = "cnn"
     cell = build_cell(scenario)
-    results = [cell.simulate(cell.sample_throw(scenario.throw.distances_m[seed % 2], seed))
-               for seed in CNN_SEEDS]
+    results = [simulate_seed(cell, seed) for seed in CNN_SEEDS]
     caught = sum(result.outcome.caught for result in results)
     record_property("caught", f"{caught}/{len(results)}")
     print(f"\ncnn + cnn caught {caught}/{len(results)}:",

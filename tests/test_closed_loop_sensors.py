@@ -5,7 +5,7 @@ import pytest
 from drake_catch.cell import build_cell
 from drake_catch.scenario import Scenario
 
-from conftest import SENSOR_SEEDS
+from conftest import SENSOR_SEEDS, simulate_seed
 
 
 @pytest.fixture(scope="module")
@@ -13,8 +13,7 @@ def ballistic_outcomes():
     scenario = Scenario()
     scenario.predictor.name = "ballistic"
     cell = build_cell(scenario)
-    return [cell.simulate(cell.sample_throw(scenario.throw.distances_m[seed % 2], seed))
-            for seed in SENSOR_SEEDS]
+    return [simulate_seed(cell, seed) for seed in SENSOR_SEEDS]
 
 
 def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_fit(

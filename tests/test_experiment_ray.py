@@ -8,6 +8,7 @@ import pytest
 from drake_catch.experiments.engine import run_jobs
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal
+from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario, dump_scenario
 
 import engine_faults
@@ -27,7 +28,7 @@ def local_ray():
 
 
 def test_the_same_seeds_give_identical_records_locally_and_on_ray(local_ray, tmp_path):
-    jobs = [ThrowJob(YAML, pipeline, (5.12, 6.70)[seed % 2], seed)
+    jobs = [ThrowJob(YAML, pipeline, distance_for_seed(seed, [5.12, 6.70]), seed)
             for pipeline in ("oracle", "colour+ekf") for seed in (1000, 1001)]
     local = run_jobs(jobs, Journal(tmp_path / "local.jsonl"), workers=2, progress=False)
     on_ray = run_jobs(jobs, Journal(tmp_path / "ray.jsonl"), ray_address="auto", progress=False)

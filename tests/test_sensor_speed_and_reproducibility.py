@@ -8,6 +8,7 @@ from drake_catch.cell import build_cell
 from drake_catch.experiments.engine import simulate_job
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.pipelines import apply_pipeline
+from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import CameraConfig, Scenario, dump_scenario
 from drake_catch.sensors.camera_model import sphere_outside_view
 from drake_catch.world.contact import body_in_contact
@@ -44,7 +45,7 @@ def _sensor_scenario(render_every_frame: bool) -> Scenario:
 
 @pytest.mark.parametrize("seed", [1001, 1006])
 def test_skipping_frames_without_piglet_changes_no_detection(seed):
-    distance = (5.12, 6.70)[seed % 2]
+    distance = distance_for_seed(seed, [5.12, 6.70])
     results = []
     for render_every_frame in (True, False):
         cell = build_cell(_sensor_scenario(render_every_frame))
@@ -78,7 +79,7 @@ def test_contact_sensor_agrees_with_the_plants_contact_results_at_every_step():
 
 @pytest.mark.parametrize("pipeline, seed", [("colour+ekf", 1002), ("cnn+cnn", 1005)])
 def test_a_seed_reproduces_a_sensor_throw_exactly(pipeline, seed):
-    job = ThrowJob(YAML, pipeline, (5.12, 6.70)[seed % 2], seed)
+    job = ThrowJob(YAML, pipeline, distance_for_seed(seed, [5.12, 6.70]), seed)
     cells = {}
     first = simulate_job(job, cells)
     other = ThrowJob(YAML, pipeline, 6.70, seed + 1)
