@@ -1,0 +1,101 @@
+"""The values that cross between systems, each defined once.
+
+A localiser outputs `Detection | NoDetection`; the track collects detections into a
+`Track`; a predictor outputs `InterceptEstimate | NoEstimate`. "Nothing yet" is an
+explicit value, never a NaN or a zero position. All positions are in the paper frame
+(drake_catch.frames), all times are simulation times in seconds.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+from pydrake.common.value import AbstractValue
+
+
+class Sensor(enum.Enum):
+    """Which sensor a detection came from (the paper's sensor flag: camera 1, radar 0)."""
+
+    CAMERA = "camera"
+    RADAR = "radar"
+    # The optional second D435 beside the interception plane (scenario.side_camera).
+    SIDE_CAMERA = "side_camera"
+
+
+# The sensors that see Piglet's surface in an image (their localisers are camera ones).
+CAMERA_SENSORS = (Sensor.CAMERA, Sensor.SIDE_CAMERA)
+
+
+@dataclass(frozen=True)
+class RadialVelocity:
+    """A Doppler measurement: speed along the line of sight from the sensor's origin.
+
+    Negative when approaching. A pulsed radar knows it only modulo `period_m_s`
+    (2 v_max: faster targets alias); 0 means unambiguous.
+    """
+
+    value_m_s: float
+    std_m_s: float
+    period_m_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One located Piglet: when the sensor captured it, where, and by which sensor."""
+
+    capture_time_s: float
+    position_m: tuple[float, float, float]
+    sensor: Sensor
+    # Optional 3x3 position covariance [m^2], row-major, when the localiser knows it.
+    covariance_m2: tuple[float, ...] | None = None
+    # Where the sensor was believed to be (paper frame) [m], when the localiser says.
+    sensor_position_m: tuple[float, float, float] | None = None
+    # The radar's Doppler reading of the same target, when the sensor measures one.
+    radial_velocity: RadialVelocity | None = None
+
+
+@dataclass(frozen=True)
+class NoDetection:
+    """A sensor frame in which the localiser found no Piglet."""
+
+    capture_time_s: float
+    sensor: Sensor
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class Track:
+    """The detections of the current throw, oldest first."""
+
+    detections: tuple[Detection, ...] = ()
+
+
+@dataclass(frozen=True)
+class InterceptEstimate:
+    """Where and when the Piglet will cross the interception plane, as one predictor saw it.
+
+    computed_time_s is when the predictor read its inputs; available_time_s is when the
+    estimate reaches the controller, after the modelled latency.
+    """
+
+    predictor: str
+    computed_time_s: float
+    available_time_s: float
+    point_m: tuple[float, float]  # (X, Y) on the plane Z = -0.4 m
+    arrival_time_s: float
+
+
+@dataclass(frozen=True)
+class NoEstimate:
+    """No prediction yet: the arm stays at home."""
+
+    reason: str = "no estimate yet"
+
+
+InterceptPortValue = InterceptEstimate | NoEstimate
+
+
+def intercept_model_value() -> AbstractValue:
+    """Model value for every port that carries an interception estimate."""
+    return AbstractValue.Make(NoEstimate())

@@ -1,0 +1,1 @@
+"""The paper's velocity controller, Drake's differential IK, and the joint controller."""

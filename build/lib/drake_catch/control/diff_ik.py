@@ -1,0 +1,92 @@
+"""DifferentialIkCommander: Drake's differential IK from basket velocity to joint commands.
+
+Each period, DoDifferentialInverseKinematics finds the joint velocities that best give
+the commanded basket velocity within the Panda's joint position, velocity and
+acceleration limits, pulled toward the home posture in the null space. Its solution
+satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
+command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
+joint positions are integrated from them (as DifferentialInverseKinematicsIntegrator
+does), and [q; v] is the desired state of the joint controller.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.multibody.inverse_kinematics import (
+    DifferentialInverseKinematicsParameters,
+    DifferentialInverseKinematicsStatus,
+    DoDifferentialInverseKinematics,
+)
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import LeafSystem
+
+from drake_catch.scenario import DiffIkConfig
+
+# Franka's joint acceleration limits [rad/s^2] (datasheet, docs/sources.md).
+PANDA_ACCELERATION_LIMITS_RAD_S2 = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+
+
+def make_diff_ik_parameters(plant: MultibodyPlant, config: DiffIkConfig, q_home: np.ndarray,
+                            period_s: float) -> DifferentialInverseKinematicsParameters:
+    """Drake's diff-IK parameters with the Panda's published limits."""
+    n = plant.num_positions()
+    params = DifferentialInverseKinematicsParameters(n, plant.num_velocities())
+    params.set_time_step(period_s)
+    margin = config.position_margin_rad
+    params.set_joint_position_limits((plant.GetPositionLowerLimits() + margin,
+                                      plant.GetPositionUpperLimits() - margin))
+    fraction = config.velocity_limit_fraction
+    params.set_joint_velocity_limits((fraction * plant.GetVelocityLowerLimits(),
+                                      fraction * plant.GetVelocityUpperLimits()))
+    params.set_joint_acceleration_limits((-PANDA_ACCELERATION_LIMITS_RAD_S2,
+                                          PANDA_ACCELERATION_LIMITS_RAD_S2))
+    params.set_nominal_joint_position(np.asarray(q_home))
+    params.set_joint_centering_gain(config.joint_centering_gain_per_s * np.eye(n))
+    return params
+
+
+class DifferentialIkCommander(LeafSystem):
+    """V_WC_desired (6) in; desired joint state [q; v] (14) out, at a fixed rate."""
+
+    def __init__(self, robot_plant: MultibodyPlant, frame_name: str, config: DiffIkConfig,
+                 q_home: np.ndarray, rate_hz: float):
+        super().__init__()
+        self._plant = robot_plant
+        self._frame = robot_plant.GetFrameByName(frame_name)
+        # Scratch context for Jacobians only; the commanded state lives in this
+        # system's discrete state.
+        self._scratch = robot_plant.CreateDefaultContext()
+        self._period_s = 1.0 / rate_hz
+        self._params = make_diff_ik_parameters(robot_plant, config, q_home, self._period_s)
+        self._n = robot_plant.num_positions()
+        self._velocity_limits = self._params.get_joint_velocity_limits()
+        self._V = self.DeclareVectorInputPort("V_WC_desired", 6)
+        self._state = self.DeclareDiscreteState(
+            np.concatenate([np.asarray(q_home, dtype=float), np.zeros(self._n)]))
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period_s, 0.0, self._update)
+        self.DeclareStateOutputPort("desired_state", self._state)
+
+    def _update(self, context, discrete_state) -> None:
+        x = context.get_discrete_state(self._state).get_value()
+        q, v = x[: self._n], x[self._n:]
+        self._plant.SetPositions(self._scratch, q)
+        J = self._plant.CalcJacobianSpatialVelocity(
+            self._scratch, JacobianWrtVariable.kV, self._frame, [0.0, 0.0, 0.0],
+            self._plant.world_frame(), self._plant.world_frame())
+        result = DoDifferentialInverseKinematics(q, v, self._V.Eval(context), J, self._params)
+        if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+            # kStuck only means the command was scaled down a lot (for example, a new
+            # direction from rest under the acceleration limits): the velocities are
+            # still feasible, and following them gets the arm moving.
+            v_next = np.asarray(result.joint_velocities).reshape(-1)
+            # The QP's solver tolerances, and its stuck answers, can overstep the
+            # Panda's limits slightly: hold them exactly.
+            step = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
+            v_next = np.clip(np.clip(v_next, v - step, v + step), *self._velocity_limits)
+        else:
+            # Infeasible: stop, as fast as the acceleration limits allow.
+            limit = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
+            v_next = v - np.clip(v, -limit, limit)
+        discrete_state.set_value(self._state,
+                                 np.concatenate([q + self._period_s * v_next, v_next]))

@@ -1,0 +1,120 @@
+"""VelocityController: the paper's 1 kHz controller, from goal to Cartesian velocity.
+
+Each period it measures the basket centre, takes the distance to the goal on the
+interception plane (the latest published interception point, or home when there is
+none), and turns it into a velocity command: the paper's, proportional per axis and
+saturated per axis and in norm at Franka's 1.7 m/s, or (`approach: braking`) the fastest
+speed that can still stop at the goal; either is rate-limited at Franka's 13 m/s^2. The depth axis
+is held on the plane and the basket's orientation at home. Goals are clamped to a
+window around home (`workspace_half_extent_m`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import LeafSystem
+
+from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.frames import (
+    INTERCEPTION_PLANE_Z_M,
+    paper_to_world_vector,
+    world_to_paper_point,
+)
+from drake_catch.scenario import ControllerConfig
+
+
+def clip_norm(vector: np.ndarray, limit: float) -> np.ndarray:
+    """Scales `vector` down so its norm is at most `limit`, keeping its direction."""
+    norm = float(np.linalg.norm(vector))
+    return vector if norm <= limit else vector * (limit / norm)
+
+
+def plane_velocity_command(p_P: np.ndarray, goal_xy_m: np.ndarray,
+                           config: ControllerConfig) -> np.ndarray:
+    """The velocity command toward (goal X, goal Y, plane Z), by `config.approach` [m/s].
+
+    proportional (the paper's): per axis, gain times distance, saturated per axis and in
+    norm. braking (ours): along the line to the goal, min(v_max, sqrt(2 a d), k d), the
+    fastest speed from which a deceleration a still stops at the goal (the time-optimal
+    profile under a speed and an acceleration limit), linear in the last centimetres.
+    """
+    goal = np.array([goal_xy_m[0], goal_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    error = goal - p_P
+    if config.approach == "braking":
+        distance = float(np.linalg.norm(error))
+        if distance == 0.0:
+            return np.zeros(3)
+        speed = min(config.max_speed_m_s,
+                    np.sqrt(2.0 * config.braking_deceleration_m_s2 * distance),
+                    config.braking_gain_per_s * distance)
+        return error * (speed / distance)
+    per_axis = np.clip(config.gain_per_s * error, -config.max_speed_m_s,
+                       config.max_speed_m_s)
+    return clip_norm(per_axis, config.max_speed_m_s)
+
+
+class VelocityController(LeafSystem):
+    """Goal and basket pose in, desired basket spatial velocity V_WC = [w; v] out."""
+
+    def __init__(self, config: ControllerConfig, basket_body_index, X_BC: RigidTransform,
+                 home_xy_m: np.ndarray, R_WC_home: RotationMatrix):
+        super().__init__()
+        self._config = config
+        self._body = int(basket_body_index)
+        self._X_BC = X_BC
+        self._home_xy = np.asarray(home_xy_m, dtype=float)
+        self._R_WC_home = R_WC_home
+        self._period_s = 1.0 / config.rate_hz
+        self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._command = self.DeclareDiscreteState(6)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._period_s, 0.0, self._update)
+        self.DeclareStateOutputPort("V_WC_desired", self._command)
+
+    def goal_xy(self, context) -> np.ndarray:
+        """The goal on the plane: the published point clamped to the window, else home."""
+        estimate = self._intercept.Eval(context)
+        if isinstance(estimate, InterceptEstimate):
+            extent = np.asarray(self._config.workspace_half_extent_m)
+            return np.clip(np.asarray(estimate.point_m, dtype=float),
+                           self._home_xy - extent, self._home_xy + extent)
+        return self._home_xy
+
+    def _update(self, context, discrete_state) -> None:
+        X_WC = self._poses.Eval(context)[self._body] @ self._X_BC
+        v_P = plane_velocity_command(world_to_paper_point(X_WC.translation()),
+                                     self.goal_xy(context), self._config)
+        rotation_error = (self._R_WC_home @ X_WC.rotation().inverse()).ToAngleAxis()
+        w_W = clip_norm(self._config.orientation_gain_per_s * rotation_error.angle()
+                        * rotation_error.axis(), self._config.max_angular_speed_rad_s)
+        desired = np.concatenate([w_W, paper_to_world_vector(v_P)])
+        previous = context.get_discrete_state(self._command).get_value()
+        # Franka's Cartesian acceleration limit, on the translational part.
+        step = desired - previous
+        step[3:] = clip_norm(step[3:], self._config.max_acceleration_m_s2 * self._period_s)
+        discrete_state.set_value(self._command, previous + step)
+
+
+
+
+def time_to_reach_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, config: ControllerConfig,
+                    tolerance_m: float, step_s: float = 0.002, max_time_s: float = 2.0) -> float:
+    """How long this controller takes to bring a basket at rest within tolerance of a goal.
+
+    The same law as the controller (per-axis proportional, 1.7 m/s, 13 m/s^2), with the
+    basket following its command exactly: a lower bound on the real arm's time, which a
+    predictor uses to decide when the arm must start moving.
+    """
+    goal = np.array([goal_xy_m[0], goal_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    p = np.array([start_xy_m[0], start_xy_m[1], INTERCEPTION_PLANE_Z_M])
+    v = np.zeros(3)
+    t = 0.0
+    while np.linalg.norm(goal - p) > tolerance_m and t < max_time_s:
+        step = plane_velocity_command(p, goal[:2], config) - v
+        v = v + clip_norm(step, config.max_acceleration_m_s2 * step_s)
+        p = p + v * step_s
+        t += step_s
+    return t

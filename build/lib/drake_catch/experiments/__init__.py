@@ -1,0 +1,1 @@
+"""Experiments over many seeded throws: the batch engine, the paper's section V, reports."""

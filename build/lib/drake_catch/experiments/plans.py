@@ -1,0 +1,33 @@
+"""The throws each experiment kind runs, from its manifest's settings.
+
+The same settings always give the same job list, so a report can be rebuilt, and a run
+resumed, from the manifest alone.
+"""
+
+from __future__ import annotations
+
+from drake_catch.experiments.jobs import ThrowJob
+from drake_catch.experiments.seeds import seeds_per_distance
+from drake_catch.scenario import load_scenario
+
+KINDS = ("catch-rate", "tof", "sweep", "latency")
+
+
+def plan_jobs(manifest: dict) -> list[ThrowJob]:
+    """Every throw of the experiment, pipeline by pipeline (and value by value)."""
+    settings = manifest["settings"]
+    scenario_yaml = manifest["scenario_yaml"]
+    distances = load_scenario(yaml_text=scenario_yaml).throw.distances_m
+    param = manifest.get("param")
+    if param == "distance_m":  # the swept value is the distance: N seeds per value
+        distances = [distances[0]]
+    pairs = seeds_per_distance(settings["first_seed"], settings["throws"], distances)
+    values = settings.get("values") or [None]
+    jobs = []
+    for value in values:
+        for pipeline in settings["pipelines"]:
+            for distance, seed in pairs:
+                if param == "distance_m":
+                    distance = float(value)
+                jobs.append(ThrowJob(scenario_yaml, pipeline, distance, seed, param, value))
+    return jobs

@@ -1,0 +1,64 @@
+"""One throw's record: what `simulate --json` prints per throw, and what experiments store.
+
+Records hold only what the simulation decides (no wall-clock times, no host names), so
+the same seed gives the same record on any machine, locally or on Ray.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+
+import numpy as np
+
+from drake_catch import __version__
+from drake_catch.scenario import Scenario, dump_scenario, resolve_localizer
+
+
+def finite_or_none(value):
+    """JSON has no inf or NaN: such numbers become null (also inside lists)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return [finite_or_none(v) for v in value]
+    return value
+
+
+def scenario_sha256(scenario: Scenario) -> str:
+    """A hash of every scenario value (its YAML dump), naming the scenario in records."""
+    return hashlib.sha256(dump_scenario(scenario).encode()).hexdigest()
+
+
+def throw_record(throw, result, scenario: Scenario) -> dict:
+    """The judged throw, its release, and what perception saw, JSON-ready."""
+    speed = float(np.linalg.norm(throw.velocity_m_s))
+    horizontal = math.hypot(throw.velocity_m_s[0], throw.velocity_m_s[2])
+    record = {
+        "seed": throw.seed,
+        "distance_m": throw.distance_m,
+        "predictor": scenario.predictor.name,
+        "localizer": resolve_localizer(scenario),
+        **result.as_dict(),
+        "release_position_m": throw.position_m.tolist(),
+        "release_speed_m_s": speed,
+        "release_angle_deg": math.degrees(math.atan2(throw.velocity_m_s[1], horizontal)),
+        "spin_rad_s": float(np.linalg.norm(throw.angular_velocity_rad_s)),
+        "aim_xy_m": throw.aim_xy_m.tolist(),
+        "intended_flight_time_s": throw.intended_flight_time_s,
+    }
+    return {key: finite_or_none(value) for key, value in record.items()}
+
+
+def experiment_record(job, throw, result, scenario: Scenario) -> dict:
+    """A throw record plus what names it in an experiment: job, pipeline, version, hash."""
+    return {"job": job.key, "status": "ok", "pipeline": job.pipeline,
+            "param": job.param, "value": job.value, **throw_record(throw, result, scenario),
+            "version": __version__, "scenario_sha256": scenario_sha256(scenario)}
+
+
+def error_record(job, message: str, scenario_hash: str | None) -> dict:
+    """The record of a throw that could not be simulated (the run goes on)."""
+    return {"job": job.key, "status": "error", "pipeline": job.pipeline,
+            "param": job.param, "value": job.value, "seed": job.seed,
+            "distance_m": job.distance_m, "caught": False, "outcome": "error",
+            "error": message, "version": __version__, "scenario_sha256": scenario_hash}

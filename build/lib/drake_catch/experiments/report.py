@@ -1,0 +1,304 @@
+"""An experiment's report, rebuilt from its manifest and records alone (no simulation).
+
+Writes `summary.json` (every number), `report.md` (tables, figures, and what made them:
+scenario, seed block, version) and the figures as PNG, each file atomically.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+from pathlib import Path
+
+from drake_catch.experiments.journal import Journal, JournalError
+from drake_catch.experiments.manifest import RECORDS, read_manifest
+from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
+from drake_catch.experiments.plans import plan_jobs
+from drake_catch.experiments.seeds import block_name
+from drake_catch.experiments.statistics import group, summarise
+from drake_catch.files import write_bytes_atomically, write_text_atomically
+from drake_catch.scenario import load_scenario
+
+PAPER_TOF_S = {5.12: (0.815, 0.974, 1.062), 6.70: (1.135, 1.206, 1.292)}
+PAPER_LATENCY_MS = (128, 176)
+PLAYBACKS = "playbacks"
+
+
+class ReportError(ValueError):
+    """A folder that cannot be reported on; the message is one line."""
+
+
+def _pct(value) -> str:
+    return "-" if value is None else f"{100 * value:.0f} %"
+
+
+def _cm(value) -> str:
+    return "-" if value is None else f"{100 * value:.1f}"
+
+
+def _rate(summary: dict) -> str:
+    low, high = summary["catch_rate_95"]
+    return (f"{summary['caught']}/{summary['throws']} ({_pct(summary['catch_rate'])}, "
+            f"{100 * low:.0f}-{100 * high:.0f} %)")
+
+
+def load_results(folder: Path) -> tuple[dict, list[dict], int]:
+    """The manifest, the planned throws' records (plan order) and how many are missing."""
+    folder = Path(folder)
+    manifest = read_manifest(folder)
+    if manifest is None:
+        raise ReportError(f"{folder}: no experiment.json; not an experiment folder")
+    try:
+        stored = {r["job"]: r for r in Journal(folder / RECORDS).load()}
+    except JournalError as error:
+        raise ReportError(str(error)) from None
+    jobs = plan_jobs(manifest)
+    records = [stored[job.key] for job in jobs if job.key in stored]
+    return manifest, records, len(jobs) - len(records)
+
+
+def _figure_bytes(figure) -> bytes:
+    import matplotlib.pyplot as plt
+    buffer = io.BytesIO()
+    figure.tight_layout()
+    figure.savefig(buffer, format="png", dpi=110)
+    plt.close(figure)
+    return buffer.getvalue()
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict) -> bytes:
+    plt = _pyplot()
+    names = list(by_pipeline)
+    distances = sorted({d for _, d in by_distance})
+    figure, axes = plt.subplots(figsize=(max(6, 1.3 * len(names) + 2), 4.2))
+    width = 0.8 / (len(distances) + 1)
+    for i, distance in enumerate([None, *distances]):
+        rates, lows, highs = [], [], []
+        for name in names:
+            s = by_pipeline[name] if distance is None else by_distance[(name, distance)]
+            rates.append(100 * s["catch_rate"])
+            lows.append(100 * (s["catch_rate"] - s["catch_rate_95"][0]))
+            highs.append(100 * (s["catch_rate_95"][1] - s["catch_rate"]))
+        x = [j + (i - len(distances) / 2) * width for j in range(len(names))]
+        label = "both distances" if distance is None else f"{distance:.2f} m"
+        axes.bar(x, rates, width, yerr=[lows, highs], capsize=3, label=label,
+                 alpha=1.0 if distance is None else 0.55)
+    paper = [(j, 100 * PAPER_CATCH_RATE[n]) for j, n in enumerate(names) if n in PAPER_CATCH_RATE]
+    if paper:
+        axes.scatter([p[0] for p in paper], [p[1] for p in paper], marker="D", color="black",
+                     zorder=5, label="paper (20 throws)")
+    axes.set_xticks(range(len(names)), names, rotation=20)
+    axes.set_ylabel("caught [%]  (bars: 95 % Wilson interval)")
+    axes.set_ylim(0, 105)
+    axes.legend(fontsize=8, loc="lower left")
+    axes.set_title("Catch rate per pipeline")
+    return _figure_bytes(figure)
+
+
+def _sweep_figure(param: str, rows: dict[tuple, dict]) -> bytes:
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(6.5, 4.2))
+    for name in dict.fromkeys(p for p, _ in rows):
+        points = sorted((v, s) for (p, v), s in rows.items() if p == name)
+        x = [v for v, _ in points]
+        y = [100 * s["catch_rate"] for _, s in points]
+        low = [100 * (s["catch_rate"] - s["catch_rate_95"][0]) for _, s in points]
+        high = [100 * (s["catch_rate_95"][1] - s["catch_rate"]) for _, s in points]
+        axes.errorbar(x, y, yerr=[low, high], marker="o", capsize=3, label=name)
+    axes.set_xlabel(param)
+    axes.set_ylabel("caught [%]  (95 % Wilson interval)")
+    axes.set_ylim(0, 105)
+    axes.legend(fontsize=8)
+    axes.set_title(f"Catch rate against {param}")
+    return _figure_bytes(figure)
+
+
+def _header(manifest: dict, records: list[dict], missing: int) -> list[str]:
+    seeds = sorted({r["seed"] for r in records})
+    blocks = sorted({block_name(s) for s in seeds})
+    settings = manifest["settings"]
+    lines = [
+        f"- drake-catch {manifest['version']}, scenario sha256 "
+        f"`{manifest['scenario_sha256'][:16]}`",
+        f"- seeds {seeds[0]}-{seeds[-1]} ({', '.join(blocks)} block)" if seeds else "- no seeds",
+        f"- {settings['throws']} throws per pipeline and distance"
+        + ("" if manifest.get("param") is None else " and value")
+        + f"; {len(records)} records" + (f", {missing} not run yet" if missing else ""),
+    ]
+    errors = sum(r.get("status") == "error" for r in records)
+    if errors:
+        lines.append(f"- {errors} throws could not be simulated (error records, counted "
+                     "as not caught)")
+    return lines
+
+
+def _miss_reasons(records: list[dict]) -> dict[str, int]:
+    """Why the misses missed, from their records (first reason that applies)."""
+    reasons = {"no estimate published": 0, "goal never reached": 0,
+               "goal reached after the crossing": 0, "final estimate > 7.5 cm off": 0,
+               "toy left the basket / fell out": 0, "other": 0}
+    for r in records:
+        if r["caught"]:
+            continue
+        if r.get("final_intercept_xy_m") is None:
+            reasons["no estimate published"] += 1
+        elif r.get("time_to_goal_s") is None:
+            reasons["goal never reached"] += 1
+        elif r.get("time_of_flight_s") and r["time_to_goal_s"] > r["time_of_flight_s"]:
+            reasons["goal reached after the crossing"] += 1
+        elif (r.get("final_intercept_error_m") or 0) > 0.075:
+            reasons["final estimate > 7.5 cm off"] += 1
+        elif r["outcome"] == "left_basket" or r.get("first_contact_time_s") is not None:
+            reasons["toy left the basket / fell out"] += 1
+        else:
+            reasons["other"] += 1
+    return {k: v for k, v in reasons.items() if v}
+
+
+def _catch_rate_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
+    pipelines = manifest["settings"]["pipelines"]
+    by_pipeline = {p: summarise(rs) for (p,), rs in group(records, "pipeline").items()}
+    by_pipeline = {p: by_pipeline[p] for p in pipelines if p in by_pipeline}
+    by_distance = {k: summarise(rs) for k, rs in group(records, "pipeline", "distance_m").items()}
+    lines = ["", "| pipeline | distance | caught (rate, 95 % interval) | paper | caught / floor "
+             "/ left basket / timeout / error | miss p50 / p95 [cm] | final estimate error "
+             "p50 / p95 [cm] | no estimate | goal after crossing |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for name, total in by_pipeline.items():
+        rows = [(d, by_distance[(n, d)]) for (n, d) in sorted(by_distance) if n == name]
+        for distance, s in [*rows, ("both", total)]:
+            o = s["outcomes"]
+            paper = PAPER_CATCH_RATE_TEXT.get(name, "-") if distance == "both" else ""
+            label = distance if distance == "both" else f"{distance:.2f} m"
+            lines.append(
+                f"| {name} | {label} | {_rate(s)} | {paper} | {o['caught']} / {o['floor']} / "
+                f"{o['left_basket']} / {o['timeout']} / {o['error']} | "
+                f"{_cm(s['miss_distance_m']['p50'])} / {_cm(s['miss_distance_m']['p95'])} | "
+                f"{_cm(s['final_estimate_error_m']['p50'])} / "
+                f"{_cm(s['final_estimate_error_m']['p95'])} | {_pct(s['share_no_estimate'])} |"
+                f" {_pct(s['share_goal_after_crossing'])} |")
+    lines += ["", "![catch rate per pipeline](catch_rate.png)", "", "### Why the misses missed",
+              "", "First reason that applies, from each missed throw's record:", ""]
+    for name in by_pipeline:
+        reasons = _miss_reasons([r for r in records if r["pipeline"] == name])
+        text = ", ".join(f"{k}: {v}" for k, v in reasons.items()) or "no misses"
+        seeds = by_pipeline[name]["seeds_missed"]
+        shown = ", ".join(map(str, seeds[:12])) + (" ..." if len(seeds) > 12 else "")
+        lines.append(f"- **{name}**: {text}" + (f" (seeds {shown})" if seeds else ""))
+    summary = {"pipelines": by_pipeline,
+               "per_distance": {f"{p}@{d:.2f}": s for (p, d), s in by_distance.items()}}
+    return summary, lines, {"catch_rate.png": _catch_rate_figure(by_pipeline, by_distance)}
+
+
+def _tof_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
+    lines = ["", "| distance | throws | min | median | max | paper min / median / max |",
+             "|---|---|---|---|---|---|"]
+    rows = {}
+    for (distance,), rs in sorted(group(records, "distance_m").items()):
+        tof = summarise(rs)["time_of_flight_s"]
+        paper = PAPER_TOF_S.get(round(distance, 2))
+        paper_text = "-" if paper is None else " / ".join(f"{1000 * v:.0f} ms" for v in paper)
+        rows[f"{distance:.2f}"] = {**tof, "throws": len(rs), "paper": paper}
+        lines.append(f"| {distance:.2f} m | {len(rs)} | {1000 * tof['min']:.0f} ms | "
+                     f"{1000 * tof['p50']:.0f} ms | {1000 * tof['max']:.0f} ms | {paper_text} |")
+    lines += ["", "Time of flight: release to the interception plane (Z = -0.4 m), as the "
+              "judge measures it (a toy stopped at the basket's lip: its free flight "
+              "continued). The thrower draws its flight time from the paper's Table I, "
+              "so this checks the drag flight and the launch solver against it."]
+    return {"time_of_flight_s": rows}, lines, {}
+
+
+def _sweep_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
+    param = manifest["param"]
+    rows = {(p, v): summarise(rs) for (p, v), rs in group(records, "pipeline", "value").items()}
+    values = list(dict.fromkeys(v for _, v in rows))
+    pipelines = list(dict.fromkeys(p for p, _ in rows))
+    lines = ["", f"| {param} | " + " | ".join(pipelines) + " |",
+             "|---|" + "---|" * len(pipelines)]
+    for value in values:
+        cells = [_rate(rows[(p, value)]) if (p, value) in rows else "-" for p in pipelines]
+        lines.append(f"| {value} | " + " | ".join(cells) + " |")
+    lines += ["", "Final estimate error, median [cm]:", "",
+              f"| {param} | " + " | ".join(pipelines) + " |", "|---|" + "---|" * len(pipelines)]
+    for value in values:
+        cells = [_cm(rows[(p, value)]["final_estimate_error_m"]["p50"])
+                 if (p, value) in rows else "-" for p in pipelines]
+        lines.append(f"| {value} | " + " | ".join(cells) + " |")
+    crossings = {}
+    for name in pipelines:
+        if name not in PAPER_CATCH_RATE:
+            continue
+        points = sorted((v, rows[(name, v)]["catch_rate"]) for v in values if (name, v) in rows
+                        and isinstance(v, (int, float)) and not isinstance(v, bool))
+        if len(points) < 2:
+            continue  # not a numeric sweep: nothing to interpolate
+        crossings[name] = crossing_values(points, PAPER_CATCH_RATE[name])
+        paper = PAPER_CATCH_RATE_TEXT[name]
+        if crossings[name]:
+            where = ", ".join(f"{param} = {v:.3g}" for v in crossings[name])
+            text = (f"{name} reaches the paper's {paper} at {where} (linear interpolation "
+                    "between swept values).")
+        else:
+            text = f"{name} does not reach the paper's {paper} within the swept values."
+        lines += ["", text]
+    figure = f"sweep_{param.replace('.', '_')}.png"
+    lines += ["", f"![catch rate against {param}]({figure})"]
+    summary = {"param": param, "paper_rate_reached_at": crossings,
+               "rows": [{"pipeline": p, "value": v, **s} for (p, v), s in rows.items()]}
+    return summary, lines, {figure: _sweep_figure(param, rows)}
+
+
+def crossing_values(points: list[tuple[float, float]], level: float) -> list[float]:
+    """Where a piecewise-linear curve through `points` (sorted by x) reaches `level`."""
+    found = []
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        if y0 == level:
+            found.append(x0)
+        elif (y0 - level) * (y1 - level) < 0:
+            found.append(x0 + (level - y0) * (x1 - x0) / (y1 - y0))
+    if points and points[-1][1] == level:
+        found.append(points[-1][0])
+    return found
+
+
+_SECTIONS = {"catch-rate": ("Catch rate (the paper's section V.B)", _catch_rate_sections),
+             "tof": ("Time of flight (the paper's Table I)", _tof_sections),
+             "sweep": ("Catch rate against one parameter", _sweep_sections)}
+
+
+def build_report(folder: Path) -> dict:
+    """Writes summary.json, report.md and the figures; returns the summary."""
+    folder = Path(folder)
+    manifest, records, missing = load_results(folder)
+    kind = manifest["kind"]
+    if kind == "latency":
+        raise ReportError(f"{folder}: a latency experiment's report is written as it runs")
+    if not records:
+        raise ReportError(f"{folder}: no records yet; run the experiment first")
+    title, sections = _SECTIONS[kind]
+    summary, body, figures = sections(manifest, records)
+    summary = {"kind": kind, "version": manifest["version"],
+               "scenario_sha256": manifest["scenario_sha256"], "settings": manifest["settings"],
+               "records": len(records), "missing": missing, **summary}
+    playbacks = sorted((folder / PLAYBACKS).glob("*.html")) if (folder / PLAYBACKS).is_dir() else []
+    lines = [f"# {title}", "", *_header(manifest, records, missing), *body]
+    if playbacks:
+        lines += ["", "## Playbacks", "", "Re-simulated from their seeds (open in a browser):",
+                  ""] + [f"- [{p.stem}]({PLAYBACKS}/{p.name})" for p in playbacks]
+    scenario = load_scenario(yaml_text=manifest["scenario_yaml"])
+    lines += ["", "## Made by", "", f"`drake-catch {manifest.get('command', '')}`".rstrip(),
+              "", f"Scenario (seed {scenario.seed} unused: each throw has its own), "
+              "the defaults with the file's values over them:", "", "```yaml",
+              manifest["scenario_yaml"].rstrip(), "```", ""]
+    for name, data in figures.items():
+        write_bytes_atomically(folder / name, data)
+    write_text_atomically(folder / "summary.json", json.dumps(summary, indent=1) + "\n")
+    write_text_atomically(folder / "report.md", "\n".join(lines))
+    return summary

@@ -1,0 +1,81 @@
+"""Summaries of throw records: catch rates with Wilson intervals, outcomes, errors.
+
+The Wilson score interval (Wilson 1927) keeps its coverage near 95 % for small counts
+and rates near 0 or 1, where the normal approximation fails (Brown, Cai and DasGupta,
+Statistical Science 16(2), 2001).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+
+import numpy as np
+
+Z_95 = 1.959963984540054  # the standard normal's 97.5 % quantile
+OUTCOMES = ("caught", "floor", "left_basket", "timeout", "error")
+
+
+def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
+    """The Wilson score interval for a binomial proportion (0, 1 for no trials)."""
+    if trials <= 0:
+        return 0.0, 1.0
+    if not 0 <= successes <= trials:
+        raise ValueError(f"successes {successes} not in 0..{trials}")
+    p = successes / trials
+    denominator = 1 + z * z / trials
+    centre = (p + z * z / (2 * trials)) / denominator
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def quantiles(values: list[float], qs=(50, 95)) -> dict[str, float | None]:
+    """Median and other percentiles of the finite values, or None when there are none."""
+    finite = [v for v in values if v is not None and math.isfinite(v)]
+    if not finite:
+        return {f"p{q}": None for q in qs}
+    return {f"p{q}": float(np.percentile(finite, q)) for q in qs}
+
+
+def summarise(records: list[dict]) -> dict:
+    """Catch rate, its interval, outcomes, miss and estimate errors of a group of throws."""
+    n = len(records)
+    caught = sum(bool(r["caught"]) for r in records)
+    low, high = wilson_interval(caught, n)
+    outcomes = Counter(r["outcome"] for r in records)
+    ok = [r for r in records if r.get("status", "ok") == "ok"]
+    with_estimate = [r for r in ok if r.get("final_intercept_xy_m") is not None]
+    no_estimate = [r for r in ok if r.get("final_intercept_xy_m") is None]
+    goal_late = [r for r in with_estimate if r.get("time_to_goal_s") is not None
+                 and r.get("time_of_flight_s") is not None
+                 and r["time_to_goal_s"] > r["time_of_flight_s"]]
+    goal_never = [r for r in with_estimate if r.get("time_to_goal_s") is None]
+    return {
+        "throws": n,
+        "caught": caught,
+        "catch_rate": caught / n if n else None,
+        "catch_rate_95": [low, high],
+        "outcomes": {name: outcomes.get(name, 0) for name in OUTCOMES},
+        "miss_distance_m": quantiles([r.get("miss_distance_m") for r in ok]),
+        "final_estimate_error_m": quantiles([r.get("final_intercept_error_m") for r in ok]),
+        "share_no_estimate": len(no_estimate) / len(ok) if ok else None,
+        "share_goal_after_crossing": len(goal_late) / len(ok) if ok else None,
+        "share_goal_never_reached": len(goal_never) / len(ok) if ok else None,
+        "time_of_flight_s": {
+            "min": _extreme(min, ok), "p50": quantiles(
+                [r.get("time_of_flight_s") for r in ok])["p50"], "max": _extreme(max, ok)},
+        "seeds_missed": sorted(r["seed"] for r in records if not r["caught"]),
+    }
+
+
+def _extreme(function, records: list[dict]) -> float | None:
+    values = [r["time_of_flight_s"] for r in records if r.get("time_of_flight_s") is not None]
+    return function(values) if values else None
+
+
+def group(records: list[dict], *keys: str) -> dict[tuple, list[dict]]:
+    """Records grouped by the values of `keys`, in first-seen order."""
+    groups: dict[tuple, list[dict]] = {}
+    for record in records:
+        groups.setdefault(tuple(record.get(k) for k in keys), []).append(record)
+    return groups

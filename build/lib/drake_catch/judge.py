@@ -1,0 +1,257 @@
+"""CatchJudge: decides from the simulated physics whether a throw was caught.
+
+Caught: Piglet's centre of mass lies inside the basket and moves less than
+`rest_speed_m_s` relative to it, without a break, for `rest_duration_s`. Missed: it
+comes near the floor, or it was in the basket and then left it, or nothing was decided
+before `timeout_s`.
+
+The plane crossing ends the free flight. A toy caught at the basket's lip can stop
+before its centre reaches Z = -0.4 m, so when Piglet's first contact comes before the
+crossing, the crossing is that of its free flight continued from the last state before
+the contact (same drag law). Time of flight and miss distance are taken there.
+Along the way the judge also records when the basket reached its goal and the peak
+joint speeds relative to Franka's limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.framework import EventStatus, LeafSystem
+
+from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.frames import (
+    INTERCEPTION_PLANE_Z_M,
+    world_to_paper_point,
+    world_to_paper_vector,
+)
+from drake_catch.scenario import JudgeConfig
+from drake_catch.world.aerodynamics import propagate_to_plane
+
+# Basket interior (models/basket.sdf, from models/tools/make_models.py) [m].
+BASKET_INNER_RADIUS_M = 0.075
+BASKET_DEPTH_M = 0.10
+# The centre of mass may sit this far out of the opening while Piglet's body is in.
+_OPENING_MARGIN_M = 0.04
+# Having been in the basket, this far from its centre counts as "left" [m].
+_LEFT_BASKET_DISTANCE_M = 0.25
+
+
+@dataclass(frozen=True)
+class JudgeState:
+    """Everything the judge has seen so far (lives in the context)."""
+
+    previous_time_s: float = -1.0
+    previous_piglet_P: tuple[float, float, float] | None = None
+    previous_piglet_velocity_P: tuple[float, float, float] | None = None
+    previous_basket_P: tuple[float, float, float] | None = None
+    first_contact_time_s: float | None = None
+    crossing_time_s: float | None = None
+    crossing_piglet_xy_m: tuple[float, float] | None = None
+    crossing_basket_xy_m: tuple[float, float] | None = None
+    # The sample nearest the plane, for throws that never cross it.
+    nearest_plane_gap_m: float = math.inf
+    nearest_piglet_xy_m: tuple[float, float] | None = None
+    nearest_basket_xy_m: tuple[float, float] | None = None
+    entered_basket: bool = False
+    at_rest_since_s: float | None = None
+    goal_reached_time_s: float | None = None
+    peak_joint_speed_ratio: tuple[float, ...] = field(default_factory=lambda: (0.0,) * 7)
+    peak_joint_speed_ratio_in_flight: tuple[float, ...] = field(
+        default_factory=lambda: (0.0,) * 7)
+    outcome: str | None = None
+    decided_time_s: float | None = None
+
+    def __deepcopy__(self, memo) -> JudgeState:
+        # Frozen and made of immutable values: Drake's state copies can share it.
+        return self
+
+
+@dataclass(frozen=True)
+class ThrowOutcome:
+    """The record of one judged throw; positions in the paper frame."""
+
+    caught: bool
+    outcome: str  # caught, floor, left_basket or timeout
+    miss_distance_m: float
+    time_of_flight_s: float | None
+    crossed_plane: bool
+    crossing_xy_m: tuple[float, float] | None
+    basket_xy_at_crossing_m: tuple[float, float] | None
+    time_to_goal_s: float | None
+    first_contact_time_s: float | None
+    decided_time_s: float | None
+    # max |v_i| / v_max_i over the whole throw, and before Piglet's first contact.
+    peak_joint_speed_ratio: tuple[float, ...]
+    peak_joint_speed_ratio_in_flight: tuple[float, ...]
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def in_basket(p_C: np.ndarray) -> bool:
+    """Whether a point given in the basket-centre frame C (z out of the opening) is inside."""
+    radial = math.hypot(p_C[0], p_C[1])
+    return radial <= BASKET_INNER_RADIUS_M and -BASKET_DEPTH_M <= p_C[2] <= _OPENING_MARGIN_M
+
+
+class CatchJudge(LeafSystem):
+    """Plant poses, velocities and Panda state in; the verdict lives in its state."""
+
+    def __init__(self, config: JudgeConfig, piglet_body_index, basket_body_index,
+                 X_BC: RigidTransform, joint_velocity_limits: np.ndarray, period_s: float,
+                 drag_constant_per_m: float):
+        super().__init__()
+        self._config = config
+        self._k = drag_constant_per_m
+        self._piglet = int(piglet_body_index)
+        self._basket = int(basket_body_index)
+        self._X_BC = X_BC
+        self._v_max = np.asarray(joint_velocity_limits, dtype=float)
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._panda_state = self.DeclareVectorInputPort("panda_state", 2 * len(self._v_max))
+        self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
+        # 1.0 while Piglet touches anything (world.contact.ContactSensor).
+        self._contact = self.DeclareVectorInputPort("piglet_contact", 1)
+        self._state = self.DeclareAbstractState(AbstractValue.Make(JudgeState()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
+
+    # --- reading the verdict -------------------------------------------------------
+    def judge_state(self, context) -> JudgeState:
+        return context.get_abstract_state(self._state).get_value()
+
+    def decided(self, context) -> bool:
+        return self.judge_state(context).outcome is not None
+
+    def monitor(self, root_context) -> EventStatus:
+        """For Simulator.set_monitor: stops the simulation once the throw is decided."""
+        if self.decided(self.GetMyContextFromRoot(root_context)):
+            return EventStatus.ReachedTermination(self, "throw decided")
+        return EventStatus.Succeeded()
+
+    def outcome(self, context) -> ThrowOutcome:
+        s = self.judge_state(context)
+        crossed = s.crossing_time_s is not None
+        piglet_xy = s.crossing_piglet_xy_m if crossed else s.nearest_piglet_xy_m
+        basket_xy = s.crossing_basket_xy_m if crossed else s.nearest_basket_xy_m
+        miss = (math.dist(piglet_xy, basket_xy) if piglet_xy is not None and basket_xy
+                is not None else math.inf)
+        outcome = s.outcome or "timeout"
+        return ThrowOutcome(
+            caught=outcome == "caught",
+            outcome=outcome,
+            miss_distance_m=miss,
+            time_of_flight_s=s.crossing_time_s,
+            crossed_plane=crossed,
+            crossing_xy_m=piglet_xy,
+            basket_xy_at_crossing_m=basket_xy,
+            time_to_goal_s=s.goal_reached_time_s,
+            first_contact_time_s=s.first_contact_time_s,
+            decided_time_s=s.decided_time_s,
+            peak_joint_speed_ratio=s.peak_joint_speed_ratio,
+            peak_joint_speed_ratio_in_flight=s.peak_joint_speed_ratio_in_flight,
+        )
+
+    # --- the update ---------------------------------------------------------------
+    def _update(self, context, state) -> None:
+        s = context.get_abstract_state(self._state).get_value()
+        if s.outcome is not None:
+            return
+        t = context.get_time()
+        poses = self._poses.Eval(context)
+        velocities = self._velocities.Eval(context)
+        X_WP = poses[self._piglet]
+        X_WC = poses[self._basket] @ self._X_BC
+        piglet_P = world_to_paper_point(X_WP.translation())
+        basket_P = world_to_paper_point(X_WC.translation())
+        piglet_v_P = world_to_paper_vector(velocities[self._piglet].translational())
+        changes: dict = {}
+        touching = (s.first_contact_time_s is None
+                    and self._contact.Eval(context)[0] > 0.5)
+        if touching:
+            changes["first_contact_time_s"] = t
+
+        # Plane crossing, interpolated between samples.
+        gap = abs(piglet_P[2] - INTERCEPTION_PLANE_Z_M)
+        if gap < s.nearest_plane_gap_m and s.crossing_time_s is None:
+            changes.update(nearest_plane_gap_m=gap,
+                           nearest_piglet_xy_m=(float(piglet_P[0]), float(piglet_P[1])),
+                           nearest_basket_xy_m=(float(basket_P[0]), float(basket_P[1])))
+        if (s.crossing_time_s is None and s.previous_piglet_P is not None
+                and s.previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M >= piglet_P[2]):
+            z0, z1 = s.previous_piglet_P[2], piglet_P[2]
+            w = (z0 - INTERCEPTION_PLANE_Z_M) / (z0 - z1)
+            p = (1 - w) * np.asarray(s.previous_piglet_P) + w * piglet_P
+            b = (1 - w) * np.asarray(s.previous_basket_P) + w * basket_P
+            changes.update(crossing_time_s=(1 - w) * s.previous_time_s + w * t,
+                           crossing_piglet_xy_m=(float(p[0]), float(p[1])),
+                           crossing_basket_xy_m=(float(b[0]), float(b[1])))
+        elif (touching and s.crossing_time_s is None and s.previous_piglet_P is not None
+              and s.previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M):
+            # Stopped before the plane: continue the free flight from the last state.
+            crossing = propagate_to_plane(np.asarray(s.previous_piglet_P),
+                                          np.asarray(s.previous_piglet_velocity_P),
+                                          self._k, INTERCEPTION_PLANE_Z_M, max_time_s=0.5)
+            if crossing is not None:
+                changes.update(
+                    crossing_time_s=s.previous_time_s + crossing.time_to_cross_s,
+                    crossing_piglet_xy_m=(float(crossing.position_m[0]),
+                                          float(crossing.position_m[1])),
+                    crossing_basket_xy_m=(float(basket_P[0]), float(basket_P[1])))
+
+        # When the basket first reached the published goal.
+        estimate = self._intercept.Eval(context)
+        if s.goal_reached_time_s is None and isinstance(estimate, InterceptEstimate):
+            if math.dist(estimate.point_m, basket_P[:2]) <= self._config.goal_tolerance_m:
+                changes["goal_reached_time_s"] = t
+
+        # Peak joint speeds relative to Franka's limits.
+        v = self._panda_state.Eval(context)[len(self._v_max):]
+        ratio = np.abs(v) / self._v_max
+        changes["peak_joint_speed_ratio"] = tuple(
+            np.maximum(s.peak_joint_speed_ratio, ratio).tolist())
+        if s.first_contact_time_s is None and not touching:
+            changes["peak_joint_speed_ratio_in_flight"] = tuple(
+                np.maximum(s.peak_joint_speed_ratio_in_flight, ratio).tolist())
+
+        # Caught or missed.
+        p_C = X_WC.inverse() @ X_WP.translation()
+        inside = in_basket(p_C)
+        V_WBasket = velocities[self._basket]
+        p_BasketPiglet_W = X_WP.translation() - poses[self._basket].translation()
+        w = V_WBasket.rotational()
+        v_basket_at_piglet = V_WBasket.translational() + np.array([  # v + w x r
+            w[1] * p_BasketPiglet_W[2] - w[2] * p_BasketPiglet_W[1],
+            w[2] * p_BasketPiglet_W[0] - w[0] * p_BasketPiglet_W[2],
+            w[0] * p_BasketPiglet_W[1] - w[1] * p_BasketPiglet_W[0]])
+        relative_speed = float(np.linalg.norm(
+            velocities[self._piglet].translational() - v_basket_at_piglet))
+        resting = inside and relative_speed <= self._config.rest_speed_m_s
+        rest_since = None
+        if resting:
+            rest_since = s.at_rest_since_s if s.at_rest_since_s is not None else t
+        changes.update(at_rest_since_s=rest_since, entered_basket=s.entered_basket or inside)
+        outcome = None
+        if rest_since is not None and t - rest_since >= self._config.rest_duration_s:
+            outcome = "caught"
+        elif X_WP.translation()[2] <= self._config.floor_height_m:
+            outcome = "floor"
+        elif s.entered_basket and np.linalg.norm(p_C) > _LEFT_BASKET_DISTANCE_M:
+            outcome = "left_basket"
+        elif t >= self._config.timeout_s:
+            outcome = "timeout"
+        if outcome is not None:
+            changes.update(outcome=outcome, decided_time_s=t)
+
+        changes.update(previous_time_s=t, previous_piglet_P=tuple(piglet_P.tolist()),
+                       previous_piglet_velocity_P=tuple(piglet_v_P.tolist()),
+                       previous_basket_P=tuple(basket_P.tolist()))
+        state.get_mutable_abstract_state(self._state).set_value(replace(s, **changes))

@@ -1,0 +1,1 @@
+"""The paper's learned pipeline: datasets, torch networks, training and weights files."""

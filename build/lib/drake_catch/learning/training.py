@@ -1,0 +1,353 @@
+"""`drake-catch train`: the paper's recipe (MSE, Adam, lr 1e-4, 200 epochs), resumable.
+
+Each epoch ends with a checkpoint (model, optimiser, history, best model so far) at
+`<out>.checkpoint.pt`; a later run with the same data and options resumes from it, so a
+long training can be spread over several sessions (`--time-limit-min`). The model with
+the lowest validation loss is the one written to `<out>`, with the learning curve
+(`<out>.png`) and the test metrics next to the baselines (`<out>.json`).
+
+Losses: the predictor's is the paper's MSE on the crossing (X, Y), normalised by the
+training set's spread. The localiser's is the MSE on normalised (x, y, z) of frames
+that show Piglet plus a binary cross-entropy on the presence output (our addition: the
+paper's network always answers a position).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from pydrake.math import RigidTransform
+from torch import nn
+from tqdm import tqdm
+
+from drake_catch.learning import localization_data, trajectory_data
+from drake_catch.learning.errors import DatasetError
+from drake_catch.learning.evaluation import (
+    localizer_metrics,
+    localizer_outputs,
+    predictor_metrics,
+)
+from drake_catch.learning.preprocess import network_input
+from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.trajectory_data import (
+    add_camera_noise,
+    augment_with_shifts,
+    prefix_samples,
+)
+from drake_catch.learning.weights import build_network, load_weights, save_weights
+from drake_catch.scenario import CameraConfig, PredictorConfig
+from drake_catch.sensors.mounting import camera_mount
+
+AUGMENT_COPIES = 5
+AUGMENT_SHIFT_STD_M = (0.15, 0.15)
+
+
+@dataclass
+class TrainingOptions:
+    epochs: int = 200
+    batch_size: int | None = None
+    learning_rate: float = 1e-4
+    seed: int = 0
+    patience: int = 0
+    time_limit_min: float | None = None
+    threads: int | None = None
+    show_progress: bool = True
+    # Predictor: also train on tracks whose camera points carry this localiser's errors.
+    camera_noise_from: Path | None = None
+    # Start from these weights (fine-tuning) instead of a random initialisation.
+    init_from: Path | None = None
+
+
+@dataclass
+class Split:
+    inputs: torch.Tensor
+    targets: torch.Tensor  # normalised; localiser: (x, y, z, present)
+
+
+class LocalizerTask:
+    network = "localizer"
+    default_batch = 32
+
+    def __init__(self, data: Path):
+        manifest = read_manifest(data)
+        self.config = manifest["config"]
+        splits = {name: load_split(data, name, localization_data.KIND)
+                  for name in ("train", "validation", "test")}
+        self.test_arrays = splits["test"]
+        self.validation_arrays = splits["validation"]
+        train = splits["train"]
+        present = train["label_present"].astype(bool)
+        if not present.any():
+            raise DatasetError(f"{data}: no training frame shows Piglet")
+        labels = train["label_C"][present].astype(np.float64)
+        self.target_mean = labels.mean(axis=0)
+        self.target_std = np.maximum(labels.std(axis=0), 1e-3)
+        self.input_shape = [4, int(self.config["height"]), int(self.config["width"])]
+        self.splits = {name: self._split(arrays) for name, arrays in splits.items()}
+        self.X_PC_believed = RigidTransform(np.array(self.config["X_PC_believed"]))
+
+    def _split(self, arrays) -> Split:
+        inputs = torch.from_numpy(network_input(arrays["colour"], arrays["depth_mm"]))
+        present = arrays["label_present"].astype(np.float32)
+        position = np.nan_to_num((arrays["label_C"] - self.target_mean) / self.target_std)
+        return Split(inputs, torch.from_numpy(
+            np.column_stack([position, present]).astype(np.float32)))
+
+    @staticmethod
+    def loss(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        present = target[:, 3]
+        squared = ((output[:, :3] - target[:, :3]) ** 2).mean(dim=1)
+        position = (squared * present).sum() / present.sum().clamp(min=1.0)
+        return position + nn.functional.binary_cross_entropy_with_logits(output[:, 3], present)
+
+    def metadata(self) -> dict:
+        camera = self.config["camera"]
+        return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
+                "output_frame": "camera", "labels": self.config["labels"],
+                "camera": {k: camera[k] for k in ("width", "height", "focal_px", "cx_px",
+                                                  "cy_px")}}
+
+    def fitted_metadata(self, model, metadata) -> dict:
+        """The residual covariance on the validation frames that show Piglet (camera frame)."""
+        arrays = self.validation_arrays
+        positions, presence = localizer_outputs(model, metadata, arrays["colour"],
+                                                arrays["depth_mm"])
+        keep = arrays["label_present"].astype(bool) & (presence >= 0.5)
+        if keep.sum() < 4:
+            return {}
+        residual = positions[keep] - arrays["label_C"][keep]
+        return {"residual_covariance_C": np.cov(residual.T.astype(np.float64)).tolist()}
+
+    def test_metrics(self, model, metadata) -> dict:
+        return localizer_metrics(model, metadata, self.test_arrays, self.X_PC_believed,
+                                 self.target_mean)
+
+
+class PredictorTask:
+    network = "predictor"
+    default_batch = 256
+
+    def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None):
+        self.min_points = PredictorConfig().min_points
+        arrays = {name: load_split(data, name, trajectory_data.KIND)
+                  for name in ("train", "validation", "test")}
+        train = arrays["train"]
+        augmented = augment_with_shifts(train["points"], train["length"],
+                                        train["intercept_xy_m"], train["arrival_time_s"],
+                                        AUGMENT_COPIES, AUGMENT_SHIFT_STD_M, seed)
+        self.camera_noise_from = str(camera_noise_from) if camera_noise_from else None
+        if camera_noise_from is not None:
+            covariance = localizer_covariance_P(camera_noise_from)
+            augmented = (add_camera_noise(augmented[0], augmented[1], covariance, 2, seed),
+                         *augmented[1:])
+        samples = {"train": prefix_samples(*augmented, self.min_points)}
+        for name in ("validation", "test"):
+            a = arrays[name]
+            samples[name] = prefix_samples(a["points"], a["length"], a["intercept_xy_m"],
+                                           a["arrival_time_s"], self.min_points)
+        if len(samples["train"].targets) == 0:
+            raise DatasetError(f"{data}: no training track has {self.min_points} points "
+                               "before its crossing")
+        self.train_tracks = int(len(augmented[0]))
+        self.test_points = arrays["test"]["points"]
+        self.test_samples = samples["test"]
+        self.target_mean = samples["train"].targets.mean(axis=0).astype(np.float64)
+        self.target_std = np.maximum(samples["train"].targets.std(axis=0), 1e-3)
+        self.input_shape = [trajectory_data.WINDOW, trajectory_data.FEATURES]
+        self.splits = {name: Split(torch.from_numpy(s.inputs), torch.from_numpy(
+            ((s.targets - self.target_mean) / self.target_std).astype(np.float32)))
+            for name, s in samples.items()}
+
+    @staticmethod
+    def loss(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        return nn.functional.mse_loss(output, target)
+
+    def metadata(self) -> dict:
+        return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
+                "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
+                "camera_noise_from": self.camera_noise_from or ""}
+
+    def fitted_metadata(self, model, metadata) -> dict:
+        return {}
+
+    def test_metrics(self, model, metadata) -> dict:
+        return predictor_metrics(model, metadata, self.test_points, self.test_samples,
+                                 self.target_mean)
+
+
+def localizer_covariance_P(weights: Path) -> np.ndarray:
+    """A localiser's validation residual covariance, in the paper frame (default camera)."""
+    _, metadata = load_weights(weights, "localizer")
+    if "residual_covariance_C" not in metadata:
+        raise DatasetError(f"{weights}: records no residual covariance to augment with")
+    camera = CameraConfig()
+    R = camera_mount(camera).rotation().matrix()
+    return R @ np.asarray(metadata["residual_covariance_C"]) @ R.T
+
+
+def _data_fingerprint(data: Path) -> str:
+    manifest = read_manifest(data)
+    text = json.dumps({k: manifest[k] for k in ("kind", "config", "splits", "shards")},
+                      sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@torch.no_grad()
+def _evaluate(model, loss, split: Split, batch: int) -> float:
+    model.eval()
+    total = 0.0
+    for start in range(0, len(split.inputs), batch):
+        out = model(split.inputs[start:start + batch])
+        total += float(loss(out, split.targets[start:start + batch])) * len(out)
+    return total / max(len(split.inputs), 1)
+
+
+def _save_atomically(payload, path: Path) -> None:
+    temporary = path.with_name(f".{path.name}.partial")
+    torch.save(payload, temporary)
+    os.replace(temporary, path)
+
+
+def train_network(network: str, data: Path, out: Path, options: TrainingOptions) -> dict:
+    """Trains (or resumes), writes weights, curve and metrics; returns the report."""
+    started = time.monotonic()
+    torch.set_num_threads(options.threads or os.cpu_count() or 1)
+    torch.manual_seed(options.seed)
+    task = (LocalizerTask(data) if network == "localizer" else
+            PredictorTask(data, options.seed, options.camera_noise_from))
+    batch = options.batch_size or task.default_batch
+    model = build_network(network, task.input_shape)
+    optimiser = torch.optim.Adam(model.parameters(), lr=options.learning_rate)
+    out = Path(out)
+    checkpoint_path = out.with_name(out.name + ".checkpoint.pt")
+    identity = {"network": network, "data": _data_fingerprint(data), "batch_size": batch,
+                "learning_rate": options.learning_rate, "seed": options.seed,
+                "camera_noise_from": str(options.camera_noise_from or ""),
+                "init_from": str(options.init_from or "")}
+    if options.init_from is not None:
+        initial, _ = load_weights(options.init_from, network, task.input_shape)
+        model.load_state_dict(initial.state_dict())
+    history = {"epoch": [], "train_loss": [], "validation_loss": []}
+    best = {"loss": math.inf, "epoch": 0, "state": None}
+    epoch, compute_s = 0, 0.0
+    if checkpoint_path.is_file():
+        saved = torch.load(checkpoint_path, map_location="cpu", weights_only=True)
+        if saved.get("identity") == identity:
+            model.load_state_dict(saved["model"])
+            optimiser.load_state_dict(saved["optimiser"])
+            history, best = saved["history"], saved["best"]
+            epoch, compute_s = saved["epoch"], saved["compute_s"]
+            torch.set_rng_state(saved["rng"])
+    stop_reason = "epochs"
+    bar = tqdm(total=options.epochs, initial=min(epoch, options.epochs), unit="epoch",
+               disable=not options.show_progress, desc=f"train {network}")
+    train = task.splits["train"]
+    first_epoch = epoch
+    while epoch < options.epochs:
+        if options.patience and epoch - best["epoch"] >= options.patience:
+            stop_reason = "patience"
+            break
+        # Every run trains at least one epoch, so that repeated short runs make progress.
+        if (options.time_limit_min and epoch > first_epoch
+                and time.monotonic() - started > 60 * options.time_limit_min):
+            stop_reason = "time limit"
+            break
+        epoch_start = time.monotonic()
+        model.train()
+        order = torch.randperm(len(train.inputs))
+        total = 0.0
+        for start in range(0, len(order), batch):
+            index = order[start:start + batch]
+            optimiser.zero_grad()
+            loss = task.loss(model(train.inputs[index]), train.targets[index])
+            loss.backward()
+            optimiser.step()
+            total += loss.item() * len(index)
+        epoch += 1
+        validation = _evaluate(model, task.loss, task.splits["validation"], 256)
+        history["epoch"].append(epoch)
+        history["train_loss"].append(total / len(order))
+        history["validation_loss"].append(validation)
+        if validation < best["loss"]:
+            best = {"loss": validation, "epoch": epoch,
+                    "state": {k: v.detach().clone() for k, v in model.state_dict().items()}}
+        compute_s += time.monotonic() - epoch_start
+        _save_atomically({"identity": identity, "model": model.state_dict(),
+                          "optimiser": optimiser.state_dict(), "history": history,
+                          "best": best, "epoch": epoch, "compute_s": compute_s,
+                          "rng": torch.get_rng_state()}, checkpoint_path)
+        bar.update(1)
+        bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{validation:.4f}")
+    bar.close()
+    if best["state"] is None:
+        raise ValueError(f"{checkpoint_path}: no epoch trained (epochs {options.epochs})")
+    model.load_state_dict(best["state"])
+    model.eval()
+    baseline = _evaluate_constant(task)
+    summary = {
+        "network": network, "data": str(data), "epochs_trained": epoch,
+        "epochs_asked": options.epochs, "stopped_by": stop_reason, "best_epoch": best["epoch"],
+        "best_validation_loss": best["loss"],
+        "validation_loss_of_training_mean": baseline,
+        "training_compute_s": compute_s,
+        **{k: v for k, v in asdict(options).items()
+           if k not in ("show_progress", "camera_noise_from", "init_from")},
+        "camera_noise_from": str(options.camera_noise_from or ""),
+        "init_from": str(options.init_from or ""),
+        "batch_size": batch, "threads": torch.get_num_threads(),
+        "train_samples": int(len(train.inputs)),
+        "augmented_train_tracks": getattr(task, "train_tracks", None),
+        "validation_samples": int(len(task.splits["validation"].inputs)),
+    }
+    metadata = {**task.metadata(), "training": summary}
+    metadata.update(task.fitted_metadata(model, metadata))
+    save_weights(out, network, model, task.input_shape, metadata)
+    metrics = task.test_metrics(model, metadata)
+    report = {"summary": summary, "test": metrics, "history": history}
+    _write_json(out.with_suffix(".json"), report)
+    _plot_curve(out.with_suffix(".png"), history, baseline, network)
+    return report
+
+
+def _evaluate_constant(task) -> float:
+    """Validation loss of always answering the training mean (normalised target 0)."""
+    split = task.splits["validation"]
+    constant = torch.zeros((len(split.inputs), split.targets.shape[1]))
+    if split.targets.shape[1] == 4:  # localiser: presence at the training rate
+        rate = float(task.splits["train"].targets[:, 3].mean().clamp(1e-4, 1 - 1e-4))
+        constant[:, 3] = math.log(rate / (1 - rate))
+    return float(task.loss(constant, split.targets))
+
+
+def _write_json(path: Path, report: dict) -> None:
+    temporary = path.with_name(f".{path.name}.partial")
+    temporary.write_text(json.dumps(report, indent=1) + "\n")
+    os.replace(temporary, path)
+
+
+def _plot_curve(path: Path, history: dict, baseline: float, network: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6, 4))
+    axes.semilogy(history["epoch"], history["train_loss"], label="training")
+    axes.semilogy(history["epoch"], history["validation_loss"], label="validation")
+    axes.axhline(baseline, color="grey", linestyle="--", label="validation, training mean")
+    axes.set_xlabel("epoch")
+    axes.set_ylabel("loss (normalised)")
+    axes.set_title(f"CNN {network}")
+    axes.legend()
+    figure.tight_layout()
+    temporary = path.with_name(f".{path.stem}.partial.png")
+    figure.savefig(temporary, dpi=100)
+    plt.close(figure)
+    os.replace(temporary, path)

@@ -1,0 +1,1 @@
+"""Localisers (sensor frames in, `Detection | NoDetection` out) and the track."""

@@ -1,0 +1,100 @@
+"""Meshcat playback: Piglet's trace, the predicted intercept, the plane; HTML export.
+
+PlaybackMarkers publishes into the same Meshcat recording as the MeshcatVisualizer,
+keyed on simulation time, so the saved page replays them with the robot.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import Box, Cylinder, Meshcat, Rgba, Sphere
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from drake_catch.contracts import CAMERA_SENSORS, InterceptEstimate, Track, intercept_model_value
+from drake_catch.files import write_text_atomically
+from drake_catch.frames import X_WP, plane_point_to_world
+
+ROOT = "/drake_catch"
+TRACE_PATH = f"{ROOT}/piglet_trace"
+INTERCEPT_PATH = f"{ROOT}/predicted_intercept"
+PLANE_PATH = f"{ROOT}/interception_plane"
+DETECTIONS_PATH = f"{ROOT}/detections"
+
+TRACE_COLOUR = Rgba(0.75, 0.2, 0.5, 0.9)
+INTERCEPT_COLOUR = Rgba(0.1, 0.75, 0.3, 0.8)
+PLANE_COLOUR = Rgba(0.3, 0.55, 0.9, 0.12)
+CAMERA_COLOUR = Rgba(1.0, 0.6, 0.0, 0.9)
+RADAR_COLOUR = Rgba(0.0, 0.8, 0.9, 0.9)
+
+# Shapes whose local z is paper Z (world x): a box or disc lying in the plane.
+_R_W_PLANE = X_WP.rotation()
+
+
+# A view from inside the cell, beside the throw, that holds the robot and the flight.
+CAMERA_IN_WORLD_M = np.array([4.2, -1.9, 2.2])
+CAMERA_TARGET_IN_WORLD_M = np.array([1.6, 0.0, 1.3])
+
+
+def set_up_scene(meshcat: Meshcat, home_xy_m: np.ndarray) -> None:
+    """The camera view, and a faint 1.2 m x 1.0 m panel on the plane Z = -0.4 m."""
+    meshcat.SetCameraPose(CAMERA_IN_WORLD_M, CAMERA_TARGET_IN_WORLD_M)
+    meshcat.SetProperty("/Grid", "visible", False)
+    meshcat.SetObject(PLANE_PATH, Box(1.2, 1.0, 0.002), PLANE_COLOUR)
+    meshcat.SetTransform(PLANE_PATH, RigidTransform(_R_W_PLANE, plane_point_to_world(home_xy_m)))
+
+
+class PlaybackMarkers(LeafSystem):
+    """Draws breadcrumbs of Piglet's path and the current predicted interception point."""
+
+    def __init__(self, meshcat: Meshcat, piglet_body_index, trace_hz: float):
+        super().__init__()
+        self._meshcat = meshcat
+        self._body = int(piglet_body_index)
+        self._trace_hz = trace_hz
+        self._poses = self.DeclareAbstractInputPort(
+            "body_poses", AbstractValue.Make([RigidTransform()]))
+        self._intercept = self.DeclareAbstractInputPort("intercept", intercept_model_value())
+        self.DeclarePeriodicPublishEvent(1.0 / trace_hz, 0.0, self._publish)
+        meshcat.SetObject(INTERCEPT_PATH, Cylinder(0.075, 0.004), INTERCEPT_COLOUR)
+
+    def _publish(self, context) -> None:
+        t = context.get_time()
+        index = int(round(t * self._trace_hz))
+        path = f"{TRACE_PATH}/{index:05d}"
+        p_W = self._poses.Eval(context)[self._body].translation()
+        self._meshcat.SetObject(path, Sphere(0.01), TRACE_COLOUR)
+        self._meshcat.SetTransform(path, RigidTransform(p_W))
+        self._meshcat.SetProperty(path, "visible", False, 0.0)
+        self._meshcat.SetProperty(path, "visible", True, t)
+        estimate = self._intercept.Eval(context)
+        valid = isinstance(estimate, InterceptEstimate)
+        if valid:
+            X = RigidTransform(_R_W_PLANE, plane_point_to_world(estimate.point_m))
+            self._meshcat.SetTransform(INTERCEPT_PATH, X, t)
+        self._meshcat.SetProperty(INTERCEPT_PATH, "visible", valid, t)
+
+
+def clear_markers(meshcat: Meshcat) -> None:
+    """Removes the previous throw's trace and detections before the next recording."""
+    meshcat.Delete(TRACE_PATH)
+    meshcat.Delete(DETECTIONS_PATH)
+
+
+def add_detections(meshcat: Meshcat, track: Track) -> None:
+    """Each detection of the track as a small marker, shown from its capture time."""
+    for i, detection in enumerate(track.detections):
+        path = f"{DETECTIONS_PATH}/{detection.sensor.value}/{i:04d}"
+        colour = CAMERA_COLOUR if detection.sensor in CAMERA_SENSORS else RADAR_COLOUR
+        meshcat.SetObject(path, Sphere(0.015), colour)
+        meshcat.SetTransform(path, RigidTransform(X_WP @ np.asarray(detection.position_m)))
+        meshcat.SetProperty(path, "visible", False, 0.0)
+        meshcat.SetProperty(path, "visible", True, detection.capture_time_s)
+
+
+def write_html_atomically(html: str, path: Path) -> None:
+    """Writes `html` to `path` through a temporary file, so no half-written page remains."""
+    write_text_atomically(path, html)

@@ -1,0 +1,1 @@
+"""Predictors: each publishes `InterceptEstimate | NoEstimate` on an `intercept` port."""

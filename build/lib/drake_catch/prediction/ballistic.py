@@ -1,0 +1,74 @@
+"""BallisticPredictor: the paper's baseline least-squares fit of a ballistic curve.
+
+Over all track points of both sensors: first degree in X and Z, second degree in Y with
+gravity known (y = b0 + b1 t - g t^2 / 2). The intercept is where the fit crosses
+Z = -0.4 m. It ignores drag, as the paper's model does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drake_catch.contracts import Track
+from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
+from drake_catch.prediction.track_predictor import TrackPredictor
+from drake_catch.scenario import PredictorConfig
+
+
+def fit_ballistic(track: Track) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Position and velocity at the first detection's time t0, and t0; None if degenerate."""
+    t0 = track.detections[0].capture_time_s
+    t = np.array([d.capture_time_s - t0 for d in track.detections])
+    p = np.array([d.position_m for d in track.detections])
+    if np.ptp(t) <= 0:
+        return None
+    A = np.column_stack([np.ones_like(t), t])
+    y_without_gravity = p[:, 1] + 0.5 * GRAVITY_M_S2 * t * t
+    rhs = np.column_stack([p[:, 0], y_without_gravity, p[:, 2]])
+    coefficients, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+    return coefficients[0], coefficients[1], t0
+
+
+def robust_ballistic_fit(track: Track, rounds: int = 3, floor_m: float = 0.25):
+    """fit_ballistic over the inliers only (ours, not the paper's).
+
+    Points whose residual exceeds three times the median residual (at least `floor_m`)
+    are dropped and the fit repeated. Returns the fit and the inlier mask; None if too
+    few points remain.
+    """
+    keep = np.ones(len(track.detections), bool)
+    fit = None
+    for _ in range(rounds):
+        inliers = Track(tuple(d for d, k in zip(track.detections, keep) if k))
+        if len(inliers.detections) < 3:
+            return None
+        fit = fit_ballistic(inliers)
+        if fit is None:
+            return None
+        p0, v0, t0 = fit
+        t = np.array([d.capture_time_s - t0 for d in track.detections])
+        model = (p0[None, :] + t[:, None] * v0[None, :]
+                 - 0.5 * GRAVITY_M_S2 * np.outer(t * t, [0.0, 1.0, 0.0]))
+        residual = np.linalg.norm(np.array([d.position_m for d in track.detections]) - model,
+                                  axis=1)
+        threshold = max(3.0 * float(np.median(residual[keep])), floor_m)
+        keep = residual <= threshold
+    return fit, keep
+
+
+def ballistic_intercept(track: Track) -> tuple[tuple[float, float], float] | None:
+    fit = fit_ballistic(track)
+    if fit is None:
+        return None
+    p0, v0, t0 = fit
+    if v0[2] >= 0:
+        return None  # not coming toward the robot
+    t_cross = (INTERCEPTION_PLANE_Z_M - p0[2]) / v0[2]
+    x = p0[0] + v0[0] * t_cross
+    y = p0[1] + v0[1] * t_cross - 0.5 * GRAVITY_M_S2 * t_cross * t_cross
+    return (float(x), float(y)), t0 + float(t_cross)
+
+
+def make_ballistic_predictor(config: PredictorConfig) -> TrackPredictor:
+    """The paper's least-squares ballistic fit, refitted on every new detection."""
+    return TrackPredictor("ballistic", config, ballistic_intercept)

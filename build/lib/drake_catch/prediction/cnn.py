@@ -1,0 +1,72 @@
+"""The paper's learned predictor: a small CNN from the last ten track points to (X, Y).
+
+The network answers only where Piglet crosses the plane Z = -0.4 m, as in the paper.
+The estimate's arrival time, which our controller contract also carries, comes from a
+straight-line fit of Z over the same ten points (Z is nearly linear in time over the
+last few tenths of a second; drag slows it by a few per cent).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from drake_catch.contracts import Track
+from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+from drake_catch.learning.trajectory_data import (
+    FEATURES,
+    WINDOW,
+    track_to_array,
+    window_features,
+)
+from drake_catch.learning.weights import DEFAULT_WEIGHTS, load_weights
+from drake_catch.prediction.track_predictor import TrackPredictor
+from drake_catch.scenario import PredictorConfig
+
+
+def predictor_weights_path(config: PredictorConfig) -> Path:
+    return Path(config.cnn_weights) if config.cnn_weights else DEFAULT_WEIGHTS["predictor"]
+
+
+def arrival_time_from_window(points: np.ndarray) -> float | None:
+    """When a straight-line fit of Z(t) over the last ten points reaches the plane."""
+    last = points[-WINDOW:]
+    if len(last) < 2 or np.ptp(last[:, 0]) <= 0:
+        return None
+    slope, intercept = np.polyfit(last[:, 0], last[:, 3], 1)
+    if slope >= 0:
+        return None  # not coming toward the robot
+    return float((INTERCEPTION_PLANE_Z_M - intercept) / slope)
+
+
+class CnnEstimator:
+    """Track -> ((X, Y), arrival time) with the CNN, or None."""
+
+    def __init__(self, config: PredictorConfig):
+        self._model, metadata = load_weights(predictor_weights_path(config), "predictor",
+                                             [WINDOW, FEATURES])
+        self._mean = np.asarray(metadata["target_mean"], np.float32)
+        self._std = np.asarray(metadata["target_std"], np.float32)
+        # A process-wide torch setting: set once here, not on every estimate.
+        torch.set_num_threads(config.cnn_threads)
+
+    def point(self, points: np.ndarray) -> np.ndarray:
+        """The network's (X, Y) for a track's points (n, 5: t, X, Y, Z, flag)."""
+        x = torch.from_numpy(window_features(points)[None])
+        with torch.inference_mode():
+            return self._model(x)[0].numpy() * self._std + self._mean
+
+    def __call__(self, track: Track):
+        points = track_to_array(track)
+        arrival = arrival_time_from_window(points)
+        if arrival is None:
+            return None
+        xy = self.point(points)
+        return (float(xy[0]), float(xy[1])), arrival
+
+
+def make_cnn_predictor(config: PredictorConfig) -> TrackPredictor:
+    """The paper's CNN predictor on the common `track` -> `intercept` ports."""
+    return TrackPredictor("cnn", config, CnnEstimator(config))

@@ -1,0 +1,1 @@
+"""Sensor models: the D435 RGB-D camera on Drake's RgbdSensor, and the IWR1443 radar."""

@@ -1,0 +1,1 @@
+"""The physical world: model files, the thrower, and the air around Piglet."""

@@ -1,0 +1,68 @@
+"""Loads the project's own model files (models/) into a MultibodyPlant."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex
+
+from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+PANDA_URDF = MODELS_DIR / "panda_arm.urdf"
+BASKET_SDF = MODELS_DIR / "basket.sdf"
+PIGLET_SDF = MODELS_DIR / "piglet.sdf"
+CELL_SDF = MODELS_DIR / "cell.sdf"
+
+PANDA_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
+BASKET_CENTER_FRAME = "basket_center"
+
+
+@dataclass(frozen=True)
+class RobotInstances:
+    panda: ModelInstanceIndex
+    basket: ModelInstanceIndex
+
+
+def add_robot(plant: MultibodyPlant) -> RobotInstances:
+    """The Panda on its pedestal with the basket welded to the flange (panda_link8)."""
+    parser = Parser(plant)
+    panda = parser.AddModels(str(PANDA_URDF))[0]
+    basket = parser.AddModels(str(BASKET_SDF))[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("panda_link0", panda),
+                     RigidTransform(ROBOT_BASE_IN_WORLD_M))
+    plant.WeldFrames(plant.GetFrameByName("panda_link8", panda),
+                     plant.GetFrameByName("basket", basket))
+    return RobotInstances(panda=panda, basket=basket)
+
+
+def add_piglet(plant: MultibodyPlant) -> ModelInstanceIndex:
+    """Piglet as a free body."""
+    return Parser(plant).AddModels(str(PIGLET_SDF))[0]
+
+
+def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
+    """Floor, walls and pedestal (a static model)."""
+    return Parser(plant).AddModels(str(CELL_SDF))[0]
+
+
+@dataclass(frozen=True)
+class CellInstances:
+    robot: RobotInstances
+    piglet: ModelInstanceIndex
+    cell: ModelInstanceIndex
+
+
+def add_catching_cell_models(plant: MultibodyPlant) -> CellInstances:
+    """Robot, Piglet and the static cell, always in this order.
+
+    Two plants loaded with it have the same bodies, body indices (render labels) and
+    state layout.
+    """
+    robot = add_robot(plant)
+    piglet = add_piglet(plant)
+    return CellInstances(robot=robot, piglet=piglet, cell=add_cell(plant))
