@@ -74,7 +74,7 @@ def test_terminal_velocity():
     (5.12, 0.974, 8.09, 39.2),
     (6.70, 1.206, 9.61, 42.7),
 ])
-def test_launch_solution_matches_facts(distance, flight_time, speed, angle):
+def test_launch_solution_matches_the_sources_drag_calculation(distance, flight_time, speed, angle):
     k = drag_constant_per_m(CONFIG, 0.15)
     v = solve_launch_velocity([0, 0, distance], [0, 0, 0], flight_time, k)
     assert np.linalg.norm(v) == pytest.approx(speed, abs=0.01)

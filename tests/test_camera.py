@@ -19,7 +19,7 @@ from drake_catch.sensors.camera_model import (
 
 from sensor_rig import make_camera_rig
 
-FACTS_RMS_M = {2.0: 0.017, 4.0: 0.066}  # docs/sources.md, f = 385 px
+DATASHEET_RMS_M = {2.0: 0.017, 4.0: 0.066}  # docs/sources.md, f = 385 px
 
 
 def _on_axis(rig, distance_m):
@@ -27,9 +27,9 @@ def _on_axis(rig, distance_m):
     return rig.X_PC @ np.array([0.0, 0.0, distance_m])
 
 
-def test_depth_rms_model_matches_facts():
+def test_depth_rms_model_matches_the_d435_datasheet_table():
     config = CameraConfig()
-    for z, rms in FACTS_RMS_M.items():
+    for z, rms in DATASHEET_RMS_M.items():
         assert float(depth_rms_m(np.array(z), config)) == pytest.approx(rms, abs=0.001)
 
 
@@ -151,7 +151,7 @@ def test_bad_images_give_no_detection(rig, colour, depth, reason):
     assert result.reason == reason and result.capture_time_s == 0.5
 
 
-def test_detection_is_time_stamped_and_pink_range_excludes_skin():
+def test_the_pink_range_holds_piglet_and_not_skin():
     import cv2
 
     perception = PerceptionConfig()

@@ -35,8 +35,9 @@ def test_every_throw_records_its_detections(ballistic_outcomes):
 
 
 def test_sensors_that_cannot_see_the_throw_do_not_crash_the_cell():
-    """Both sensors look at the floor: no detections, no estimate, the arm stays home,
-    and the judge still records the outcome."""
+    """Both sensors look at the floor: no detections, no estimate, the arm stays home
+    (its joints never move faster than the joint controller's settling), and the judge
+    still decides the throw."""
     scenario = Scenario()
     scenario.predictor.name = "ekf"
     scenario.camera.pitch_deg = -80.0
@@ -46,5 +47,8 @@ def test_sensors_that_cannot_see_the_throw_do_not_crash_the_cell():
     result = cell.simulate(cell.sample_throw(5.12, 3))
     assert result.perception.detections_camera == 0
     assert result.perception.final_intercept_xy_m is None
-    assert result.outcome.outcome in ("caught", "floor", "left_basket", "timeout")
     assert result.outcome.time_to_goal_s is None  # no goal was ever published
+    assert max(result.outcome.peak_joint_speed_ratio_in_flight) < 0.02
+    # The throw aims at the home position, so it may land in the still basket; either
+    # way the judge decided it before the timeout.
+    assert result.outcome.decided_time_s < cell.scenario.judge.timeout_s

@@ -47,7 +47,7 @@ def test_judge_uses_the_basket_geometry():
     assert judge.BASKET_DEPTH_M == make_models.BASKET_RIM_HEIGHT_M
 
 
-def test_basket_walls_stop_a_body_at_10_m_s_within_one_step():
+def test_basket_walls_are_thicker_than_a_10_m_s_body_moves_in_one_step():
     travel_per_step_m = 10.0 * 0.001
     assert make_models.BASKET_WALL_M > travel_per_step_m
     assert make_models.BASKET_BOTTOM_M > travel_per_step_m

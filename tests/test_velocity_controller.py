@@ -1,5 +1,7 @@
 """The paper's velocity controller: per-axis distance, saturation, limits."""
 
+import math
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
@@ -67,3 +69,51 @@ def test_acceleration_limit_ramps_the_command():
         assert np.linalg.norm(v_W) == pytest.approx(expected, rel=0.02)
         assert world_to_paper_vector(v_W)[0] > 0
     assert np.allclose(paper_to_world_vector([1, 0, 0]), [0, 1, 0])
+
+
+BRAKING = ControllerConfig(approach="braking")
+
+
+@pytest.mark.parametrize("distance_m", [0.005, 0.05, 0.2, 1.0])
+def test_the_braking_command_is_the_fastest_speed_that_still_stops_at_the_goal(distance_m):
+    # Along the line to the goal, min(1.7 m/s, sqrt(2 a d), k d) with a = 10 m/s^2 and
+    # k = 15/s: linear below 2 a / k^2 = 8.9 cm, the braking curve above, then 1.7 m/s.
+    direction = np.array([0.6, 0.8])
+    p = np.array([0.0, 0.3, -0.4])
+    goal = p[:2] + distance_m * direction
+    v = plane_velocity_command(p, goal, BRAKING)
+    expected = min(1.7, math.sqrt(2 * 10.0 * distance_m), 15.0 * distance_m)
+    assert np.linalg.norm(v) == pytest.approx(expected)
+    assert np.allclose(v[:2] / np.linalg.norm(v[:2]), direction) and v[2] == 0.0
+    assert np.allclose(plane_velocity_command(p, p[:2], BRAKING), 0.0)
+
+
+def _ideal_move(config, distance_m, dt=1e-4):
+    """A basket that follows the rate-limited command exactly: its path to a goal."""
+    goal = np.array([distance_m, 0.3])
+    p, v, t, path = np.array([0.0, 0.3, -0.4]), np.zeros(3), 0.0, []
+    while t < 1.0:
+        step = plane_velocity_command(p, goal, config) - v
+        v = v + clip_norm(step, config.max_acceleration_m_s2 * dt)
+        p, t = p + v * dt, t + dt
+        path.append((t, p[0], np.linalg.norm(v)))
+    return np.array(path)
+
+
+@pytest.mark.parametrize("distance_m", [0.05, 0.1, 0.3, 0.6])
+def test_the_braking_approach_arrives_sooner_without_overshoot_or_breaking_the_limits(
+        distance_m):
+    braking, paper = _ideal_move(BRAKING, distance_m), _ideal_move(CONFIG, distance_m)
+    assert braking[:, 1].max() <= distance_m + 1e-4  # it stops at the goal
+    assert braking[:, 2].max() <= 1.7 + 1e-9
+    accelerations = np.abs(np.diff(braking[:, 2])) / 1e-4
+    assert accelerations.max() <= 13.0 + 1e-6
+
+    def arrival(path):  # within 1 cm of the goal
+        return path[np.argmax(path[:, 1] >= distance_m - 0.01), 0]
+
+    # Never sooner than full acceleration under 1.7 m/s and 13 m/s^2 allows, and sooner
+    # than the paper's proportional law.
+    d = distance_m - 0.01
+    bound = math.sqrt(2 * d / 13.0) if d < 1.7**2 / 26.0 else d / 1.7 + 1.7 / 26.0
+    assert bound <= arrival(braking) < arrival(paper)
