@@ -2,8 +2,9 @@
 
 Each period, DoDifferentialInverseKinematics finds the joint velocities that best give
 the commanded basket velocity within the Panda's joint position, velocity and
-acceleration limits, pulled toward the home posture in the null space. Its solution
-satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
+acceleration limits, pulled toward the home posture in the null space (with
+`free_basket_spin`, the spin about the round basket's own axis is left free too). Its
+solution satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
 command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
 joint positions are integrated from them (as DifferentialInverseKinematicsIntegrator
 does), and [q; v] is the desired state of the joint controller.
@@ -43,6 +44,9 @@ def make_diff_ik_parameters(plant: MultibodyPlant, config: DiffIkConfig, q_home:
                                           PANDA_ACCELERATION_LIMITS_RAD_S2))
     params.set_nominal_joint_position(np.asarray(q_home))
     params.set_joint_centering_gain(config.joint_centering_gain_per_s * np.eye(n))
+    if config.free_basket_spin:
+        # Commands are given in the basket frame C, whose z is the basket's axis.
+        params.set_end_effector_velocity_flag([True, True, False, True, True, True])
     return params
 
 
@@ -61,6 +65,7 @@ class DifferentialIkCommander(LeafSystem):
         self._params = make_diff_ik_parameters(robot_plant, config, q_home, self._period_s)
         self._n = robot_plant.num_positions()
         self._velocity_limits = self._params.get_joint_velocity_limits()
+        self._free_spin = config.free_basket_spin
         self._V = self.DeclareVectorInputPort("V_WC_desired", 6)
         self._state = self.DeclareDiscreteState(
             np.concatenate([np.asarray(q_home, dtype=float), np.zeros(self._n)]))
@@ -74,7 +79,13 @@ class DifferentialIkCommander(LeafSystem):
         J = self._plant.CalcJacobianSpatialVelocity(
             self._scratch, JacobianWrtVariable.kV, self._frame, [0.0, 0.0, 0.0],
             self._plant.world_frame(), self._plant.world_frame())
-        result = DoDifferentialInverseKinematics(q, v, self._V.Eval(context), J, self._params)
+        V = self._V.Eval(context)
+        if self._free_spin:
+            # In the basket frame, so the flag can leave the spin about its axis free.
+            R_CW = self._frame.CalcPoseInWorld(self._scratch).rotation().inverse().matrix()
+            J = np.vstack([R_CW @ J[:3], R_CW @ J[3:]])
+            V = np.concatenate([R_CW @ V[:3], R_CW @ V[3:]])
+        result = DoDifferentialInverseKinematics(q, v, V, J, self._params)
         if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
             # kStuck only means the command was scaled down a lot (for example, a new
             # direction from rest under the acceleration limits): the velocities are
