@@ -255,8 +255,10 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
 
     # Home posture from IK; the plant starts there.
     home_xy = np.asarray(scenario.robot.home_xy_m, dtype=float)
-    q_home = np.array(solve_home_posture(float(home_xy[0]), float(home_xy[1]),
-                                         scenario.robot.basket_tilt_deg))
+    q_home = np.array(solve_home_posture(
+        float(home_xy[0]), float(home_xy[1]), scenario.robot.basket_tilt_deg,
+        scenario.robot.posture, scenario.diff_ik.free_basket_spin,
+        scenario.diff_ik.velocity_limit_fraction))
     plant.SetDefaultPositions(robot.panda, q_home)
     robot_plant, _ = make_robot_plant()
     R_WC_home = basket_pose_at(robot_plant, q_home).rotation()

@@ -86,6 +86,10 @@ class RobotConfig:
     # Basket axis tilted from vertical toward the thrower [deg]. A basket that opens
     # horizontally lets the toy fall out after the hit (feasibility trial: ~35 deg).
     basket_tilt_deg: float = 35.0
+    # The home posture among those that put the basket there: centred (every joint near
+    # the middle of its range) or agile (the basket moves fastest in the plane under
+    # the joint limits; control/home_pose.py, control/reach.py).
+    posture: str = "centred"
 
 
 @dataclass
@@ -449,6 +453,7 @@ LOCALIZERS = ("auto", "colour", "cnn", "none")
 CAMERA_LOCALIZERS = ("colour", "cnn")
 LATENCY_PRESETS = ("paper", "measured", "fixed")
 CONTROLLER_APPROACHES = ("proportional", "braking")
+POSTURES = ("centred", "agile")
 PUBLISH_POLICIES = ("deadline", "sigma")
 # The largest believed-minus-true mounting error a scenario may state [m], [deg].
 MAX_CALIBRATION_OFFSET_M = 0.10
@@ -646,6 +651,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.controller.workspace_half_extent_m)
     _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
              s.robot.home_xy_m)
+    _require(s.robot.posture in POSTURES, where, "robot.posture",
+             f"one of {', '.join(POSTURES)}", s.robot.posture)
     _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",
              "0 to 80 degrees from vertical", s.robot.basket_tilt_deg)
     _require(s.predictor.name in PREDICTORS, where, "predictor.name",
