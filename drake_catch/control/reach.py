@@ -57,8 +57,11 @@ def _largest_scale(J_v: np.ndarray, J_held: np.ndarray, direction_W: np.ndarray,
 
 
 def plane_reach(plant: MultibodyPlant, q: np.ndarray, velocity_limits: np.ndarray,
-                free_spin: bool) -> PlaneReach:
-    """The basket's speed and acceleration along its slowest in-plane direction at q."""
+                free_spin: bool, directions_P=_DIRECTIONS) -> PlaneReach:
+    """The basket's speed and acceleration along its slowest in-plane direction at q.
+
+    `directions_P` are the unit vectors tried, in the paper frame.
+    """
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q)
     frame = plant.GetFrameByName(BASKET_CENTER_FRAME)
@@ -70,8 +73,8 @@ def plane_reach(plant: MultibodyPlant, q: np.ndarray, velocity_limits: np.ndarra
         R_WC = frame.CalcPoseInWorld(context).rotation().matrix()
         J_w = R_WC[:, :2].T @ J_w
     speed = acceleration = math.inf
-    for direction in _DIRECTIONS:
-        d_W = paper_to_world_vector(direction)
+    for direction in directions_P:
+        d_W = paper_to_world_vector(np.asarray(direction, dtype=float))
         speed = min(speed, _largest_scale(J_v, J_w, d_W, velocity_limits))
         acceleration = min(acceleration, _largest_scale(J_v, J_w, d_W,
                                                         PANDA_ACCELERATION_LIMITS_RAD_S2))
