@@ -139,6 +139,10 @@ class DiffIkConfig:
     # limits: at home, 13.8 against 5.3 m/s^2 and 2.1 against 0.8 m/s along X
     # (docs/sources.md, "The arm's reach in the plane").
     free_basket_spin: bool = False
+    # A command that turns or slows faster than the joints allow has no exact solution:
+    # follow the nearest one on the way from the current twist (true), or brake every
+    # joint until the command is feasible again (false, the earlier behaviour).
+    follow_nearest_feasible: bool = False
 
 
 @dataclass

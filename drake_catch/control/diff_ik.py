@@ -24,6 +24,8 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_catch.scenario import DiffIkConfig
 
+# Bisections toward an infeasible command: within 1/64 of the way [-].
+_BLEND_BISECTIONS = 6
 # Franka's joint acceleration limits [rad/s^2] (datasheet, docs/sources.md).
 PANDA_ACCELERATION_LIMITS_RAD_S2 = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 
@@ -66,6 +68,7 @@ class DifferentialIkCommander(LeafSystem):
         self._n = robot_plant.num_positions()
         self._velocity_limits = self._params.get_joint_velocity_limits()
         self._free_spin = config.free_basket_spin
+        self._blend = config.follow_nearest_feasible
         self._V = self.DeclareVectorInputPort("V_WC_desired", 6)
         self._state = self.DeclareDiscreteState(
             np.concatenate([np.asarray(q_home, dtype=float), np.zeros(self._n)]))
@@ -85,12 +88,12 @@ class DifferentialIkCommander(LeafSystem):
             R_CW = self._frame.CalcPoseInWorld(self._scratch).rotation().inverse().matrix()
             J = np.vstack([R_CW @ J[:3], R_CW @ J[3:]])
             V = np.concatenate([R_CW @ V[:3], R_CW @ V[3:]])
-        result = DoDifferentialInverseKinematics(q, v, V, J, self._params)
-        if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+        result = self._solve(q, v, V, J)
+        if result is not None:
             # kStuck only means the command was scaled down a lot (for example, a new
             # direction from rest under the acceleration limits): the velocities are
             # still feasible, and following them gets the arm moving.
-            v_next = np.asarray(result.joint_velocities).reshape(-1)
+            v_next = result
             # The QP's solver tolerances, and its stuck answers, can overstep the
             # Panda's limits slightly: hold them exactly.
             step = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
@@ -101,3 +104,35 @@ class DifferentialIkCommander(LeafSystem):
             v_next = v - np.clip(v, -limit, limit)
         discrete_state.set_value(self._state,
                                  np.concatenate([q + self._period_s * v_next, v_next]))
+
+    def _solve(self, q: np.ndarray, v: np.ndarray, V: np.ndarray,
+               J: np.ndarray) -> np.ndarray | None:
+        """Joint velocities for the command V, or for the nearest one the joints can give.
+
+        The QP holds the command's direction exactly, so a command that turns or slows
+        faster than the joints' acceleration limits allow has no solution. Then the arm
+        follows the command furthest along the way from its current twist J v (which
+        it can always keep for one more step) to V that has one (bisection), instead of
+        braking every joint. None if not even that is feasible (a position limit).
+        """
+        result = DoDifferentialInverseKinematics(q, v, V, J, self._params)
+        if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+            return np.asarray(result.joint_velocities).reshape(-1)
+        if not self._blend:
+            return None
+        current = J @ v
+        low, found = 0.0, None
+        high = 1.0
+        for _ in range(_BLEND_BISECTIONS):
+            middle = 0.5 * (low + high)
+            attempt = DoDifferentialInverseKinematics(
+                q, v, current + middle * (V - current), J, self._params)
+            if attempt.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+                low, found = middle, np.asarray(attempt.joint_velocities).reshape(-1)
+            else:
+                high = middle
+        if found is None:
+            attempt = DoDifferentialInverseKinematics(q, v, current, J, self._params)
+            if attempt.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
+                found = np.asarray(attempt.joint_velocities).reshape(-1)
+        return found
