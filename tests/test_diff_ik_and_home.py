@@ -90,3 +90,48 @@ def test_commander_tracks_a_feasible_velocity_and_respects_limits(robot):
     q = commander.get_output_port().Eval(context)[:7]
     assert np.all(q >= robot.GetPositionLowerLimits())
     assert np.all(q <= robot.GetPositionUpperLimits())
+
+
+def _basket_speed_after_reversal(robot, follow_nearest_feasible: bool):
+    """Basket speeds (ms by ms) when a 0.6 m/s sideways command reverses at once."""
+    q_home = np.array(solve_home_posture(0.0, 0.30, 35.0))
+    config = DiffIkConfig(follow_nearest_feasible=follow_nearest_feasible)
+    commander = DifferentialIkCommander(robot, BASKET_CENTER_FRAME, config, q_home, 1000.0)
+    simulator = Simulator(commander)
+    context = simulator.get_mutable_context()
+    commander.get_input_port().FixValue(context, [0, 0, 0, 0, 0.6, 0])
+    simulator.AdvanceTo(0.3005)  # moving at 0.6 m/s along world y
+    commander.get_input_port().FixValue(context, [0, 0, 0, 0, -0.6, 0])
+    plant_context = robot.CreateDefaultContext()
+    frame = robot.GetFrameByName(BASKET_CENTER_FRAME)
+    speeds, previous = [], commander.get_output_port().Eval(context)[7:]
+    for step in range(1, 400):
+        simulator.AdvanceTo(0.3005 + step * 0.001)  # one update per step, mid-period
+        x = commander.get_output_port().Eval(context)
+        assert np.all(np.abs(x[7:] - previous) <= PANDA_ACCELERATION_LIMITS_RAD_S2 * 0.001
+                      + 1e-6)
+        previous = x[7:]
+        robot.SetPositionsAndVelocities(plant_context, x)
+        V = frame.CalcSpatialVelocityInWorld(plant_context)
+        speeds.append((V.translational()[1], np.linalg.norm(V.rotational())))
+    return np.array(speeds)
+
+
+def test_an_infeasible_reversal_is_followed_as_near_as_the_joints_allow(robot):
+    # Reversing 0.6 m/s within one step is impossible for the joints. Following the
+    # nearest feasible command decelerates the basket along its line at about the
+    # 5.6 m/s^2 the joints allow at home (control/reach.py) and turns it round within
+    # 0.3 s; braking every joint (the old fallback) takes longer, speeds the basket up
+    # first and spins it.
+    braked = _basket_speed_after_reversal(robot, False)
+    nearest = _basket_speed_after_reversal(robot, True)
+
+    def reversed_at(speeds):
+        below = speeds[:, 0] <= -0.55
+        return int(np.argmax(below)) if below.any() else len(speeds)
+
+    assert reversed_at(nearest) < reversed_at(braked)
+    # 1.15 m/s of change at 5.6 m/s^2 takes at least 0.2 s.
+    assert 200 <= reversed_at(nearest) <= 300
+    assert nearest[:, 0].max() <= 0.6 + 1e-3 and braked[:, 0].max() > 0.65
+    assert nearest[:, 1].max() < 0.1 < braked[:, 1].max()

@@ -24,8 +24,10 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_catch.scenario import DiffIkConfig
 
-# Bisections toward an infeasible command: within 1/64 of the way [-].
+# Bisections toward an infeasible command, over log2 of the fraction of the way from
+# -14 to 0: the fraction found is within a factor 2^(14/64) = 1.16 of the largest.
 _BLEND_BISECTIONS = 6
+_BLEND_MIN_LOG2 = -14.0
 # Franka's joint acceleration limits [rad/s^2] (datasheet, docs/sources.md).
 PANDA_ACCELERATION_LIMITS_RAD_S2 = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 
@@ -121,12 +123,13 @@ class DifferentialIkCommander(LeafSystem):
         if not self._blend:
             return None
         current = J @ v
-        low, found = 0.0, None
-        high = 1.0
+        # The fraction of the way is searched on a log scale, 2^-14 to 1: one step
+        # from 1 m/s may only allow a few thousandths of the way to a reversal.
+        low, high, found = _BLEND_MIN_LOG2, 0.0, None
         for _ in range(_BLEND_BISECTIONS):
             middle = 0.5 * (low + high)
             attempt = DoDifferentialInverseKinematics(
-                q, v, current + middle * (V - current), J, self._params)
+                q, v, current + 2.0 ** middle * (V - current), J, self._params)
             if attempt.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
                 low, found = middle, np.asarray(attempt.joint_velocities).reshape(-1)
             else:
