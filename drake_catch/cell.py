@@ -377,7 +377,10 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     n = robot_plant.num_positions()
     joint_controller = builder.AddNamedSystem("joint_controller", InverseDynamicsController(
         robot_plant, kp=np.full(n, wn * wn), ki=np.zeros(n), kd=np.full(n, 2 * zeta * wn),
-        has_reference_acceleration=False))
+        has_reference_acceleration=scenario.joint_control.feedforward_acceleration))
+    if scenario.joint_control.feedforward_acceleration:
+        builder.Connect(diff_ik.GetOutputPort("desired_acceleration"),
+                        joint_controller.get_input_port_desired_acceleration())
     effort = np.array([plant.get_joint_actuator(i).effort_limit()
                        for i in plant.GetJointActuatorIndices(robot.panda)])
     torque_limit = builder.AddNamedSystem("torque_limits", Saturation(-effort, effort))

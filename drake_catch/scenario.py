@@ -151,6 +151,10 @@ class JointControlConfig:
 
     natural_frequency_rad_s: float = 30.0
     damping_ratio: float = 1.0
+    # Feed the commanded joint acceleration forward (computed torque on the full model),
+    # so the arm follows the commanded trajectory without the feedback loop's lag of
+    # about 2 zeta / omega = 67 ms; off, the feedback alone tracks it.
+    feedforward_acceleration: bool = False
 
 
 @dataclass

@@ -7,7 +7,8 @@ acceleration limits, pulled toward the home posture in the null space (with
 solution satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
 command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
 joint positions are integrated from them (as DifferentialInverseKinematicsIntegrator
-does), and [q; v] is the desired state of the joint controller.
+does), and [q; v] is the desired state of the joint controller; the step's joint
+acceleration is a second output, for a controller that feeds it forward.
 """
 
 from __future__ import annotations
@@ -74,8 +75,12 @@ class DifferentialIkCommander(LeafSystem):
         self._V = self.DeclareVectorInputPort("V_WC_desired", 6)
         self._state = self.DeclareDiscreteState(
             np.concatenate([np.asarray(q_home, dtype=float), np.zeros(self._n)]))
+        # The commanded joint acceleration of the last step, for a controller that
+        # feeds it forward.
+        self._acceleration = self.DeclareDiscreteState(self._n)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period_s, 0.0, self._update)
         self.DeclareStateOutputPort("desired_state", self._state)
+        self.DeclareStateOutputPort("desired_acceleration", self._acceleration)
 
     def _update(self, context, discrete_state) -> None:
         x = context.get_discrete_state(self._state).get_value()
@@ -106,6 +111,7 @@ class DifferentialIkCommander(LeafSystem):
             v_next = v - np.clip(v, -limit, limit)
         discrete_state.set_value(self._state,
                                  np.concatenate([q + self._period_s * v_next, v_next]))
+        discrete_state.set_value(self._acceleration, (v_next - v) / self._period_s)
 
     def _solve(self, q: np.ndarray, v: np.ndarray, V: np.ndarray,
                J: np.ndarray) -> np.ndarray | None:
