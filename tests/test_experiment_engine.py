@@ -41,6 +41,11 @@ def test_wilson_interval_edge_cases():
     assert wilson_interval(0, 0) == (0.0, 1.0)
     with pytest.raises(ValueError):
         wilson_interval(3, 2)
+    # All or none caught: the bound is exactly 1 or 0. Rounding put 160/160's upper
+    # bound a hair under the rate, and the report's error bar went negative (a crash).
+    for n in range(1, 1001):
+        assert wilson_interval(n, n)[1] == 1.0 and wilson_interval(0, n)[0] == 0.0
+        assert wilson_interval(n, n)[0] <= 1.0 and wilson_interval(0, n)[1] >= 0.0
 
 
 def test_summary_counts_outcomes_and_shares():
