@@ -162,3 +162,22 @@ def test_the_pink_range_holds_piglet_and_not_skin():
     outside = [lo <= v <= hi for v, lo, hi in zip(skin, perception.hsv_lower,
                                                    perception.hsv_upper)]
     assert all(inside) and not all(outside)
+
+
+def test_the_colour_filter_finds_piglet_beside_the_throwers_skin(rig):
+    # A synthetic frame: Piglet's pink disc right of centre at 3 m, a skin-coloured hand
+    # of the same size left of centre at 2 m. The detection is the pink disc's
+    # back-projected centre (computed here with the pinhole model), the hand ignored.
+    config = CameraConfig()
+    colour = np.full((480, 640, 3), (90, 90, 90), np.uint8)
+    depth = np.full((480, 640), 6.0, np.float32)
+    rows, cols = np.mgrid[0:480, 0:640]
+    pink = (rows - 240) ** 2 + (cols - 420) ** 2 <= 15 ** 2
+    skin = (rows - 240) ** 2 + (cols - 220) ** 2 <= 15 ** 2
+    colour[pink], depth[pink] = (245, 107, 173), 3.0
+    colour[skin], depth[skin] = (230, 168, 153), 2.0
+    detection = rig.localizer.locate(CameraFrame(0.5, 15, colour, depth))
+    assert isinstance(detection, Detection) and detection.capture_time_s == 0.5
+    p_C = np.array([(420 - config.cx_px) * 3.0 / config.focal_px,
+                    (240 - config.cy_px) * 3.0 / config.focal_px, 3.0])
+    assert np.allclose(detection.position_m, rig.X_PC @ p_C, atol=0.005)
