@@ -73,7 +73,7 @@ def test_commander_tracks_a_feasible_velocity_and_respects_limits(robot):
     # 0.3 m/s sideways (world y = paper X): feasible, so tracked exactly after ramp-up.
     commander.get_input_port().FixValue(context, [0, 0, 0, 0, 0.3, 0])
     simulator.AdvanceTo(0.3)
-    x = commander.get_output_port().Eval(context)
+    x = commander.GetOutputPort("desired_state").Eval(context)
     q, v = x[:7], x[7:]
     moved = basket_pose_at(robot, q).translation() - basket_pose_at(robot, q_home).translation()
     assert moved[1] == pytest.approx(0.3 * 0.3, abs=0.01)
@@ -83,11 +83,11 @@ def test_commander_tracks_a_feasible_velocity_and_respects_limits(robot):
     previous = v
     for step in range(1, 200):
         simulator.AdvanceTo(0.3 + step * 0.001)
-        v = commander.get_output_port().Eval(context)[7:]
+        v = commander.GetOutputPort("desired_state").Eval(context)[7:]
         assert np.all(np.abs(v) <= 0.9 * robot.GetVelocityUpperLimits() + 1e-6)
         assert np.all(np.abs(v - previous) <= PANDA_ACCELERATION_LIMITS_RAD_S2 * 0.001 + 1e-6)
         previous = v
-    q = commander.get_output_port().Eval(context)[:7]
+    q = commander.GetOutputPort("desired_state").Eval(context)[:7]
     assert np.all(q >= robot.GetPositionLowerLimits())
     assert np.all(q <= robot.GetPositionUpperLimits())
 
@@ -104,10 +104,10 @@ def _basket_speed_after_reversal(robot, follow_nearest_feasible: bool):
     commander.get_input_port().FixValue(context, [0, 0, 0, 0, -0.6, 0])
     plant_context = robot.CreateDefaultContext()
     frame = robot.GetFrameByName(BASKET_CENTER_FRAME)
-    speeds, previous = [], commander.get_output_port().Eval(context)[7:]
+    speeds, previous = [], commander.GetOutputPort("desired_state").Eval(context)[7:]
     for step in range(1, 400):
         simulator.AdvanceTo(0.3005 + step * 0.001)  # one update per step, mid-period
-        x = commander.get_output_port().Eval(context)
+        x = commander.GetOutputPort("desired_state").Eval(context)
         assert np.all(np.abs(x[7:] - previous) <= PANDA_ACCELERATION_LIMITS_RAD_S2 * 0.001
                       + 1e-6)
         previous = x[7:]
