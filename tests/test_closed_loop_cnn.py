@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from drake_catch.cell import build_cell
@@ -13,13 +14,15 @@ from drake_catch.scenario import Scenario
 from conftest import simulate_seed
 
 CNN_SEEDS = range(10)
-# Caught on CNN_SEEDS (tuning block), measured with drake-catch 0.5.0: each test asserts at
-# most two fewer. These seeds are not the README's throws; its rates are the held-out
-# reports under examples/results/.
-MEASURED_CATCHES = {"colour+cnn": None, "cnn+cnn": None, "cnn+ballistic": None}
+# Measured on CNN_SEEDS (tuning block) with drake-catch 0.5.0: catches, and the median
+# final-estimate error [m]. Each test asserts at most two catches fewer and at most a
+# quarter more error (the only bound that can fail for cnn+ballistic, which catches
+# none). These seeds are not the README's throws; its rates are the held-out reports
+# under examples/results/.
+MEASURED = {"colour+cnn": (7, 0.0654), "cnn+cnn": (6, 0.0927), "cnn+ballistic": (0, 0.3431)}
 
 
-@pytest.mark.parametrize("pipeline", sorted(MEASURED_CATCHES))
+@pytest.mark.parametrize("pipeline", sorted(MEASURED))
 def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_property):
     scenario = apply_pipeline(Scenario(), pipeline)
     cell = build_cell(scenario)
@@ -29,7 +32,11 @@ def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_p
     print(f"\n{pipeline} caught {caught}/{len(results)}:",
           [(r.outcome.outcome, r.perception.detections_camera) for r in results])
     assert all(result.perception.detections_camera > 3 for result in results)
-    assert caught >= MEASURED_CATCHES[pipeline] - 2
+    measured_caught, measured_error_m = MEASURED[pipeline]
+    assert caught >= measured_caught - 2
+    errors = [r.perception.final_intercept_error_m for r in results]
+    assert None not in errors
+    assert np.median(errors) <= 1.25 * measured_error_m
 
 
 @pytest.mark.parametrize("localizer, predictor", [
