@@ -85,7 +85,8 @@ def latest_published(estimate, track: Track, cutoff_s: float):
     return latest
 
 
-def test_ekf_error_300_ms_before_arrival_is_at_most_half_the_ballistic_fits(ekf_runs):
+def test_ekf_error_300_ms_before_arrival_is_near_its_measured_value_and_under_half_the_fits(
+        ekf_runs):
     """Both predictors see the same recorded tracks of the default scenario (D435 and
     IWR1443 through the paper's colour and radar filters, calibration errors included).
     For each throw we take the detections captured up to 300 ms before the true plane
@@ -101,7 +102,12 @@ def test_ekf_error_300_ms_before_arrival_is_at_most_half_the_ballistic_fits(ekf_
             answer = latest_published(estimate, track, cutoff)
             errors[name].append(np.inf if answer is None else
                                 float(np.linalg.norm(np.subtract(answer[0], truth))))
+    # Both answer on every throw (a missing answer counts as an infinite error), and
+    # the EKF's median stays near its measured 4.9 cm (drake-catch 0.5.0; the
+    # ballistic fit's: 33.9 cm).
+    assert all(np.isfinite(errors["ekf"])) and all(np.isfinite(errors["ballistic"]))
     ekf_median, ballistic_median = np.median(errors["ekf"]), np.median(errors["ballistic"])
+    assert ekf_median <= 0.06, ekf_median
     assert ekf_median <= 0.5 * ballistic_median, (ekf_median, ballistic_median)
 
 
