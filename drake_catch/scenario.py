@@ -136,7 +136,7 @@ class DiffIkConfig:
     velocity_limit_fraction: float = 0.9
     # The basket is round, so its spin about its own axis changes nothing for a catch.
     # Left free, that freedom lets the joints move the basket faster under their
-    # limits: at home, 13.8 against 5.3 m/s^2 and 2.1 against 0.8 m/s along X
+    # limits: at home, 13.8 against 5.3 m/s^2 and 2.1 against 0.77 m/s along X
     # (docs/sources.md, "The arm's reach in the plane").
     free_basket_spin: bool = False
     # A command that turns or slows faster than the joints allow has no exact solution:

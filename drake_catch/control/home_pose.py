@@ -60,7 +60,7 @@ def make_robot_plant() -> tuple[MultibodyPlant, object]:
     return plant, instances
 
 
-def _home_ik(plant: MultibodyPlant, target_W: np.ndarray, axis_W: np.ndarray,
+def home_ik(plant: MultibodyPlant, target_W: np.ndarray, axis_W: np.ndarray,
              lower: np.ndarray, upper: np.ndarray, guess: np.ndarray,
              nominal: np.ndarray) -> np.ndarray | None:
     """A posture with the basket centre at target and its axis along axis, or None."""
@@ -105,7 +105,7 @@ def solve_home_posture(home_x_m: float, home_y_m: float, tilt_deg: float,
     best, best_cost = None, math.inf
     for guess in guesses:
         nominal = middle if posture == "centred" else guess
-        solution = _home_ik(plant, target, axis, lower, upper, guess, nominal)
+        solution = home_ik(plant, target, axis, lower, upper, guess, nominal)
         if solution is None:
             continue
         if posture == "centred":
@@ -134,7 +134,7 @@ def _agility(plant: MultibodyPlant, q_home: np.ndarray, home_xy_m, axis_W: np.nd
     worst = math.inf
     for offset in ((0.0, 0.0), *AGILE_TEST_OFFSETS_M):
         point = np.asarray(home_xy_m) + np.asarray(offset)
-        q = q_home if offset == (0.0, 0.0) else _home_ik(
+        q = q_home if offset == (0.0, 0.0) else home_ik(
             plant, plane_point_to_world(point), axis_W, lower, upper, q_home, q_home)
         if q is None:
             return 0.0

@@ -7,8 +7,9 @@ posture q, the fastest basket speed along a direction d in the plane is the larg
 alpha with J_v(q) qdot = alpha d, J_w(q) qdot = 0 (or only the rotation off the basket's
 axis held, when its spin is free), |qdot_i| <= limit_i: a linear programme. The same
 with the acceleration limits gives the acceleration at rest (the qdot-dependent term
-J' qdot is zero there). In the default "centred" home posture these are 5.3-5.6 m/s^2
-and 0.8-0.9 m/s, well under the Cartesian limits the controller assumes.
+J' qdot is zero there). In the default "centred" home posture, along X, they are
+0.77 m/s and 5.3 m/s^2, well under the Cartesian limits the controller assumes
+(benchmarks/arm_reach.py).
 """
 
 from __future__ import annotations

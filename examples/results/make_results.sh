@@ -44,3 +44,10 @@ for cfg in side_camera camera_60fps calibrated_camera; do
     $DC experiment catch-rate --out "option_$cfg" --scenario "$cfg.yaml" --throws 40 \
         --pipelines colour+ekf --playbacks 1
 done
+# drake-catch 0.5.0 (issue 9): the arm follows the nearest feasible command instead of
+# braking every joint; the oracle, colour + EKF and the paper's colour + ballistic on the
+# same held-out throws, paper latency, then colour + EKF with our measured latency.
+$DC experiment catch-rate --out sensors_vs_oracle_0.5 --throws 200 \
+    --pipelines oracle colour+ekf colour+ballistic --playbacks 2
+$DC experiment sweep --out sweep_measured_latency_0.5 --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 1
