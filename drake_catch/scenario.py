@@ -141,10 +141,11 @@ class DiffIkConfig:
     free_basket_spin: bool = False
     # A command that turns or slows faster than the joints allow has no exact solution:
     # follow the nearest one on the way from the current twist (true), or brake every
-    # joint until the command is feasible again (false, the behaviour before 0.5.0,
-    # which stalled the basket in most approaches: 126 against 135 of 160 tuning throws
-    # caught by colour + EKF).
-    follow_nearest_feasible: bool = True
+    # joint until the command is feasible again (false), which stalls the basket in most
+    # approaches. Held-out, colour + EKF (examples/results/*_0.5): true catches 316
+    # against 304 of 400 at the paper's latency (p = 0.22) but 303 against 324 with our
+    # measured latency (p = 0.008, more bounces out of a basket still moving): off.
+    follow_nearest_feasible: bool = False
 
 
 @dataclass

@@ -42,7 +42,7 @@ def test_times_of_flight_fall_in_the_paper_ranges(outcomes, distance):
 def test_caught_throws_have_small_miss_and_reach_the_goal_first(outcomes, distance):
     for _, outcome in outcomes[distance]:
         if outcome.caught:
-            # Measured on these 20 throws: 1.9 mm median, 2.4 mm at most.
+            # Measured on these 20 throws: 1.9 mm median, 4.2 mm at most.
             assert outcome.miss_distance_m < 0.005
             assert outcome.time_to_goal_s < outcome.time_of_flight_s
             # The commanded joint speeds stay within Franka's limits during the flight.

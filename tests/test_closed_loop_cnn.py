@@ -17,9 +17,9 @@ CNN_SEEDS = range(10)
 # Measured on CNN_SEEDS (tuning block) with drake-catch 0.5.0: catches, and the median
 # final-estimate error [m]. Each test asserts at most two catches fewer and at most a
 # quarter more error (the only bound that can fail for cnn+ballistic, which catches
-# none). These seeds are not the README's throws; its rates are the held-out reports
+# one). These seeds are not the README's throws; its rates are the held-out reports
 # under examples/results/.
-MEASURED = {"colour+cnn": (7, 0.0654), "cnn+cnn": (6, 0.0927), "cnn+ballistic": (0, 0.3431)}
+MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927), "cnn+ballistic": (1, 0.3431)}
 
 
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))

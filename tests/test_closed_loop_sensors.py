@@ -21,12 +21,11 @@ def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_
     _, runs = ekf_runs
     ekf_caught = sum(outcome.caught for _, outcome, _, _, _ in runs)
     ballistic_caught = sum(result.outcome.caught for result in ballistic_outcomes)
-    # Measured on these 20 seeds with drake-catch 0.5.0: EKF 15, ballistic 0 (0.3.0 and
-    # 0.4.0: 18 and 1, with the arm that braked every joint when a command was
-    # infeasible). At most two catches below, and the ballistic fit at most two above.
-    assert ekf_caught >= 13
-    assert ballistic_caught <= 2
-    assert ekf_caught >= ballistic_caught + 11
+    # Measured on these 20 seeds (drake-catch 0.3.0 to 0.5.0): EKF 18, ballistic 1. At
+    # most two catches below, and the ballistic fit at most two above.
+    assert ekf_caught >= 16
+    assert ballistic_caught <= 3
+    assert ekf_caught >= ballistic_caught + 12
 
 
 def test_every_throw_records_its_detections(ballistic_outcomes):

@@ -46,10 +46,10 @@ def _largest_scale(J_v: np.ndarray, J_held: np.ndarray, direction_W: np.ndarray,
     prog = MathematicalProgram()
     x = prog.NewContinuousVariables(len(limits), "x")
     alpha = prog.NewContinuousVariables(1, "alpha")[0]
-    for row, target in zip(J_v, direction_W):
-        prog.AddLinearEqualityConstraint(row @ x - target * alpha == 0.0)
-    for row in J_held:
-        prog.AddLinearEqualityConstraint(row @ x == 0.0)
+    # [J_v, -d; J_held, 0] [x; alpha] = 0
+    A = np.vstack([np.hstack([J_v, -np.reshape(direction_W, (3, 1))]),
+                   np.hstack([J_held, np.zeros((len(J_held), 1))])])
+    prog.AddLinearEqualityConstraint(A, np.zeros(len(A)), np.append(x, alpha))
     prog.AddBoundingBoxConstraint(-limits, limits, x)
     prog.AddBoundingBoxConstraint(0.0, np.inf, alpha)
     prog.AddLinearCost(-alpha)
