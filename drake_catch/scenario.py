@@ -144,7 +144,7 @@ class DiffIkConfig:
     # joint until the command is feasible again (false), which stalls the basket in most
     # approaches. Held-out, colour + EKF (examples/results/*_0.5): true catches 316
     # against 304 of 400 at the paper's latency (p = 0.22) but 303 against 324 with our
-    # measured latency (p = 0.008, more bounces out of a basket still moving): off.
+    # measured latency (p = 0.008, 83 against 60 bounces out of the basket): off.
     follow_nearest_feasible: bool = False
 
 
