@@ -575,6 +575,11 @@ def _require(condition: bool, where: str, key: str, expected: str, value) -> Non
         raise ScenarioError(f"{where}: {key} = {value!r}, expected {expected}")
 
 
+def _require_choice(value, choices: tuple[str, ...], where: str, key: str) -> None:
+    """Raises ScenarioError unless `value` is one of `choices`."""
+    _require(value in choices, where, key, f"one of {', '.join(choices)}", value)
+
+
 def validate_distance(distance_m: float, where: str, key: str) -> None:
     _require(
         math.isfinite(distance_m) and MIN_DISTANCE_M <= distance_m <= MAX_DISTANCE_M,
@@ -643,8 +648,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.diff_ik.velocity_limit_fraction)
     for key, value in non_negative.items():
         _require(math.isfinite(value) and value >= 0, where, key, "a number >= 0", value)
-    _require(s.controller.approach in CONTROLLER_APPROACHES, where, "controller.approach",
-             f"one of {', '.join(CONTROLLER_APPROACHES)}", s.controller.approach)
+    _require_choice(s.controller.approach, CONTROLLER_APPROACHES, where, "controller.approach")
     _require(s.controller.braking_deceleration_m_s2 <= s.controller.max_acceleration_m_s2,
              where, "controller.braking_deceleration_m_s2",
              f"at most controller.max_acceleration_m_s2 ({s.controller.max_acceleration_m_s2})",
@@ -662,14 +666,11 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              s.controller.workspace_half_extent_m)
     _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
              s.robot.home_xy_m)
-    _require(s.robot.posture in POSTURES, where, "robot.posture",
-             f"one of {', '.join(POSTURES)}", s.robot.posture)
+    _require_choice(s.robot.posture, POSTURES, where, "robot.posture")
     _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",
              "0 to 80 degrees from vertical", s.robot.basket_tilt_deg)
-    _require(s.predictor.name in PREDICTORS, where, "predictor.name",
-             f"one of {', '.join(PREDICTORS)}", s.predictor.name)
-    _require(s.predictor.latency.preset in LATENCY_PRESETS, where, "predictor.latency.preset",
-             f"one of {', '.join(LATENCY_PRESETS)}", s.predictor.latency.preset)
+    _require_choice(s.predictor.name, PREDICTORS, where, "predictor.name")
+    _require_choice(s.predictor.latency.preset, LATENCY_PRESETS, where, "predictor.latency.preset")
     latency = s.predictor.latency
     for low, high in (("paper_min_s", "paper_max_s"), ("measured_min_s", "measured_max_s")):
         bounds = [getattr(latency, low), getattr(latency, high)]
@@ -687,8 +688,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         value = getattr(ekf, key)
         _require(math.isfinite(value) and value > 0, where, f"predictor.ekf.{key}",
                  "a positive number", value)
-    _require(ekf.publish_policy in PUBLISH_POLICIES, where, "predictor.ekf.publish_policy",
-             f"one of {', '.join(PUBLISH_POLICIES)}", ekf.publish_policy)
+    _require_choice(ekf.publish_policy, PUBLISH_POLICIES, where, "predictor.ekf.publish_policy")
     _require(0 <= ekf.radar_after_camera_updates <= 1000, where,
              "predictor.ekf.radar_after_camera_updates", "a count from 0 to 1000",
              ekf.radar_after_camera_updates)
@@ -698,8 +698,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              ekf.restart_window)
     _require(s.predictor.min_points >= 2, where, "predictor.min_points", "at least 2",
              s.predictor.min_points)
-    _require(s.perception.localizer in LOCALIZERS, where, "perception.localizer",
-             f"one of {', '.join(LOCALIZERS)}", s.perception.localizer)
+    _require_choice(s.perception.localizer, LOCALIZERS, where, "perception.localizer")
     _require(8 <= s.perception.cnn_input_height <= 4096 and 8 <= s.perception.cnn_input_width
              <= 4096, where, "perception.cnn_input_height/width", "8 to 4096 pixels",
              [s.perception.cnn_input_height, s.perception.cnn_input_width])
@@ -728,9 +727,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     _require(len(s.perception.hsv_lower) == 3 and len(s.perception.hsv_upper) == 3, where,
              "perception.hsv_lower/hsv_upper", "three integers each (H 0-179, S, V 0-255)",
              [s.perception.hsv_lower, s.perception.hsv_upper])
-    _require(s.simulation.contact_approximation in CONTACT_APPROXIMATIONS, where,
-             "simulation.contact_approximation", f"one of {', '.join(CONTACT_APPROXIMATIONS)}",
-             s.simulation.contact_approximation)
+    _require_choice(s.simulation.contact_approximation, CONTACT_APPROXIMATIONS, where,
+                    "simulation.contact_approximation")
     _require(s.throw.aim_truncation_sigma > 0, where, "throw.aim_truncation_sigma",
              "a positive number", s.throw.aim_truncation_sigma)
     _require(len(s.throw.flight_times) > 0, where, "throw.flight_times",

@@ -6,6 +6,7 @@ import math
 import typing
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -18,7 +19,13 @@ from drake_catch.frames import (
     world_to_paper_point,
     world_to_paper_vector,
 )
-from drake_catch.scenario import Scenario, ScenarioError, load_scenario
+from drake_catch.scenario import (
+    Scenario,
+    ScenarioError,
+    dump_scenario,
+    load_scenario,
+    validate_scenario,
+)
 from drake_catch.world.aerodynamics import propagate, propagate_to_plane
 
 finite = st.floats(min_value=-50.0, max_value=50.0, allow_nan=False)
@@ -119,13 +126,21 @@ def _merge(a: dict, b: dict) -> dict:
 
 
 def _load(text: str) -> None:
+    """A valid Scenario that writes back to itself, or a one-line ScenarioError."""
     try:
         scenario = load_scenario(yaml_text=text)
     except ScenarioError as error:
         message = str(error)
-        assert message and "\n" not in message and "Traceback" not in message
+        assert message.startswith("scenario: "), message
+        assert "\n" not in message, message
+    except Exception as error:  # noqa: BLE001 - any other exception is the failure
+        pytest.fail(f"{type(error).__name__} instead of a ScenarioError: {error}")
     else:
-        assert isinstance(scenario, Scenario)
+        try:
+            validate_scenario(scenario)
+        except ScenarioError as error:
+            pytest.fail(f"the loader returned a scenario that fails validation: {error}")
+        assert load_scenario(yaml_text=dump_scenario(scenario)) == scenario
 
 
 @settings(max_examples=300, deadline=None)

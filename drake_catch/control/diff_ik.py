@@ -4,8 +4,8 @@ Each period, DoDifferentialInverseKinematics finds the joint velocities that bes
 the commanded basket velocity within the Panda's joint position, velocity and
 acceleration limits, pulled toward the home posture in the null space (with
 `free_basket_spin`, the spin about the round basket's own axis is left free too). Its
-solution satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster than the
-command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
+solution satisfies J v = alpha V with 0 <= alpha <= 1, so the basket never moves faster
+than the command, which VelocityController keeps within Franka's 1.7 m/s. The commanded
 joint positions are integrated from them (as DifferentialInverseKinematicsIntegrator
 does), and [q; v] is the desired state of the joint controller; the step's joint
 acceleration is a second output, for a controller that feeds it forward.
@@ -95,14 +95,13 @@ class DifferentialIkCommander(LeafSystem):
             R_CW = self._frame.CalcPoseInWorld(self._scratch).rotation().inverse().matrix()
             J = np.vstack([R_CW @ J[:3], R_CW @ J[3:]])
             V = np.concatenate([R_CW @ V[:3], R_CW @ V[3:]])
-        result = self._solve(q, v, V, J)
-        if result is not None:
+        v_next = self._solve(q, v, V, J)
+        if v_next is not None:
             # kStuck only means the command was scaled down a lot (for example, a new
             # direction from rest under the acceleration limits): the velocities are
-            # still feasible, and following them gets the arm moving.
-            v_next = result
-            # The QP's solver tolerances, and its stuck answers, can overstep the
-            # Panda's limits slightly: hold them exactly.
+            # still feasible, and following them gets the arm moving. The QP's solver
+            # tolerances, and its stuck answers, can overstep the Panda's limits
+            # slightly: hold them exactly.
             step = PANDA_ACCELERATION_LIMITS_RAD_S2 * self._period_s
             v_next = np.clip(np.clip(v_next, v - step, v + step), *self._velocity_limits)
         else:
@@ -123,25 +122,25 @@ class DifferentialIkCommander(LeafSystem):
         it can always keep for one more step) to V that has one (bisection), instead of
         braking every joint. None if not even that is feasible (a position limit).
         """
-        result = DoDifferentialInverseKinematics(q, v, V, J, self._params)
-        if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
-            return np.asarray(result.joint_velocities).reshape(-1)
-        if not self._blend:
-            return None
+        found = self._velocities_for(q, v, V, J)
+        if found is not None or not self._blend:
+            return found
         current = J @ v
         # The fraction of the way is searched on a log scale, 2^-14 to 1: one step
         # from 1 m/s may only allow a few thousandths of the way to a reversal.
-        low, high, found = _BLEND_MIN_LOG2, 0.0, None
+        low, high = _BLEND_MIN_LOG2, 0.0
         for _ in range(_BLEND_BISECTIONS):
             middle = 0.5 * (low + high)
-            attempt = DoDifferentialInverseKinematics(
-                q, v, current + 2.0 ** middle * (V - current), J, self._params)
-            if attempt.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
-                low, found = middle, np.asarray(attempt.joint_velocities).reshape(-1)
+            attempt = self._velocities_for(q, v, current + 2.0 ** middle * (V - current), J)
+            if attempt is not None:
+                low, found = middle, attempt
             else:
                 high = middle
-        if found is None:
-            attempt = DoDifferentialInverseKinematics(q, v, current, J, self._params)
-            if attempt.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
-                found = np.asarray(attempt.joint_velocities).reshape(-1)
-        return found
+        return found if found is not None else self._velocities_for(q, v, current, J)
+
+    def _velocities_for(self, q, v, V, J) -> np.ndarray | None:
+        """Drake's differential IK for command V, or None when it finds no solution."""
+        result = DoDifferentialInverseKinematics(q, v, V, J, self._params)
+        if result.status == DifferentialInverseKinematicsStatus.kNoSolutionFound:
+            return None
+        return np.asarray(result.joint_velocities).reshape(-1)

@@ -22,14 +22,14 @@ from pydrake.solvers import Solve
 
 from drake_catch.control.reach import plane_reach
 from drake_catch.frames import paper_to_world_vector, plane_point_to_world
-from drake_catch.scenario import ScenarioError
+from drake_catch.scenario import ControllerConfig, ScenarioError
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_robot
 
 # Keep this far from every joint limit at home [rad].
 HOME_LIMIT_MARGIN_RAD = 0.3
-# Franka's Cartesian limits, against which a posture's reach is judged [m/s, m/s^2].
-FRANKA_MAX_SPEED_M_S = 1.7
-FRANKA_MAX_ACCELERATION_M_S2 = 13.0
+# Franka's Cartesian limits (the controller's defaults), against which a posture's
+# reach is judged.
+_CARTESIAN_LIMITS = ControllerConfig()
 # The agile search: random starts, and where around home the reach is judged: eight
 # points 20 cm away (X) and 18 cm (Y), about two standard deviations of the crossings
 # of the default thrower (examples/results/sensors_vs_oracle_0.4) [m].
@@ -61,8 +61,8 @@ def make_robot_plant() -> tuple[MultibodyPlant, object]:
 
 
 def home_ik(plant: MultibodyPlant, target_W: np.ndarray, axis_W: np.ndarray,
-             lower: np.ndarray, upper: np.ndarray, guess: np.ndarray,
-             nominal: np.ndarray) -> np.ndarray | None:
+            lower: np.ndarray, upper: np.ndarray, guess: np.ndarray,
+            nominal: np.ndarray) -> np.ndarray | None:
     """A posture with the basket centre at target and its axis along axis, or None."""
     frame = plant.GetFrameByName(BASKET_CENTER_FRAME)
     ik = InverseKinematics(plant, with_joint_limits=False)
@@ -139,8 +139,8 @@ def _agility(plant: MultibodyPlant, q_home: np.ndarray, home_xy_m, axis_W: np.nd
         if q is None:
             return 0.0
         reach = plane_reach(plant, q, velocity_limits, free_spin)
-        worst = min(worst, reach.speed_m_s / FRANKA_MAX_SPEED_M_S,
-                    reach.acceleration_m_s2 / FRANKA_MAX_ACCELERATION_M_S2)
+        worst = min(worst, reach.speed_m_s / _CARTESIAN_LIMITS.max_speed_m_s,
+                    reach.acceleration_m_s2 / _CARTESIAN_LIMITS.max_acceleration_m_s2)
     return worst
 
 

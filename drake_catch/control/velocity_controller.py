@@ -3,10 +3,10 @@
 Each period it measures the basket centre, takes the distance to the goal on the
 interception plane (the latest published interception point, or home when there is
 none), and turns it into a velocity command: the paper's, proportional per axis and
-saturated per axis and in norm at Franka's 1.7 m/s, or (`approach: braking`) the fastest
-speed that can still stop at the goal; either is rate-limited at Franka's 13 m/s^2. The depth axis
-is held on the plane and the basket's orientation at home. Goals are clamped to a
-window around home (`workspace_half_extent_m`).
+saturated per axis and in norm at Franka's 1.7 m/s, or (`approach: braking`) the
+fastest speed that can still stop at the goal; either is rate-limited at Franka's
+13 m/s^2. The depth axis is held on the plane and the basket's orientation at home.
+Goals are clamped to a window around home (`workspace_half_extent_m`).
 """
 
 from __future__ import annotations

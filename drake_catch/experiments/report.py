@@ -84,8 +84,8 @@ def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict) -> bytes
         for name in names:
             s = by_pipeline[name] if distance is None else by_distance[(name, distance)]
             rates.append(100 * s["catch_rate"])
-            lows.append(max(0.0, 100 * (s["catch_rate"] - s["catch_rate_95"][0])))
-            highs.append(max(0.0, 100 * (s["catch_rate_95"][1] - s["catch_rate"])))
+            lows.append(100 * (s["catch_rate"] - s["catch_rate_95"][0]))
+            highs.append(100 * (s["catch_rate_95"][1] - s["catch_rate"]))
         x = [j + (i - len(distances) / 2) * width for j in range(len(names))]
         label = "both distances" if distance is None else f"{distance:.2f} m"
         axes.bar(x, rates, width, yerr=[lows, highs], capsize=3, label=label,

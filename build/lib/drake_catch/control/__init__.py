@@ -1,1 +1,0 @@
-"""The paper's velocity controller, Drake's differential IK, and the joint controller."""

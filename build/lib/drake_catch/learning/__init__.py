@@ -1,1 +1,0 @@
-"""The paper's learned pipeline: datasets, torch networks, training and weights files."""

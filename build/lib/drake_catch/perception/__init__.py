@@ -1,1 +1,0 @@
-"""Localisers (sensor frames in, `Detection | NoDetection` out) and the track."""

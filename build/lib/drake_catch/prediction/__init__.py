@@ -1,1 +1,0 @@
-"""Predictors: each publishes `InterceptEstimate | NoEstimate` on an `intercept` port."""

@@ -1,1 +1,0 @@
-"""The physical world: model files, the thrower, and the air around Piglet."""
