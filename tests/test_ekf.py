@@ -11,7 +11,8 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_catch.contracts import Detection, RadialVelocity, Sensor, Track
 from drake_catch.control.velocity_controller import time_to_reach_s
 from drake_catch.frames import GRAVITY_P_M_S2
-from drake_catch.prediction.ekf import DragEkf, _flow, _jacobian
+from drake_catch.perception.track import insert_in_time_order
+from drake_catch.prediction.ekf import DragEkf, FilterHistory, _flow, _jacobian
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import (
@@ -68,9 +69,10 @@ def test_without_drag_or_process_noise_the_filter_is_the_weighted_least_squares_
         d, position_m=tuple(np.asarray(d.position_m) + rng.normal(0, s, 3)),
         covariance_m2=tuple((s**2 * np.eye(3)).ravel())) for d, s in zip(detections, stds))
     result = ekf.run(Track(detections))
-    # The same problem in one solve: the start's prior plus every detection, on the
-    # unknown (p, v) at the start time; gravity known.
-    x0, P0, t0, first = ekf._start(detections)
+    # The same problem in one solve: the start's prior (the recursive filter starts from
+    # its first 4 detections) plus every detection, on the unknown (p, v) at the start
+    # time; gravity known.
+    x0, P0, t0, first = ekf._start(detections[:4])
     rows, rhs, weights = [np.eye(6)], [x0[:6]], [np.linalg.inv(P0[:6, :6])]
     for d, s in zip(detections[first:], stds[first:]):
         dt = d.capture_time_s - t0
@@ -162,6 +164,56 @@ def test_out_of_order_detections_give_the_same_estimate_as_sorted_ones():
     ekf = DragEkf(EkfConfig(), K)
     a, b = ekf.intercept(Track(tuple(detections))), ekf.intercept(Track(tuple(shuffled)))
     assert a == b
+
+
+def _arriving_late(detections, rng):
+    """The collector's tracks as detections arrive, each up to 3 captures late."""
+    order = sorted(range(len(detections)), key=lambda i: i + rng.uniform(0.0, 3.0))
+    track, tracks = Track(), []
+    for i in order:
+        track = insert_in_time_order(track, detections[i])
+        tracks.append(track)
+    return order, tracks
+
+
+def test_the_recursive_filter_on_late_arrivals_equals_the_filter_on_the_sorted_track():
+    rng = np.random.default_rng(12)
+    detections = _detections(_flight(3), K, TIMES, 0.02, rng)
+    order, tracks = _arriving_late(detections, rng)
+    assert order != sorted(order)  # some do arrive late
+    ekf = DragEkf(EkfConfig(), K)
+    history = FilterHistory()
+    for track in tracks:
+        history = ekf.follow(track, history)
+    sorted_result = ekf.run(Track(tuple(detections)))
+    result = history.latest().result()
+    assert np.array_equal(result.x, sorted_result.x)
+    assert np.array_equal(result.P, sorted_result.P)
+    assert ekf.prediction(result) == ekf.intercept(Track(tuple(detections)))
+
+
+def test_each_new_detection_is_one_filter_step_and_a_late_one_refilters_only_after_it():
+    rng = np.random.default_rng(13)
+    detections = _detections(_flight(5), K, TIMES, 0.02, rng)
+    ekf = DragEkf(EkfConfig(), K)
+    steps = []
+    real_step = ekf.step
+    ekf.step = lambda state, d, init_points=4: steps.append(d) or real_step(state, d,
+                                                                           init_points)
+    history = FilterHistory()
+    for n in range(1, len(detections) + 1):
+        if n == 10:
+            continue  # the tenth arrives last
+        before = len(steps)
+        history = ekf.follow(Track(tuple(d for d in detections[:n] if d is not
+                                         detections[9])), history)
+        assert len(steps) - before == 1
+    kept = history.states[:9]
+    before = len(steps)
+    history = ekf.follow(Track(tuple(detections)), history)
+    assert len(steps) - before == len(detections) - 9  # the late one and every later one
+    assert all(a is b for a, b in zip(history.states[:9], kept))
+    assert ekf.follow(Track(tuple(detections)), history) is history  # nothing new
 
 
 RADAR_POSITION_M = np.array([0.08, -0.05, 0.0])
@@ -261,12 +313,16 @@ def test_bad_predictor_settings_are_scenario_errors(key, value):
         validate_scenario(scenario)
 
 
-def test_a_flight_that_stops_coming_in_restarts_once_from_the_recent_detections():
+def test_a_flight_that_stops_coming_in_restarts_from_the_recent_detections():
     # Points that recede (+Z): no start can make them an incoming flight.
     receding = tuple(Detection(float(t), (0.0, 1.0, 2.0 + 3.0 * t), Sensor.CAMERA,
                                tuple((0.02**2 * np.eye(3)).ravel())) for t in TIMES)
-    result = DragEkf(EkfConfig(), K).run(Track(receding))
-    assert result.restarts == 1 and result.x[5] > 0
+    ekf = DragEkf(EkfConfig(), K)
+    window = EkfConfig().restart_window
+    before = ekf.run(Track(receding[:window - 1]))
+    assert before.restarts == 0 and before.x[5] > 0  # too few detections to restart from
+    result = ekf.run(Track(receding))
+    assert result.restarts >= 1 and result.x[5] > 0
     assert DragEkf(EkfConfig(), K).intercept(Track(receding)) is None
 
 

@@ -7,10 +7,12 @@ gated by its Mahalanobis distance. The intercept comes from integrating the drag
 dynamics forward from the filtered state, with its 1-sigma from the state covariance.
 A radar detection's Doppler reading is fused too (line-of-sight speed, de-aliased
 against the prediction). A filter that loses the flight (a run of rejections, or a
-flight that stops coming in) restarts from the recent detections. The filter reruns
-over the whole track on each update, in capture-time order, so late-arriving detections
-are used where they belong. This is how the best catching systems predict (DLR's ball
-catcher; CushionCatch). When to publish is the PublishPolicy's decision.
+flight that stops coming in) restarts from the recent detections. The filter is
+recursive: each new detection is one predict-and-update step from the state after the
+previous one, and a detection that arrives late takes it back to the state before its
+capture time, so it is used where it belongs. This is how the best catching systems
+predict (DLR's ball catcher; CushionCatch). When to publish is the PublishPolicy's
+decision.
 """
 
 from __future__ import annotations
@@ -24,7 +26,11 @@ from drake_catch.contracts import CAMERA_SENSORS, Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_P_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.prediction.ballistic import robust_ballistic_fit
 from drake_catch.prediction.publish_policy import PublishPolicy
-from drake_catch.prediction.track_predictor import Prediction, TrackPredictor
+from drake_catch.prediction.track_predictor import (
+    Prediction,
+    RecursiveEstimator,
+    TrackPredictor,
+)
 from drake_catch.scenario import EkfConfig, PredictorConfig
 from drake_catch.sensors.mounting import surface_to_centre
 from drake_catch.world.aerodynamics import propagate_to_plane
@@ -38,6 +44,9 @@ _MAX_STEP_S = 0.01
 _CROSSING_STEP_S = 0.02
 # Detections this close to the interception plane, or behind it, are not used [m].
 _BEHIND_PLANE_MARGIN_M = 0.2
+# Detections kept while the start waits for enough camera ones (the oldest are
+# dropped); a start from both sensors once this many wait: about 0.5 s of radar frames.
+_MAX_WAITING = 16
 
 
 _POSITION_H = np.hstack([np.eye(3), np.zeros((3, 4))])
@@ -51,6 +60,57 @@ class FilterResult:
     used: int
     rejected: int
     restarts: int = 0
+
+
+@dataclass(frozen=True)
+class FilterState:
+    """The filter after the detections so far, in capture-time order.
+
+    Never mutated, so Drake's state copies share it, and a step back in time is a state
+    kept earlier.
+    """
+
+    x: np.ndarray | None = None  # [p, v, k]; None before the start
+    P: np.ndarray | None = None
+    time_s: float = -math.inf
+    used: int = 0
+    rejected: int = 0
+    restarts: int = 0
+    camera_used: int = 0
+    radar_wait: int = 0  # camera updates before the radar may join
+    over: bool = False  # the filtered flight has reached the plane
+    late_restart: bool = True  # whether a flight that stops coming in may restart
+    rejected_run: tuple[Detection, ...] = ()  # the gate's rejections in a row
+    waiting: tuple[Detection, ...] = ()  # before the start: the detections to start from
+    recent: tuple[Detection, ...] = ()  # the last restart_window finite detections
+
+    def __deepcopy__(self, memo) -> FilterState:
+        return self
+
+    def result(self) -> FilterResult | None:
+        if self.x is None:
+            return None
+        return FilterResult(self.time_s, self.x, self.P, self.used, self.rejected,
+                            self.restarts)
+
+
+@dataclass(frozen=True)
+class FilterHistory:
+    """The detections filtered so far, in capture-time order, and the state after each."""
+
+    detections: tuple[Detection, ...] = ()
+    states: tuple[FilterState, ...] = ()
+
+    def __deepcopy__(self, memo) -> FilterHistory:
+        return self
+
+    def latest(self) -> FilterState:
+        return self.states[-1] if self.states else FilterState()
+
+
+def _capture_order(d: Detection) -> float:
+    """Sort key: capture time, with non-finite times last (they are rejected)."""
+    return d.capture_time_s if math.isfinite(d.capture_time_s) else math.inf
 
 
 def _joseph_update(x: np.ndarray, P: np.ndarray, H: np.ndarray, innovation: np.ndarray,
@@ -141,24 +201,31 @@ class DragEkf:
         return np.concatenate([position, velocity])
 
     def _camera_first_start(self, detections: tuple[Detection, ...], init_points: int):
-        """The start, and how many camera updates the radar waits for.
+        """The start, and how many camera updates the radar waits for; (None, 0) to wait.
 
         Near the release the radar cannot resolve Piglet from the thrower's hand (its
-        angular resolution is metres at that range; docs/sources.md) and its positions are ten
-        times coarser than the camera's: with `init_points` camera detections the flight
-        starts from them alone, and radar detections join once
-        `radar_after_camera_updates` camera detections have been fused, so the gate,
-        not the start, judges them. A track with fewer camera detections starts from all.
+        angular resolution is metres at that range; docs/sources.md) and its positions are
+        ten times coarser than the camera's: with `init_points` camera detections the
+        flight starts from them alone, and radar detections join once
+        `radar_after_camera_updates` camera detections have been fused, so the gate, not
+        the start, judges them. Detections wait for that until `_MAX_WAITING` of them have
+        come (the camera does not see the flight); then, or with the wait set to 0, the
+        start is from both sensors.
         """
+        need = max(3, init_points)
         wait = self._config.radar_after_camera_updates
         if wait > 0:
             camera = tuple(d for d in detections if d.sensor in CAMERA_SENSORS)
-            if len(camera) >= max(3, init_points):
+            if len(camera) >= need:
                 start = self._start(camera)
                 if start is not None:
                     x, P, t0, first = start
                     index = next(i for i, d in enumerate(detections) if d is camera[first])
                     return (x, P, t0, index), wait
+            if len(detections) < _MAX_WAITING:
+                return None, 0
+        if len(detections) < need:
+            return None, 0
         return self._start(detections), 0
 
     def _start(self, detections: tuple[Detection, ...]):
@@ -180,62 +247,97 @@ class DragEkf:
                      (self._config.drag_prior_relative_std * self._k0) ** 2])
         return x, P, t0, first
 
-    def run(self, track: Track, init_points: int = 4,
-            late_restart: bool = True) -> FilterResult | None:
-        """Filters the whole track; None if it is too short to start.
+    def run(self, track: Track, init_points: int = 4) -> FilterResult | None:
+        """The filter over a whole track, in capture-time order; None if it never started.
 
-        A filter that rejects `restart_after_rejections` detections in a row has lost
-        the flight: it restarts from those detections. One whose flight no longer
-        reaches the plane restarts from the last `restart_window` detections.
+        The same recursion as the closed loop's: detections sorted by capture time (stable
+        for ties), then one `step` each. A non-finite detection says nothing: rejected.
         """
-        # In capture-time order, whatever order they arrived in (stable for ties). A
-        # detection with a non-finite time or position says nothing: it is rejected.
-        finite = [d for d in track.detections
-                  if math.isfinite(d.capture_time_s) and np.all(np.isfinite(d.position_m))]
-        detections = tuple(sorted(finite, key=lambda d: d.capture_time_s))
-        if len(detections) < max(3, init_points):
-            return None
+        state = FilterState()
+        for d in sorted(track.detections, key=_capture_order):
+            state = self.step(state, d, init_points)
+        return state.result()
+
+    def step(self, state: FilterState, d: Detection, init_points: int = 4) -> FilterState:
+        """The filter after one more detection, the newest by capture time: O(1).
+
+        Before the start it collects detections until a robust drag-free fit of them
+        can start the flight. Then each detection is predicted to and fused. A run of
+        `restart_after_rejections` rejected detections has lost the flight: the filter
+        restarts from them. One whose flight no longer comes toward the robot restarts
+        once from the last `restart_window` detections.
+        """
+        if not (math.isfinite(d.capture_time_s) and np.all(np.isfinite(d.position_m))):
+            return replace(state, rejected=state.rejected + 1)
+        state = replace(state, recent=(*state.recent, d)[-self._config.restart_window:])
+        if state.x is None:
+            waiting = (*state.waiting, d)[-_MAX_WAITING:]
+            return self._try_start(replace(state, waiting=waiting), init_points)
+        if state.over:
+            return state  # the filtered flight has reached the plane: it is over
+        state = self._fuse(state, d)
+        if (state.late_restart and state.x[5] >= 0 and state.restarts == 0
+                and len(state.recent) >= self._config.restart_window):
+            # The filtered flight no longer comes toward the robot: start again late.
+            again = FilterState(late_restart=False)
+            for recent in state.recent:
+                again = self.step(again, recent, init_points)
+            if again.x is not None:
+                state = replace(again, used=state.used + again.used,
+                                rejected=state.rejected + again.rejected,
+                                restarts=again.restarts + 1)
+        return state
+
+    def _try_start(self, state: FilterState, init_points: int) -> FilterState:
+        """Started from the waiting detections if they allow it, else still waiting.
+
+        From the camera alone once it has max(3, init_points) detections (the radar joins
+        after `radar_after_camera_updates` camera updates); from both sensors only when
+        `_MAX_WAITING` detections have come without enough camera ones.
+        """
+        detections = state.waiting
         start, radar_wait = self._camera_first_start(detections, init_points)
         if start is None:
-            return None
-        x, P, t, i = start
-        used = run = restarts = camera_used = 0
-        rejected = len(track.detections) - len(detections)
-        while i < len(detections):
-            d = detections[i]
-            i += 1
-            if d.position_m[2] < INTERCEPTION_PLANE_Z_M + _BEHIND_PLANE_MARGIN_M:
-                rejected += 1  # at or behind the robot: not the incoming flight
-                continue
-            if d.sensor == Sensor.RADAR and camera_used < radar_wait:
-                continue  # the flight is not yet known well enough to gate the radar
-            if d.capture_time_s > t:
-                x_next, P_next = self._predict(x, P, d.capture_time_s - t)
-                if x_next[2] < INTERCEPTION_PLANE_Z_M:
-                    break  # the filtered flight has reached the plane: it is over
-                x, P, t = x_next, P_next, d.capture_time_s
-            accepted, x, P = self._update(x, P, d,
-                                          gate=used >= self._config.gate_after_updates)
-            if accepted:
-                used, run = used + 1, 0
-                camera_used += d.sensor in CAMERA_SENSORS
-                continue
-            rejected, run = rejected + 1, run + 1
-            if run >= self._config.restart_after_rejections:
-                window = detections[i - run:i]
-                restart = self._start(window)
-                if restart is not None:
-                    x, P, t, first = restart
-                    i, run, restarts = i - run + first, 0, restarts + 1
-        if (late_restart and x[5] >= 0 and restarts == 0
-                and len(detections) >= self._config.restart_window):
-            # The filtered flight no longer comes toward the robot: start again late.
-            recent = Track(detections[-self._config.restart_window:])
-            result = self.run(recent, init_points, late_restart=False)
-            if result is not None:
-                return replace(result, used=used + result.used,
-                               rejected=rejected + result.rejected, restarts=restarts + 1)
-        return FilterResult(t, x, P, used, rejected, restarts)
+            return state
+        x, P, t, first = start
+        state = replace(state, x=x, P=P, time_s=t, waiting=(), radar_wait=radar_wait)
+        for d in detections[first:]:
+            state = self._fuse(state, d)
+        return state
+
+    def _fuse(self, state: FilterState, d: Detection) -> FilterState:
+        """The started filter after predicting to one detection and fusing it."""
+        if d.position_m[2] < INTERCEPTION_PLANE_Z_M + _BEHIND_PLANE_MARGIN_M:
+            return replace(state, rejected=state.rejected + 1)  # at or behind the robot
+        if d.sensor == Sensor.RADAR and state.camera_used < state.radar_wait:
+            return state  # the flight is not yet known well enough to gate the radar
+        if state.over:
+            return state
+        x, P, t = state.x, state.P, state.time_s
+        if d.capture_time_s > t:
+            x_next, P_next = self._predict(x, P, d.capture_time_s - t)
+            if x_next[2] < INTERCEPTION_PLANE_Z_M:
+                return replace(state, over=True)  # the filtered flight reached the plane
+            x, P, t = x_next, P_next, d.capture_time_s
+        accepted, x, P = self._update(x, P, d,
+                                      gate=state.used >= self._config.gate_after_updates)
+        if accepted:
+            return replace(state, x=x, P=P, time_s=t, used=state.used + 1, rejected_run=(),
+                           camera_used=state.camera_used + (d.sensor in CAMERA_SENSORS))
+        run = (*state.rejected_run, d)
+        state = replace(state, x=x, P=P, time_s=t, rejected=state.rejected + 1,
+                        rejected_run=run)
+        if len(run) < self._config.restart_after_rejections:
+            return state
+        restart = self._start(run)
+        if restart is None:
+            return state
+        x, P, t, first = restart
+        state = replace(state, x=x, P=P, time_s=t, rejected_run=(),
+                        restarts=state.restarts + 1)
+        for again in run[first:]:
+            state = self._fuse(state, again)
+        return state
 
     def _update(self, x: np.ndarray, P: np.ndarray, d: Detection, gate: bool = True):
         """(accepted, x, P) after fusing one detection's position, then its Doppler."""
@@ -267,9 +369,36 @@ class DragEkf:
         x[6] = max(x[6], 0.0)  # drag cannot push forward
         return True, x, P
 
+    def follow(self, track: Track, history: FilterHistory,
+               init_points: int = 4) -> FilterHistory:
+        """The history after the track's detections, kept in capture-time order.
+
+        Detections the history has already filtered, in the same order, are not filtered
+        again: each new detection is one `step`. A detection that arrives late (captured
+        before ones already filtered) takes the filter back to the state before it, and
+        the later ones are filtered again after it, so the estimate is the one of the
+        sorted track. A new track (the first detections differ) starts from scratch.
+        """
+        kept = 0
+        for old, new in zip(history.detections, track.detections):
+            if old is not new and old != new:
+                break
+            kept += 1
+        if kept == len(track.detections) == len(history.detections):
+            return history
+        states = list(history.states[:kept])
+        state = states[-1] if states else FilterState()
+        for d in track.detections[kept:]:
+            state = self.step(state, d, init_points)
+            states.append(state)
+        return FilterHistory(track.detections, tuple(states))
+
     def intercept(self, track: Track, init_points: int = 4) -> Prediction | None:
         """The predicted crossing with its 1-sigma, from the filtered state; or None."""
-        result = self.run(track, init_points)
+        return self.prediction(self.run(track, init_points))
+
+    def prediction(self, result: FilterResult | None) -> Prediction | None:
+        """The crossing of a filtered state, with its 1-sigma; None if it never crosses."""
         if result is None or result.x[5] >= 0:
             return None
         crossing = self._crossing(result.x)
@@ -305,7 +434,11 @@ class DragEkf:
 
 def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float,
                        policy: PublishPolicy) -> TrackPredictor:
-    """The drag-aware EKF on the predictor port, publishing by `policy`."""
+    """The drag-aware EKF on the predictor port, recursive, publishing by `policy`."""
     ekf = DragEkf(config.ekf, nominal_drag_per_m)
-    return TrackPredictor("ekf", config,
-                          lambda track: ekf.intercept(track, config.min_points), policy)
+
+    def update(track: Track, history: FilterHistory):
+        history = ekf.follow(track, history, config.min_points)
+        return ekf.prediction(history.latest().result()), history
+
+    return TrackPredictor("ekf", config, RecursiveEstimator(FilterHistory(), update), policy)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from pydrake.common.value import AbstractValue
@@ -36,17 +37,33 @@ _NO_PREDICTION = Prediction((0.0, 0.0), -float("inf"))
 Estimator = Callable[[Track], "Prediction | tuple | None"]
 
 
+@dataclass(frozen=True)
+class RecursiveEstimator:
+    """An estimator that carries a memory from one call to the next (a recursive filter).
+
+    `update(track, memory)` returns (what an Estimator returns, the new memory). The
+    memory lives in the predictor's Drake state, so contexts stay independent; it must
+    be immutable.
+    """
+
+    initial_memory: object
+    update: Callable[[Track, object], tuple[Prediction | tuple | None, object]]
+
+
 class TrackPredictor(InterceptPublisher):
     """Input `track`; output `intercept`, from the given estimator."""
 
-    def __init__(self, name: str, config: PredictorConfig, estimator: Estimator,
-                 policy=None, check_rate_hz: float = 200.0):
+    def __init__(self, name: str, config: PredictorConfig,
+                 estimator: Estimator | RecursiveEstimator, policy=None,
+                 check_rate_hz: float = 200.0):
         super().__init__(name, config.latency)
         self.estimate = estimator
         self._policy = policy
         self._min_points = config.min_points
         self._track = self.DeclareAbstractInputPort("track", AbstractValue.Make(Track()))
         self._used = self.DeclareAbstractState(AbstractValue.Make(0))
+        self._memory = (self.DeclareAbstractState(AbstractValue.Make(estimator.initial_memory))
+                        if isinstance(estimator, RecursiveEstimator) else None)
         # The newest prediction the policy held back, asked again as time passes: the
         # deadline can come after the last detection.
         self._held = self.DeclareAbstractState(AbstractValue.Make(_NO_PREDICTION))
@@ -60,7 +77,7 @@ class TrackPredictor(InterceptPublisher):
         used = context.get_abstract_state(self._used).get_value()
         if n >= self._min_points and n != used:
             state.get_mutable_abstract_state(self._used).set_value(n)
-            result = self.estimate(track)
+            result = self._estimate(context, state, track)
             prediction = Prediction(*result) if result is not None else _NO_PREDICTION
         else:
             prediction = context.get_abstract_state(self._held).get_value()
@@ -72,6 +89,14 @@ class TrackPredictor(InterceptPublisher):
             self.publish(context, state, prediction.point_m, prediction.arrival_time_s)
             prediction = _NO_PREDICTION
         state.get_mutable_abstract_state(self._held).set_value(prediction)
+
+    def _estimate(self, context, state, track: Track):
+        if self._memory is None:
+            return self.estimate(track)
+        result, memory = self.estimate.update(
+            track, context.get_abstract_state(self._memory).get_value())
+        state.get_mutable_abstract_state(self._memory).set_value(memory)
+        return result
 
     def _worth_publishing(self, context, prediction: Prediction) -> bool:
         return self._policy is None or self._policy.should_publish(
