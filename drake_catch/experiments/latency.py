@@ -71,8 +71,8 @@ def instrument(cell) -> StageTimer:
     upstream = tuple(f"camera localiser ({n})" for n in localisers)
     upstream += ("radar filter",) if "radar_filter" in names else ()
     predictor = cell.predictor
-    if hasattr(predictor, "estimate"):
-        timer.wrap(predictor, "estimate", f"predictor ({predictor.predictor_name})", upstream)
+    if hasattr(predictor, "predict"):
+        timer.wrap(predictor, "predict", f"predictor ({predictor.predictor_name})", upstream)
     else:
         timer.wrap(predictor, "true_crossing", "predictor (oracle)", upstream)
     return timer

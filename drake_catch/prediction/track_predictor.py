@@ -77,7 +77,7 @@ class TrackPredictor(InterceptPublisher):
         used = context.get_abstract_state(self._used).get_value()
         if n >= self._min_points and n != used:
             state.get_mutable_abstract_state(self._used).set_value(n)
-            result = self._estimate(context, state, track)
+            result = self.predict(context, state, track)
             prediction = Prediction(*result) if result is not None else _NO_PREDICTION
         else:
             prediction = context.get_abstract_state(self._held).get_value()
@@ -90,7 +90,8 @@ class TrackPredictor(InterceptPublisher):
             prediction = _NO_PREDICTION
         state.get_mutable_abstract_state(self._held).set_value(prediction)
 
-    def _estimate(self, context, state, track: Track):
+    def predict(self, context, state, track: Track):
+        """The estimator's answer for the track (a recursive one updates its memory)."""
         if self._memory is None:
             return self.estimate(track)
         result, memory = self.estimate.update(
