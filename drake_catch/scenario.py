@@ -177,8 +177,8 @@ class LatencyConfig:
     fixed_s: float = 0.0
     paper_min_s: float = 0.128
     paper_max_s: float = 0.176
-    measured_min_s: float = 0.0073
-    measured_max_s: float = 0.0103
+    measured_min_s: float = 0.0029
+    measured_max_s: float = 0.0040
 
     def bounds_s(self) -> tuple[float, float]:
         """The least and the most one estimate takes under this preset [s]."""
