@@ -27,6 +27,8 @@ from drake_catch.files import write_text_atomically
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
 from drake_catch.learning.errors import WeightsError
+from drake_catch.recorded.command import add_command as add_evaluate_predictors_command
+from drake_catch.recorded.command import run_evaluate_predictors
 from drake_catch.scenario import (
     LOCALIZERS,
     MAX_DISTANCE_M,
@@ -129,6 +131,7 @@ def make_parser() -> argparse.ArgumentParser:
                            "what 8-10 throws reach)")
     add_learning_commands(commands)
     add_experiment_commands(commands)
+    add_evaluate_predictors_command(commands)
     return parser
 
 
@@ -319,6 +322,8 @@ def main(argv: list[str] | None = None) -> int:
             return run_report(args)
         if args.command == "calibrate":
             return run_calibrate(args)
+        if args.command == "evaluate-predictors":
+            return run_evaluate_predictors(args)
         return run_diagram(args)
     except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)

@@ -1,0 +1,1 @@
+"""Predictors on recorded trajectories (motion capture), without the simulator."""

@@ -1,0 +1,146 @@
+"""`drake-catch evaluate-predictors`: each predictor on recorded throws, no simulator."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from drake_catch.arguments import UsageError, check_writable_folder
+from drake_catch.files import write_bytes_atomically, write_text_atomically
+from drake_catch.recorded.evaluation import (
+    PREDICTOR_NAMES,
+    Sampling,
+    evaluate_flight,
+    make_estimators,
+    markdown_report,
+    plot_errors,
+    result_dict,
+    summarise,
+)
+from drake_catch.recorded.flights import Plane, find_flights
+from drake_catch.recorded.formats import RecordingError, Up, read_recording
+
+SUFFIXES = (".csv", ".tsv")
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value > 0 and np.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
+    return value
+
+
+def _non_negative(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value >= 0 and np.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected zero or a positive number, got {text}")
+    return value
+
+
+def add_command(commands) -> None:
+    """Adds `evaluate-predictors` to the CLI's sub-parsers."""
+    command = commands.add_parser("evaluate-predictors", help=(
+        "run each predictor on recorded throws (generic CSV, OptiTrack Motive CSV, "
+        "Qualisys TSV) sampled like our sensors; report the crossing error per lead time"))
+    command.add_argument("recordings", type=Path, metavar="FILE_OR_DIR", help=(
+        "a trajectory file, or a folder of them (*.csv, *.tsv)"))
+    command.add_argument("--out", type=Path, required=True, help=(
+        "folder for results.json, report.md and errors.png"))
+    command.add_argument("--rate-hz", type=_positive, default=30.0, help=(
+        "sensor rate (default 30, the D435's)"))
+    command.add_argument("--noise-m", type=_non_negative, default=0.01, help=(
+        "Gaussian noise per axis [m] (default 0.01)"))
+    command.add_argument("--latency-s", type=_non_negative, default=0.0, help=(
+        "predictor latency [s]: the prediction available L before the crossing uses "
+        "detections up to L + latency before it (default 0)"))
+    command.add_argument("--lead-s", type=_non_negative, nargs="+",
+                         default=[0.1, 0.2, 0.3, 0.5], help=(
+                             "lead times before the crossing [s] (default 0.1 0.2 0.3 0.5)"))
+    command.add_argument("--plane", type=str, default="auto", help=(
+        "the vertical plane whose crossing is predicted: auto (across the travel, 50 ms "
+        "before the free flight ends) or AXIS=METRES in the recording's frame (x=2.5)"))
+    command.add_argument("--up", type=str, help=(
+        "the recording's up axis (+x ... -z); default: the file's (generic CSV), +y "
+        "(Motive), +z (Qualisys)"))
+    command.add_argument("--body", type=str, help=(
+        "the rigid body or marker to use (default: the file's first)"))
+    command.add_argument("--predictors", nargs="+", choices=PREDICTOR_NAMES,
+                         default=list(PREDICTOR_NAMES), help="predictors (default: all)")
+    command.add_argument("--drag-per-m", type=_non_negative, help=(
+        "the EKF's nominal drag constant k = rho Cd A / 2m [1/m] (default: our Piglet's; "
+        "a tennis ball is about 0.02)"))
+    command.add_argument("--seed", type=int, default=0, help="noise and phase seed (default 0)")
+
+
+def recording_paths(path: Path) -> list[Path]:
+    if path.is_dir():
+        files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
+        if not files:
+            raise UsageError(f"{path}: no *.csv or *.tsv trajectory files in the folder")
+        return files
+    if not path.exists():
+        raise UsageError(f"{path}: no such file or folder")
+    return [path]
+
+
+def piglet_drag_per_m() -> float:
+    """Our Piglet's k from its model file's mass and the default aerodynamics."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from drake_catch.scenario import AerodynamicsConfig
+    from drake_catch.world.aerodynamics import drag_constant_per_m
+    from drake_catch.world.models import add_piglet
+
+    plant = MultibodyPlant(0.0)
+    instance = add_piglet(plant)
+    mass = sum(plant.get_body(i).default_mass() for i in plant.GetBodyIndices(instance))
+    return drag_constant_per_m(AerodynamicsConfig(), mass)
+
+
+def run_evaluate_predictors(args) -> int:
+    paths = recording_paths(args.recordings)
+    plane = Plane.parse(args.plane)
+    up = Up.parse(args.up, "--up") if args.up else None
+    check_writable_folder(args.out, "--out")
+    sampling = Sampling(args.rate_hz, args.noise_m, args.latency_s,
+                        tuple(sorted(set(args.lead_s))), args.seed)
+    flights = []
+    for path in paths:
+        flights += find_flights(read_recording(path, up, args.body), plane)
+    drag = args.drag_per_m if args.drag_per_m is not None else piglet_drag_per_m()
+    names = tuple(args.predictors)
+    estimators = make_estimators(names, drag)
+    rng = np.random.default_rng(args.seed)
+    results = [evaluate_flight(flight, estimators, sampling, rng) for flight in flights]
+    summary = summarise(results, names, sampling)
+    data = {"sampling": {"rate_hz": sampling.rate_hz, "noise_m": sampling.noise_m,
+                         "latency_s": sampling.latency_s,
+                         "lead_times_s": list(sampling.lead_times_s), "seed": sampling.seed},
+            "ekf_drag_per_m": drag, "plane": args.plane,
+            "files": [str(p) for p in paths], "summary": summary,
+            "flights": [result_dict(r) for r in results]}
+    write_text_atomically(args.out / "results.json", json.dumps(data, indent=1) + "\n")
+    write_text_atomically(args.out / "report.md", markdown_report(
+        summary, results, sampling, drag, [str(p) for p in paths]))
+    plot_path = args.out / ".errors.png"
+    plot_errors(summary, names, plot_path)
+    write_bytes_atomically(args.out / "errors.png", plot_path.read_bytes())
+    plot_path.unlink()
+    for row in summary:
+        median = "-" if row["median_m"] is None else f"{100 * row['median_m']:.1f} cm"
+        print(f"{row['predictor']:>9}  lead {row['lead_s']:.2f} s  answered "
+              f"{row['answered']}/{row['flights']}  median error {median}")
+    print(f"report: {args.out / 'report.md'}")
+    return 0
+
+
+__all__ = ["RecordingError", "add_command", "run_evaluate_predictors"]
