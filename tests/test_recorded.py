@@ -42,7 +42,7 @@ def test_each_format_gives_both_flights_and_their_exact_crossings(tmp_path, lab,
     assert len(flights) == 2
     for flight, throw, release in zip(flights, throws, releases):
         # The free flight starts within a filter window of the release.
-        assert abs(flight.time_s[0] - release) < 0.05
+        assert abs(flight.time_s[0] - release) < 0.08
         assert abs(flight.crossing_time_s - (release + throw.crossing_time_s)) < 1e-3
         assert np.allclose(flight.crossing_xy_m, _paper_crossing(throw), atol=1e-3)
         # The paper's frame: Y up, the toy coming toward -Z.
@@ -164,3 +164,23 @@ def test_the_command_writes_its_report_and_bad_input_exits_2(tmp_path, lab):
         assert result.returncode == 2, args
         assert len(result.stderr.strip().splitlines()) == 1, result.stderr
         assert "Traceback" not in result.stderr
+
+
+def test_flights_are_found_through_a_millimetre_of_tracking_noise(tmp_path, lab):
+    t, p, throws, _ = lab
+    noisy = p + np.random.default_rng(3).normal(0.0, 0.001, p.shape)
+    flights = find_flights(read_recording(write_generic(tmp_path / "n.csv", t, noisy)), PLANE)
+    assert len(flights) == 2
+    for flight, throw in zip(flights, throws):
+        assert np.allclose(flight.crossing_xy_m, _paper_crossing(throw), atol=0.004)
+
+
+def test_the_example_script_evaluates_its_synthetic_tennis_ball_throws():
+    import subprocess
+    import sys
+    from pathlib import Path
+    example = Path(__file__).resolve().parents[1] / "examples" / "evaluate_recorded_throws.py"
+    result = subprocess.run([sys.executable, str(example)], capture_output=True, text=True,
+                            timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "| ekf | 0.1 | 3/3 |" in result.stdout

@@ -1,13 +1,14 @@
 """Free flights in a recording, and each one in the paper's frame with its plane crossing.
 
 A sample is in free flight when its acceleration (a Savitzky-Golay fit, `window_s`
-wide) is gravity plus at most a drag along its velocity: the part of a - g across the
-velocity is under `accel_tolerance_m_s2`, and along it between -`max_drag_m_s2` (a
-decelerating drag) and +tolerance, at a speed of at least `min_speed_m_s`. A hand that
-carries, releases or catches the object, and an object at rest, fail it. Runs of free
-samples at least `min_duration_s` long and `min_travel_m` long horizontally are flights.
-Gaps in the data up to `max_gap_s` are bridged by interpolation; longer ones split the
-data.
+wide: 1 mm of noise at 120 Hz becomes 0.6 m/s^2) is gravity plus at most a drag along
+its velocity: the part of a - g across the velocity is under `accel_tolerance_m_s2`,
+and along it between -`max_drag_m_s2` (a decelerating drag) and +tolerance, at a speed
+of at least `min_speed_m_s`. A hand that carries, releases or catches the object, and
+an object at rest, fail it. Runs of free samples at least `min_duration_s` long and
+`min_travel_m` long horizontally are flights (breaks of up to `max_flicker_s`, noise,
+are closed first). Gaps in the data up to `max_gap_s` are bridged by interpolation;
+longer ones split the data.
 
 Each flight is turned into the frame the predictors use (drake_catch.frames): Y up, Z
 against the flight's horizontal travel (so the object comes toward -Z), X = Y x Z; the
@@ -34,7 +35,8 @@ from drake_catch.recorded.formats import AXES, Recording, RecordingError
 class FlightSearch:
     """How free flights are told from the rest of a recording."""
 
-    window_s: float = 0.05
+    window_s: float = 0.1
+    max_flicker_s: float = 0.025
     accel_tolerance_m_s2: float = 3.0
     max_drag_m_s2: float = 20.0
     min_speed_m_s: float = 1.5
@@ -142,7 +144,18 @@ def free_flight_mask(recording: Recording, search: FlightSearch):
             & (along >= -search.max_drag_m_s2) & (along <= search.accel_tolerance_m_s2))
     # A window that reaches over a gap or the ends is not trusted.
     trusted = np.convolve(seen.astype(float), np.ones(window), "same") >= window - 1e-9
-    return clock, p, free & trusted, np.linalg.norm(a, axis=1)
+    return clock, p, _close_flicker(free, int(search.max_flicker_s / dt)) & trusted, \
+        np.linalg.norm(a, axis=1)
+
+
+def _close_flicker(free: np.ndarray, samples: int) -> np.ndarray:
+    """The mask with runs of up to `samples` False between two True samples set True."""
+    closed = free.copy()
+    true = np.flatnonzero(free)
+    for a, b in zip(true[:-1], true[1:]):
+        if 1 < b - a <= samples + 1:
+            closed[a:b] = True
+    return closed
 
 
 def find_flights(recording: Recording, plane: Plane | None = None,
