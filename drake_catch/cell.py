@@ -46,6 +46,7 @@ from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import Saturation
 
+from drake_catch.agent import AgentConfig, AgentGoal, AgentObservation, AgentVelocityController
 from drake_catch.contracts import Sensor, Track
 from drake_catch.control.diff_ik import DifferentialIkCommander
 from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solve_home_posture
@@ -231,8 +232,13 @@ def _add_camera(builder: DiagramBuilder, render: RenderScene, plant: MultibodyPl
 
 
 def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
-               frames_dir: Path | None = None) -> CatchCell:
-    """Adds every system of the catching cell and makes every connection."""
+               frames_dir: Path | None = None, agent: AgentConfig | None = None) -> CatchCell:
+    """Adds every system of the catching cell and makes every connection.
+
+    With `agent`, an outside agent acts in place of the predictor's goal or of the
+    velocity law through the exported input `action`, and sees the exported output
+    `observation` (drake_catch.agent; drake_catch.gym builds its environment on it).
+    """
     builder = DiagramBuilder()
 
     # The physical world.
@@ -365,10 +371,21 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         predictor = builder.AddNamedSystem(f"{name}_predictor", factory())
         builder.Connect(track.GetOutputPort("track"), predictor.GetInputPort("track"))
 
-    # The paper's velocity controller, Drake's diff IK, and the joint controller.
-    controller = builder.AddNamedSystem("velocity_controller", VelocityController(
+    # The paper's velocity controller (or the agent's goal or velocity), Drake's diff
+    # IK, and the joint controller.
+    goal_port = predictor.GetOutputPort("intercept")
+    controller_type = VelocityController
+    if agent is not None and agent.action == "goal":
+        agent_goal = builder.AddNamedSystem("agent_goal", AgentGoal())
+        builder.ExportInput(agent_goal.GetInputPort("action"), "action")
+        goal_port = agent_goal.GetOutputPort("intercept")
+    elif agent is not None:
+        controller_type = AgentVelocityController
+    controller = builder.AddNamedSystem("velocity_controller", controller_type(
         scenario.controller, basket.index(), X_BC, home_xy, R_WC_home))
-    builder.Connect(predictor.GetOutputPort("intercept"), controller.GetInputPort("intercept"))
+    builder.Connect(goal_port, controller.GetInputPort("intercept"))
+    if controller_type is AgentVelocityController:
+        builder.ExportInput(controller.GetInputPort("action"), "action")
     builder.Connect(plant.get_body_poses_output_port(), controller.GetInputPort("body_poses"))
     diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIkCommander(
         robot_plant, BASKET_CENTER_FRAME, scenario.diff_ik, q_home, scenario.controller.rate_hz))
@@ -399,8 +416,27 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     builder.Connect(plant.get_body_spatial_velocities_output_port(),
                     judge.GetInputPort("body_spatial_velocities"))
     builder.Connect(plant.get_state_output_port(robot.panda), judge.GetInputPort("panda_state"))
-    builder.Connect(predictor.GetOutputPort("intercept"), judge.GetInputPort("intercept"))
+    builder.Connect(goal_port, judge.GetInputPort("intercept"))
     builder.Connect(piglet_contact.get_output_port(), judge.GetInputPort("piglet_contact"))
+
+    if agent is not None:
+        observation = builder.AddNamedSystem("agent_observation", AgentObservation(
+            agent.observation, piglet.index(), basket.index(), X_BC, agent.track_length,
+            agent.image_size_hw))
+        if agent.observation == "track":
+            if track is None:
+                raise ScenarioError("a track observation needs a localiser; "
+                                    "perception.localizer = 'none' gives no track")
+            builder.Connect(track.GetOutputPort("track"), observation.GetInputPort("track"))
+        elif agent.observation == "state":
+            _connect_kinematics(builder, plant, observation)
+        else:
+            if camera_model is None:
+                raise ScenarioError("an image observation needs the camera; "
+                                    "perception.localizer = 'none' renders no frames")
+            builder.Connect(camera_model.GetOutputPort("frame"),
+                            observation.GetInputPort("frame"))
+        builder.ExportOutput(observation.GetOutputPort("observation"), "observation")
 
     # Playback.
     visualizer = None

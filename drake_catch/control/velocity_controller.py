@@ -83,10 +83,13 @@ class VelocityController(LeafSystem):
                            self._home_xy - extent, self._home_xy + extent)
         return self._home_xy
 
+    def plane_velocity(self, context, p_P: np.ndarray) -> np.ndarray:
+        """The basket's velocity command in the paper frame [m/s], from the goal."""
+        return plane_velocity_command(p_P, self.goal_xy(context), self._config)
+
     def _update(self, context, discrete_state) -> None:
         X_WC = self._poses.Eval(context)[self._body] @ self._X_BC
-        v_P = plane_velocity_command(world_to_paper_point(X_WC.translation()),
-                                     self.goal_xy(context), self._config)
+        v_P = self.plane_velocity(context, world_to_paper_point(X_WC.translation()))
         rotation_error = (self._R_WC_home @ X_WC.rotation().inverse()).ToAngleAxis()
         w_W = clip_norm(self._config.orientation_gain_per_s * rotation_error.angle()
                         * rotation_error.axis(), self._config.max_angular_speed_rad_s)
