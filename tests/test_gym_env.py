@@ -96,3 +96,14 @@ def test_bad_arguments_name_the_argument(kwargs, message):
     # (gymnasium.make turns render_mode "human" into a wrapper over "rgb_array".)
     with pytest.raises(ValueError, match=message):
         gymnasium.make("DrakeCatch-v0", **kwargs)
+
+
+def test_the_example_script_plays_a_throw():
+    import subprocess
+    import sys
+    from pathlib import Path
+    example = Path(__file__).resolve().parents[1] / "examples" / "gym_follow_the_ekf.py"
+    result = subprocess.run([sys.executable, str(example), "--throws", "1"],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "seed 1000: caught" in result.stdout
