@@ -82,6 +82,7 @@ from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
+from drake_catch.world.objects import OBJECTS
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
@@ -108,7 +109,8 @@ class CatchCell:
 
     @property
     def piglet(self):
-        return self.plant.GetBodyByName("piglet")
+        """The thrown object's body (Piglet, unless the scenario throws another)."""
+        return self.plant.GetBodyByName(self.scenario.throw.object)
 
     def sample_throw(self, distance_m: float, seed: int) -> Throw:
         """A throw of this scenario's thrower, reproducible from `seed`."""
@@ -251,11 +253,12 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             use_sampled_output_ports=False),
         builder)
     plant.set_name("plant")
-    instances = add_catching_cell_models(plant)
+    instances = add_catching_cell_models(plant, scenario.throw.object)
     robot, cell_instance = instances.robot, instances.cell
     plant.Finalize()
     _exclude_robot_collisions(plant, scene_graph, robot, cell_instance)
-    piglet = plant.GetBodyByName("piglet", instances.piglet)
+    # "piglet" below is the thrown object, whichever the scenario throws.
+    piglet = plant.GetBodyByName(scenario.throw.object, instances.thrown_object)
     basket = plant.GetBodyByName("basket", robot.basket)
     X_BC = plant.GetFrameByName(BASKET_CENTER_FRAME).GetFixedPoseInBodyFrame()
 
@@ -283,7 +286,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
 
     # The camera renders a twin of the cell on its own SceneGraph (sensors.render_scene).
     localizer = resolve_localizer(scenario)
-    render = add_render_scene(builder, plant) if localizer in CAMERA_LOCALIZERS else None
+    render = (add_render_scene(builder, plant, scenario.throw.object)
+              if localizer in CAMERA_LOCALIZERS else None)
 
     # The thrower, seen by the sensors (geometry only).
     figure = builder.AddNamedSystem("thrower_figure", ThrowerFigure(
@@ -335,7 +339,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     if localizer != "none" and scenario.perception.radar:
         X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
         radar = builder.AddNamedSystem("radar", RadarModel(
-            scenario.radar, X_WP @ X_PR, piglet.index()))
+            scenario.radar, X_WP @ X_PR, piglet.index(),
+            OBJECTS[scenario.throw.object].radar_snr_offset_db))
         _connect_kinematics(builder, plant, radar)
         builder.Connect(figure.GetOutputPort("reflectors"), radar.GetInputPort("reflectors"))
         radar_filter = builder.AddNamedSystem("radar_filter", RadarFilter(

@@ -15,6 +15,8 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from drake_catch.world.objects import OBJECTS
+
 
 class ScenarioError(ValueError):
     """A scenario file or value that cannot be used; the message is one line."""
@@ -63,6 +65,11 @@ class ThrowConfig:
     spin_median_rad_s: float = 10.0
     spin_log_std: float = 0.5
     flight_times: list[FlightTimeQuantiles] = field(default_factory=_paper_flight_times)
+    # What is thrown: piglet (the paper's), tennis_ball or foam_ball (world/objects.py).
+    # In a scenario file it also sets the defaults of the object's drag
+    # (aerodynamics), colour range (perception.hsv_*) and surface offset
+    # (predictor.ekf.camera_surface_offset_m); in Python, use Scenario.for_object.
+    object: str = "piglet"
 
 
 @dataclass
@@ -436,6 +443,13 @@ class PlaybackConfig:
 class Scenario:
     """A whole catching experiment. An empty YAML file gives the paper's set-up."""
 
+    @classmethod
+    def for_object(cls, name: str) -> "Scenario":
+        """The defaults with `name` thrown, and that object's drag, colour and size."""
+        scenario = cls()
+        apply_object(scenario, name)
+        return scenario
+
     seed: int = 0
     throw: ThrowConfig = field(default_factory=ThrowConfig)
     aerodynamics: AerodynamicsConfig = field(default_factory=AerodynamicsConfig)
@@ -479,6 +493,38 @@ def resolve_localizer(scenario: "Scenario") -> str:
     return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
 
 
+OBJECT_DEPENDENT_KEYS = ("aerodynamics.drag_coefficient", "aerodynamics.reference_area_m2",
+                         "perception.hsv_lower", "perception.hsv_upper",
+                         "predictor.ekf.camera_surface_offset_m")
+
+
+def apply_object(scenario: Scenario, name: str, where: str = "scenario") -> None:
+    """Throws `name`, with its drag, colour range and surface offset (world/objects.py)."""
+    _require_choice(name, tuple(OBJECTS), where, "throw.object")
+    thrown = OBJECTS[name]
+    scenario.throw.object = name
+    scenario.aerodynamics.drag_coefficient = thrown.drag_coefficient
+    scenario.aerodynamics.reference_area_m2 = thrown.reference_area_m2
+    scenario.perception.hsv_lower = list(thrown.hsv_lower)
+    scenario.perception.hsv_upper = list(thrown.hsv_upper)
+    scenario.predictor.ekf.camera_surface_offset_m = thrown.camera_surface_offset_m
+
+
+def _object_values(s: Scenario) -> tuple:
+    return (s.aerodynamics.drag_coefficient, s.aerodynamics.reference_area_m2,
+            tuple(s.perception.hsv_lower), tuple(s.perception.hsv_upper),
+            s.predictor.ekf.camera_surface_offset_m)
+
+
+def _object_in(raw, where: str) -> str:
+    """The throw.object a YAML mapping names, or piglet."""
+    throw = raw.get("throw") if isinstance(raw, dict) else None
+    name = throw.get("object", "piglet") if isinstance(throw, dict) else "piglet"
+    if not isinstance(name, str):
+        raise ScenarioError(f"{where}: throw.object must be a string, got {name!r}")
+    return name
+
+
 def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = None) -> Scenario:
     """Reads a scenario from a YAML file (or text), over the built-in defaults."""
     where = "scenario" if path is None else str(path)
@@ -499,8 +545,10 @@ def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = Non
             raise ScenarioError(f"{where}: not valid YAML: {detail}") from None
         if raw is not None:
             check_schema(raw, Scenario, where, "")
+        defaults = Scenario()
+        apply_object(defaults, _object_in(raw, where), where)
         try:
-            scenario = yaml_load_typed(schema=Scenario, data=yaml_text, defaults=Scenario())
+            scenario = yaml_load_typed(schema=Scenario, data=yaml_text, defaults=defaults)
         except Exception as error:  # Anything check_schema did not foresee.
             raise ScenarioError(f"{where}: {_first_line(error)}") from None
     validate_scenario(scenario, where)
@@ -729,6 +777,11 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
              [s.perception.hsv_lower, s.perception.hsv_upper])
     _require_choice(s.simulation.contact_approximation, CONTACT_APPROXIMATIONS, where,
                     "simulation.contact_approximation")
+    _require_choice(s.throw.object, tuple(OBJECTS), where, "throw.object")
+    if s.throw.object != "piglet" and _object_values(s) == _object_values(Scenario()):
+        raise ScenarioError(
+            f"{where}: throw.object is {s.throw.object!r} but {', '.join(OBJECT_DEPENDENT_KEYS)} "
+            "are still Piglet's; build it with Scenario.for_object or apply_object")
     _require(s.throw.aim_truncation_sigma > 0, where, "throw.aim_truncation_sigma",
              "a positive number", s.throw.aim_truncation_sigma)
     _require(len(s.throw.flight_times) > 0, where, "throw.flight_times",

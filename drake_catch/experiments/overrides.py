@@ -1,7 +1,8 @@
 """Scenario parameters by name: any dotted scenario key, and the named sweeps.
 
 `set_parameter(scenario, "camera.exposure_s", 0.02)` sets one key, checked against the
-scenario's types and ranges like a YAML file would be. The named parameters below are
+scenario's types and ranges like a YAML file would be; `throw.object` also sets the
+object's drag, colour range and size, as in a scenario file. The named parameters below are
 the physical knobs an experiment sweeps; each says which keys it sets.
 """
 
@@ -15,7 +16,13 @@ from dataclasses import dataclass
 
 import yaml
 
-from drake_catch.scenario import Scenario, ScenarioError, check_value, validate_scenario
+from drake_catch.scenario import (
+    Scenario,
+    ScenarioError,
+    apply_object,
+    check_value,
+    validate_scenario,
+)
 
 
 @dataclass(frozen=True)
@@ -129,6 +136,9 @@ def set_parameter(scenario: Scenario, name: str, value) -> Scenario:
         if expected is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         check_value(value, expected, where, name)
-        setattr(node, parts[-1], value)
+        if name == "throw.object":
+            apply_object(result, value, where)  # with its drag, colour range and size
+        else:
+            setattr(node, parts[-1], value)
     validate_scenario(result, where)
     return result

@@ -71,9 +71,12 @@ def quantise(v: float, resolution: float) -> float:
 class RadarModel(SeededSystem):
     """Plant poses and velocities, and the thrower's reflectors in; `radar_frame` out."""
 
-    def __init__(self, config: RadarConfig, X_WR: RigidTransform, piglet_body_index):
+    def __init__(self, config: RadarConfig, X_WR: RigidTransform, piglet_body_index,
+                 target_snr_offset_db: float = 0.0):
         super().__init__(salt="radar")
         self._config = config
+        # The thrown object's echo against Piglet's (world/objects.py) [dB].
+        self._target_snr_offset_db = float(target_snr_offset_db)
         self._X_RW = X_WR.inverse()
         self._body = int(piglet_body_index)
         self._poses = self.DeclareAbstractInputPort(
@@ -144,7 +147,7 @@ class RadarModel(SeededSystem):
         piglet = self._measure(
             rng, self._X_RW @ self._poses.Eval(context)[self._body].translation(),
             R_RW @ self._velocities.Eval(context)[self._body].translational(),
-            c.piglet_snr_at_1m_db)
+            c.piglet_snr_at_1m_db + self._target_snr_offset_db)
         if piglet is not None:
             points.append(replace(piglet, source="piglet"))
         for reflector in self._reflectors.Eval(context):

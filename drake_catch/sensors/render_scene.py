@@ -32,16 +32,18 @@ class RenderScene:
     twin_plant: MultibodyPlant
 
 
-def add_render_scene(builder: DiagramBuilder, plant: MultibodyPlant) -> RenderScene:
+def add_render_scene(builder: DiagramBuilder, plant: MultibodyPlant,
+                     thrown_object: str = "piglet") -> RenderScene:
     """Adds the render SceneGraph, posed from `plant`'s state.
 
-    `plant` must hold the models of `add_catching_cell_models` and nothing else.
+    `plant` must hold the models of `add_catching_cell_models` (with this thrown
+    object) and nothing else.
     """
     scene_graph = builder.AddNamedSystem("render_scene_graph", SceneGraph())
     twin = MultibodyPlant(time_step=0.0)  # geometry and kinematics only; never stepped
     twin.set_name("render_twin")
     twin.RegisterAsSourceForSceneGraph(scene_graph)
-    add_catching_cell_models(twin)
+    add_catching_cell_models(twin, thrown_object)
     twin.Finalize()
     if (twin.num_bodies() != plant.num_bodies()
             or twin.num_multibody_states() != plant.num_multibody_states()):

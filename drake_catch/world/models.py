@@ -42,7 +42,12 @@ def add_robot(plant: MultibodyPlant) -> RobotInstances:
 
 def add_piglet(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Piglet as a free body."""
-    return Parser(plant).AddModels(str(PIGLET_SDF))[0]
+    return add_thrown_object(plant, "piglet")
+
+
+def add_thrown_object(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
+    """The thrown object models/<name>.sdf (one free body, also named `name`)."""
+    return Parser(plant).AddModels(str(MODELS_DIR / f"{name}.sdf"))[0]
 
 
 def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
@@ -53,16 +58,17 @@ def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
 @dataclass(frozen=True)
 class CellInstances:
     robot: RobotInstances
-    piglet: ModelInstanceIndex
+    thrown_object: ModelInstanceIndex
     cell: ModelInstanceIndex
 
 
-def add_catching_cell_models(plant: MultibodyPlant) -> CellInstances:
-    """Robot, Piglet and the static cell, always in this order.
+def add_catching_cell_models(plant: MultibodyPlant,
+                             thrown_object: str = "piglet") -> CellInstances:
+    """Robot, the thrown object (Piglet unless named) and the static cell, in this order.
 
-    Two plants loaded with it have the same bodies, body indices (render labels) and
-    state layout.
+    Two plants loaded with it, with the same object, have the same bodies, body indices
+    (render labels) and state layout.
     """
     robot = add_robot(plant)
-    piglet = add_piglet(plant)
-    return CellInstances(robot=robot, piglet=piglet, cell=add_cell(plant))
+    thrown = add_thrown_object(plant, thrown_object)
+    return CellInstances(robot=robot, thrown_object=thrown, cell=add_cell(plant))

@@ -46,8 +46,18 @@ for cfg in side_camera camera_60fps calibrated_camera; do
 done
 # drake-catch 0.5.0 (issue 9): the arm follows the nearest feasible command instead of
 # braking every joint; the oracle, colour + EKF and the paper's colour + ballistic on the
-# same held-out throws, paper latency, then colour + EKF with our measured latency.
+# same held-out throws, paper latency, then colour + EKF with our measured latency. The
+# option was the default when these ran (from commit 82162c3 until 112d315 turned it off), so
+# today they need --scenario nearest_feasible.yaml (and 0.5.0's code).
 $DC experiment catch-rate --out sensors_vs_oracle_0.5 --throws 200 \
     --pipelines oracle colour+ekf colour+ballistic --playbacks 2
 $DC experiment sweep --out sweep_measured_latency_0.5 --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 1
+# drake-catch 0.6.0 (issue 9): the recursive EKF, the default arm; paper latency with the
+# oracle, then our measured latency (re-timed: examples/results/latency, run first,
+# alone on an idle machine).
+$DC experiment latency --out latency --throws 2
+$DC experiment catch-rate --out sensors_vs_oracle_0.6 --throws 200 --pipelines oracle colour+ekf \
+    --playbacks 2
+$DC experiment sweep --out sweep_measured_latency_0.6 --param predictor.latency.preset \
     --values measured --pipelines colour+ekf --throws 200 --playbacks 1

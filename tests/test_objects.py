@@ -1,0 +1,123 @@
+"""Other thrown objects: their model files against their published properties, the
+scenario's object presets, and each object seen by the colour filter and the radar."""
+
+import colorsys
+import math
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import MultibodyPlant
+
+from drake_catch.cell import build_cell
+from drake_catch.experiments.overrides import set_parameter
+from drake_catch.scenario import Scenario, ScenarioError, load_scenario, validate_scenario
+from drake_catch.world.aerodynamics import drag_constant_per_m
+from drake_catch.world.models import add_thrown_object
+from drake_catch.world.objects import OBJECTS
+from tests.conftest import throw_for_seed
+
+# (mass [kg], radius [m]) from their sources: ITF Appendix I (56.0-59.4 g, 6.54-6.86 cm);
+# a 7 cm, 35 kg/m^3 foam sphere.
+PUBLISHED = {"tennis_ball": ((0.0560, 0.0594), (0.0327, 0.0343)),
+             "foam_ball": ((0.0050, 0.0080), (0.0345, 0.0355))}
+SCENE_COLOURS = {"skin": (0.90, 0.66, 0.60), "shirt": (0.22, 0.33, 0.58),
+                 "trousers": (0.28, 0.28, 0.31), "floor": (0.42, 0.43, 0.45)}
+
+
+def _model(name):
+    plant = MultibodyPlant(0.0)
+    instance = add_thrown_object(plant, name)
+    plant.Finalize()
+    body = plant.GetBodyByName(name, instance)
+    return plant, body
+
+
+@pytest.mark.parametrize("name", sorted(PUBLISHED))
+def test_each_model_file_has_its_published_mass_and_size(name):
+    plant, body = _model(name)
+    (m_low, m_high), (r_low, r_high) = PUBLISHED[name]
+    assert m_low <= body.default_mass() <= m_high
+    inspector_radius = math.sqrt(OBJECTS[name].reference_area_m2 / math.pi)
+    assert r_low <= inspector_radius <= r_high
+    # The surface offset is 0.71 r: the median depth of a sphere's visible pixels.
+    assert OBJECTS[name].camera_surface_offset_m == pytest.approx(0.71 * inspector_radius)
+
+
+def _hsv_cv(rgb):
+    h, s, v = colorsys.rgb_to_hsv(*rgb)
+    return np.array([h * 180, s * 255, v * 255])
+
+
+def _inside(hsv, obj):
+    return all(lo <= x <= hi for x, lo, hi in zip(hsv, obj.hsv_lower, obj.hsv_upper))
+
+
+@pytest.mark.parametrize("name, rgb", [("piglet", (0.96, 0.42, 0.68)),
+                                       ("tennis_ball", (0.78, 0.90, 0.16)),
+                                       ("foam_ball", (0.20, 0.72, 0.30))])
+def test_each_colour_range_holds_its_object_and_nothing_else_in_the_scene(name, rgb):
+    assert _inside(_hsv_cv(rgb), OBJECTS[name])
+    others = {**SCENE_COLOURS, **{n: c for n, c in [("piglet", (0.96, 0.42, 0.68)),
+                                                     ("tennis_ball", (0.78, 0.90, 0.16)),
+                                                     ("foam_ball", (0.20, 0.72, 0.30))]
+                                  if n != name}}
+    for other, colour in others.items():
+        assert not _inside(_hsv_cv(colour), OBJECTS[name]), other
+
+
+def test_the_tennis_balls_drag_constant_from_its_numbers():
+    scenario = Scenario.for_object("tennis_ball")
+    _, body = _model("tennis_ball")
+    k = drag_constant_per_m(scenario.aerodynamics, body.default_mass())
+    assert k == pytest.approx(0.5 * 1.2 * 0.55 * math.pi * 0.0335**2 / 0.057, rel=1e-9)
+
+
+def test_radar_echoes_follow_the_materials():
+    # Normal-incidence Fresnel reflectance R = ((n - 1) / (n + 1))^2, n = sqrt(eps), times
+    # the projected area; rubber (eps 3) is a far better reflector than plush or foam.
+    def r(eps):
+        n = math.sqrt(eps)
+        return ((n - 1) / (n + 1)) ** 2
+    tennis = 10 * math.log10(r(3.0) * math.pi * 0.0335**2 / (r(1.2) * 0.015))
+    assert OBJECTS["tennis_ball"].radar_snr_offset_db == pytest.approx(tennis)
+    assert OBJECTS["foam_ball"].radar_snr_offset_db < -15 < 5 < tennis
+
+
+def test_a_scenario_file_that_throws_another_object_takes_its_properties():
+    s = load_scenario(yaml_text="throw:\n  object: tennis_ball\naerodynamics:\n"
+                                "  drag_coefficient: 0.6\n")
+    assert s.throw.object == "tennis_ball"
+    assert s.aerodynamics.drag_coefficient == 0.6  # the file's own value wins
+    assert s.aerodynamics.reference_area_m2 == OBJECTS["tennis_ball"].reference_area_m2
+    assert tuple(s.perception.hsv_lower) == OBJECTS["tennis_ball"].hsv_lower
+    swept = set_parameter(Scenario(), "throw.object", "foam_ball")
+    assert swept.predictor.ekf.camera_surface_offset_m == pytest.approx(0.71 * 0.035)
+
+
+@pytest.mark.parametrize("yaml_text, message", [
+    ("throw:\n  object: bottle\n", "throw.object = 'bottle', expected one of piglet"),
+    ("throw:\n  object: [1]\n", "throw.object"),
+])
+def test_bad_objects_are_scenario_errors(yaml_text, message):
+    with pytest.raises(ScenarioError, match=message):
+        load_scenario(yaml_text=yaml_text)
+
+
+def test_another_object_with_piglets_properties_is_refused():
+    scenario = Scenario()
+    scenario.throw.object = "foam_ball"
+    with pytest.raises(ScenarioError, match="still Piglet's; build it with Scenario.for_object"):
+        validate_scenario(scenario)
+
+
+@pytest.mark.parametrize("name", ["tennis_ball", "foam_ball"])
+def test_the_colour_filter_tracks_each_object_and_the_oracle_catches_it(name):
+    scenario = Scenario.for_object(name)
+    scenario.predictor.name = "ekf"
+    cell = build_cell(scenario)
+    result = cell.simulate(throw_for_seed(cell, 1001))
+    assert result.perception.detections_camera >= 10
+    assert result.perception.final_intercept_error_m < 0.1
+    oracle = Scenario.for_object(name)
+    oracle_cell = build_cell(oracle)
+    assert oracle_cell.simulate(throw_for_seed(oracle_cell, 1001)).outcome.caught
