@@ -83,6 +83,7 @@ from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
 from drake_catch.world.objects import OBJECTS
+from drake_catch.world.strip_drag import StripDrag
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
@@ -274,9 +275,18 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
 
     # Air drag on Piglet.
     k_drag = drag_constant_per_m(scenario.aerodynamics, piglet.default_mass())
-    drag = builder.AddNamedSystem("air_drag", AirDrag(piglet, scenario.aerodynamics))
-    builder.Connect(plant.get_body_spatial_velocities_output_port(), drag.get_input_port())
-    builder.Connect(drag.get_output_port(), plant.get_applied_spatial_force_input_port())
+    thrown = OBJECTS[scenario.throw.object]
+    if thrown.strips:  # an elongated body: drag by attitude, with its moment
+        drag = builder.AddNamedSystem("air_drag", StripDrag(
+            piglet, thrown.strips, thrown.cross_drag_coefficient,
+            thrown.axial_drag_coefficient, scenario.aerodynamics.air_density_kg_m3))
+        _connect_kinematics(builder, plant, drag)
+    else:
+        drag = builder.AddNamedSystem("air_drag", AirDrag(piglet, scenario.aerodynamics))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        drag.get_input_port())
+    builder.Connect(drag.GetOutputPort("spatial_forces"),
+                    plant.get_applied_spatial_force_input_port())
 
     # Whether Piglet touches anything (for the judge and the oracle).
     piglet_contact = builder.AddNamedSystem("piglet_contact", ContactSensor(
@@ -340,7 +350,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         X_PR = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
         radar = builder.AddNamedSystem("radar", RadarModel(
             scenario.radar, X_WP @ X_PR, piglet.index(),
-            OBJECTS[scenario.throw.object].radar_snr_offset_db))
+            thrown.radar_snr_offset_db))
         _connect_kinematics(builder, plant, radar)
         builder.Connect(figure.GetOutputPort("reflectors"), radar.GetInputPort("reflectors"))
         radar_filter = builder.AddNamedSystem("radar_filter", RadarFilter(

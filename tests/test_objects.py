@@ -52,15 +52,14 @@ def _inside(hsv, obj):
     return all(lo <= x <= hi for x, lo, hi in zip(hsv, obj.hsv_lower, obj.hsv_upper))
 
 
-@pytest.mark.parametrize("name, rgb", [("piglet", (0.96, 0.42, 0.68)),
-                                       ("tennis_ball", (0.78, 0.90, 0.16)),
-                                       ("foam_ball", (0.20, 0.72, 0.30))])
-def test_each_colour_range_holds_its_object_and_nothing_else_in_the_scene(name, rgb):
-    assert _inside(_hsv_cv(rgb), OBJECTS[name])
-    others = {**SCENE_COLOURS, **{n: c for n, c in [("piglet", (0.96, 0.42, 0.68)),
-                                                     ("tennis_ball", (0.78, 0.90, 0.16)),
-                                                     ("foam_ball", (0.20, 0.72, 0.30))]
-                                  if n != name}}
+OBJECT_COLOURS = {"piglet": (0.96, 0.42, 0.68), "tennis_ball": (0.78, 0.90, 0.16),
+                  "foam_ball": (0.20, 0.72, 0.30), "bottle": (0.55, 0.25, 0.80)}
+
+
+@pytest.mark.parametrize("name", sorted(OBJECT_COLOURS))
+def test_each_colour_range_holds_its_object_and_nothing_else_in_the_scene(name):
+    assert _inside(_hsv_cv(OBJECT_COLOURS[name]), OBJECTS[name])
+    others = {**SCENE_COLOURS, **{n: c for n, c in OBJECT_COLOURS.items() if n != name}}
     for other, colour in others.items():
         assert not _inside(_hsv_cv(colour), OBJECTS[name]), other
 
@@ -95,7 +94,7 @@ def test_a_scenario_file_that_throws_another_object_takes_its_properties():
 
 
 @pytest.mark.parametrize("yaml_text, message", [
-    ("throw:\n  object: bottle\n", "throw.object = 'bottle', expected one of piglet"),
+    ("throw:\n  object: frisbee\n", "throw.object = .frisbee., expected one of piglet"),
     ("throw:\n  object: [1]\n", "throw.object"),
 ])
 def test_bad_objects_are_scenario_errors(yaml_text, message):
@@ -121,3 +120,49 @@ def test_the_colour_filter_tracks_each_object_and_the_oracle_catches_it(name):
     oracle = Scenario.for_object(name)
     oracle_cell = build_cell(oracle)
     assert oracle_cell.simulate(throw_for_seed(oracle_cell, 1001)).outcome.caught
+
+
+# One strip 10 cm long and 6 cm wide, 2 cm above the centre of mass, and one 10 cm long
+# and 2 cm wide, 8 cm below it: numbers simple enough to do by hand.
+STRIPS = ((-0.13, -0.03, 0.01), (0.02, 0.12, 0.03))
+RHO, CROSS, AXIAL = 1.2, 0.9, 0.8
+
+
+def test_strip_drag_across_the_axis_has_the_moment_of_its_centre_of_pressure():
+    from drake_catch.world.strip_drag import strip_drag_W
+    v = np.array([5.0, 0.0, 0.0])  # across the body's z axis, no spin
+    force, moment = strip_drag_W(np.eye(3), v, np.zeros(3), STRIPS, CROSS, AXIAL, RHO)
+    q = 0.5 * RHO * 25.0 * CROSS
+    areas, heights = (0.1 * 0.02, 0.1 * 0.06), (-0.08, 0.07)
+    assert np.allclose(force, [-q * sum(areas), 0.0, 0.0])
+    # Each strip's force -q A x at height z: moment (0, 0, z) x (-q A, 0, 0) = (0, -q A z, 0).
+    assert np.allclose(moment, [0.0, -q * sum(a * z for a, z in zip(areas, heights)), 0.0])
+
+
+def test_strip_drag_along_the_axis_meets_the_widest_section_without_moment():
+    from drake_catch.world.strip_drag import strip_drag_W
+    force, moment = strip_drag_W(np.eye(3), np.array([0.0, 0.0, -4.0]), np.zeros(3),
+                                 STRIPS, CROSS, AXIAL, RHO)
+    assert np.allclose(force, [0.0, 0.0, 0.5 * RHO * AXIAL * math.pi * 0.03**2 * 16.0])
+    assert np.allclose(moment, 0.0)
+
+
+def test_strip_drag_damps_a_spin_about_a_transverse_axis():
+    from drake_catch.world.strip_drag import strip_drag_W
+    w = np.array([0.0, 8.0, 0.0])
+    _, moment = strip_drag_W(np.eye(3), np.zeros(3), w, STRIPS, CROSS, AXIAL, RHO)
+    assert moment[1] < 0 and abs(moment[0]) < 1e-12 and abs(moment[2]) < 1e-12
+    # Tilted 90 degrees the same spin is about the body's own axis: no cross-flow.
+    R = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])  # body z along world -y
+    _, moment = strip_drag_W(R, np.zeros(3), w, STRIPS, CROSS, AXIAL, RHO)
+    assert np.allclose(moment, 0.0)
+
+
+def test_the_bottle_tumbles_off_its_aim_and_the_oracle_still_catches_it():
+    scenario = Scenario.for_object("bottle")
+    cell = build_cell(scenario)
+    throw = throw_for_seed(cell, 1000)
+    result = cell.simulate(throw)
+    assert result.outcome.caught
+    # Its point-mass aim does not hold for a body whose drag follows its attitude.
+    assert math.dist(result.outcome.crossing_xy_m, throw.aim_xy_m) > 0.05

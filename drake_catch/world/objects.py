@@ -31,6 +31,12 @@ class ThrownObject:
     hsv_upper: tuple[int, int, int]
     relative_permittivity: float  # of the material the radar sees
     source: str
+    # An elongated body: its strips (z_start, z_end, radius) along the body's z axis
+    # [m] and their cross-flow and axial drag coefficients (world/strip_drag.py); empty
+    # for a round body, whose drag is the scenario's aerodynamics at its centre.
+    strips: tuple[tuple[float, float, float], ...] = ()
+    cross_drag_coefficient: float = 0.0
+    axial_drag_coefficient: float = 0.0
 
     @property
     def sdf(self):
@@ -48,6 +54,20 @@ class ThrownObject:
 
 def _sphere_area_m2(radius_m: float) -> float:
     return math.pi * radius_m**2
+
+
+# The bottle (models/bottle.sdf), in its body frame at the centre of mass: the body
+# from 3.2 cm below it to 12.8 cm above, then the neck to 17.3 cm; 8 + 2 strips.
+_BOTTLE_STRIPS = (*((-0.032 + 0.02 * i, -0.012 + 0.02 * i, 0.0325) for i in range(8)),
+                  (0.128, 0.1505, 0.014), (0.1505, 0.173, 0.014))
+_BOTTLE_CROSS_CD = 0.9
+_BOTTLE_AXIAL_CD = 0.8
+_BOTTLE_SIDE_AREA_M2 = sum(2 * r * (b - a) for a, b, r in _BOTTLE_STRIPS)
+# Over attitudes drawn uniformly on the sphere the drag along the velocity averages
+# Cd_cross A_side E[sin^3] + Cd_axial A_end E[|cos|^3] = (3 pi / 16) and 1/4 of them:
+# the point-mass drag the thrower aims with and the EKF and the oracle predict with.
+_BOTTLE_MEAN_CD_A_M2 = (_BOTTLE_CROSS_CD * _BOTTLE_SIDE_AREA_M2 * 3 * math.pi / 16
+                        + _BOTTLE_AXIAL_CD * math.pi * 0.0325**2 / 4)
 
 
 OBJECTS = {
@@ -69,4 +89,13 @@ OBJECTS = {
         source="a 7 cm, 35 kg/m^3 polyurethane foam sphere (6.3 g); Cd 0.5: a rough sphere "
                "below the drag crisis (smooth 0.47, White, Fluid Mechanics); PU foam eps "
                "1.03-1.1"),
+    "bottle": ThrownObject(
+        "bottle", drag_coefficient=_BOTTLE_MEAN_CD_A_M2 / _BOTTLE_SIDE_AREA_M2,
+        reference_area_m2=_BOTTLE_SIDE_AREA_M2, camera_surface_offset_m=0.71 * 0.0325,
+        hsv_lower=(124, 80, 50), hsv_upper=(148, 255, 255), relative_permittivity=3.0,
+        source="a 0.5 L PET bottle with 150 ml of water (170 g); cross-flow Cd 0.9 of a "
+               "cylinder of length 3 diameters, axial Cd 0.8 of a flat-faced one (Hoerner, "
+               "Fluid-Dynamic Drag); PET eps about 3",
+        strips=_BOTTLE_STRIPS, cross_drag_coefficient=_BOTTLE_CROSS_CD,
+        axial_drag_coefficient=_BOTTLE_AXIAL_CD),
 }
