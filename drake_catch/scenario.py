@@ -176,7 +176,8 @@ class LatencyConfig:
     arrive while it is busy wait for the next cycle. preset "measured": the same, with
     our own chain's compute time (localisers and predictor per estimate, timed by
     `drake-catch experiment latency`; the defaults are colour + EKF's median and 95th
-    percentile on a 2-core machine, examples/results/latency). preset "fixed": every
+    percentile on a 2-core machine with the recursive EKF of 0.6.0, 2.9 and 4.0 ms;
+    the published run, examples/results/latency, gave 3.0 and 4.6 ms). preset "fixed": every
     estimate takes `fixed_s`, and estimates overlap. "fixed" with 0 is the physical limit.
     """
 
