@@ -166,3 +166,15 @@ def test_the_bottle_tumbles_off_its_aim_and_the_oracle_still_catches_it():
     assert result.outcome.caught
     # Its point-mass aim does not hold for a body whose drag follows its attitude.
     assert math.dist(result.outcome.crossing_xy_m, throw.aim_xy_m) > 0.05
+
+
+def test_the_example_script_throws_every_object():
+    import subprocess
+    import sys
+    from pathlib import Path
+    example = Path(__file__).resolve().parents[1] / "examples" / "throw_other_objects.py"
+    result = subprocess.run([sys.executable, str(example), "--seed", "1001"],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.strip().splitlines()
+    assert [line.split(":")[0].strip() for line in lines] == list(OBJECTS)
