@@ -33,6 +33,11 @@ def test_gymnasium_check_env_passes(observation, action):
     assert env.observation_space.contains(observation_value)
 
 
+def test_the_module_prefixed_id_imports_the_package_itself():
+    env = gymnasium.make("drake_catch.gym:DrakeCatch-v0", observation="state")
+    assert type(env.unwrapped).__name__ == "DrakeCatchEnv"
+
+
 def test_reset_with_a_seed_reproduces_the_throw_exactly():
     env = gymnasium.make("DrakeCatch-v0", observation="state", action="velocity")
     actions = [np.array([0.4 * np.sin(i / 5), 0.2]) for i in range(40)]
