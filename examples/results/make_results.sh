@@ -61,3 +61,11 @@ $DC experiment catch-rate --out sensors_vs_oracle_0.6 --throws 200 --pipelines o
     --playbacks 2
 $DC experiment sweep --out sweep_measured_latency_0.6 --param predictor.latency.preset \
     --values measured --pipelines colour+ekf --throws 200 --playbacks 1
+# drake-catch 0.6.0 (issue 12): each object, the oracle and colour + EKF, the first 50
+# held-out throws per distance; then the paper's CNNs on the other objects (20 per
+# distance), trained on Piglet only.
+$DC experiment sweep --out objects --param throw.object \
+    --values piglet tennis_ball foam_ball bottle --pipelines oracle colour+ekf --throws 50 \
+    --playbacks 1
+$DC experiment sweep --out objects_cnn --param throw.object --values tennis_ball foam_ball bottle \
+    --pipelines colour+cnn cnn+cnn --throws 20 --playbacks 0
