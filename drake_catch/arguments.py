@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 
@@ -24,6 +26,23 @@ def whole_number(minimum: int):
             raise argparse.ArgumentTypeError(f"expected {expected}, got {value}")
         return value
     return parse
+
+
+def finite_number(check: Callable[[float], bool], expected: str):
+    """An argparse type: a finite number for which `check` holds (`expected` says which)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not (math.isfinite(value) and check(value)):
+            raise argparse.ArgumentTypeError(f"expected {expected}, got {text}")
+        return value
+    return parse
+
+
+positive_number = finite_number(lambda v: v > 0, "a positive number")
+non_negative_number = finite_number(lambda v: v >= 0, "zero or a positive number")
 
 
 def check_writable_folder(path: Path, flag: str) -> None:

@@ -6,7 +6,12 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_catch.arguments import UsageError, check_writable_folder, whole_number
+from drake_catch.arguments import (
+    UsageError,
+    check_writable_folder,
+    finite_number,
+    whole_number,
+)
 from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.shards import split_like_paper
 
@@ -37,14 +42,7 @@ def _positive(kind):
     return parse
 
 
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1], got {text}")
-    return value
+_fraction = finite_number(lambda v: 0.0 <= v <= 1.0, "a fraction in [0, 1]")
 
 
 def add_commands(commands) -> None:

@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
 
 import numpy as np
 
-from drake_catch.arguments import UsageError, check_writable_folder
+from drake_catch.arguments import (
+    UsageError,
+    check_writable_folder,
+    non_negative_number,
+    positive_number,
+)
 from drake_catch.files import write_bytes_atomically, write_text_atomically
 from drake_catch.recorded.evaluation import (
     PREDICTOR_NAMES,
@@ -26,26 +30,6 @@ from drake_catch.recorded.formats import RecordingError, Up, read_recording
 SUFFIXES = (".csv", ".tsv")
 
 
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value > 0 and np.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text}")
-    return value
-
-
-def _non_negative(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value >= 0 and np.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected zero or a positive number, got {text}")
-    return value
-
-
 def add_command(commands) -> None:
     """Adds `evaluate-predictors` to the CLI's sub-parsers."""
     command = commands.add_parser("evaluate-predictors", help=(
@@ -55,14 +39,14 @@ def add_command(commands) -> None:
         "a trajectory file, or a folder of them (*.csv, *.tsv)"))
     command.add_argument("--out", type=Path, required=True, help=(
         "folder for results.json, report.md and errors.png"))
-    command.add_argument("--rate-hz", type=_positive, default=30.0, help=(
+    command.add_argument("--rate-hz", type=positive_number, default=30.0, help=(
         "sensor rate (default 30, the D435's)"))
-    command.add_argument("--noise-m", type=_non_negative, default=0.01, help=(
+    command.add_argument("--noise-m", type=non_negative_number, default=0.01, help=(
         "Gaussian noise per axis [m] (default 0.01)"))
-    command.add_argument("--latency-s", type=_non_negative, default=0.0, help=(
+    command.add_argument("--latency-s", type=non_negative_number, default=0.0, help=(
         "predictor latency [s]: the prediction available L before the crossing uses "
         "detections up to L + latency before it (default 0)"))
-    command.add_argument("--lead-s", type=_non_negative, nargs="+",
+    command.add_argument("--lead-s", type=non_negative_number, nargs="+",
                          default=[0.1, 0.2, 0.3, 0.5], help=(
                              "lead times before the crossing [s] (default 0.1 0.2 0.3 0.5)"))
     command.add_argument("--plane", type=str, default="auto", help=(
@@ -75,7 +59,7 @@ def add_command(commands) -> None:
         "the rigid body or marker to use (default: the file's first)"))
     command.add_argument("--predictors", nargs="+", choices=PREDICTOR_NAMES,
                          default=list(PREDICTOR_NAMES), help="predictors (default: all)")
-    command.add_argument("--drag-per-m", type=_non_negative, help=(
+    command.add_argument("--drag-per-m", type=non_negative_number, help=(
         "the EKF's nominal drag constant k = rho Cd A / 2m [1/m] (default: our Piglet's; "
         "a tennis ball is about 0.02)"))
     command.add_argument("--seed", type=int, default=0, help="noise and phase seed (default 0)")
