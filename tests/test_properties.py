@@ -6,7 +6,6 @@ import math
 import typing
 
 import numpy as np
-import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -125,22 +124,26 @@ def _merge(a: dict, b: dict) -> dict:
     return a
 
 
-def _load(text: str) -> None:
-    """A valid Scenario that writes back to itself, or a one-line ScenarioError."""
+def _load(text: str) -> Scenario | ScenarioError:
+    """What the loader makes of the text: a Scenario, or the ScenarioError it raised.
+
+    Any other exception propagates, and fails the test."""
     try:
-        scenario = load_scenario(yaml_text=text)
+        return load_scenario(yaml_text=text)
     except ScenarioError as error:
-        message = str(error)
-        assert message.startswith("scenario: "), message
-        assert "\n" not in message, message
-    except Exception as error:  # noqa: BLE001 - any other exception is the failure
-        pytest.fail(f"{type(error).__name__} instead of a ScenarioError: {error}")
-    else:
-        try:
-            validate_scenario(scenario)
-        except ScenarioError as error:
-            pytest.fail(f"the loader returned a scenario that fails validation: {error}")
-        assert load_scenario(yaml_text=dump_scenario(scenario)) == scenario
+        return error
+
+
+def _acceptable(outcome: Scenario | ScenarioError) -> bool:
+    """A one-line ScenarioError, or a valid Scenario that writes back to itself."""
+    if isinstance(outcome, ScenarioError):
+        message = str(outcome)
+        return message.startswith("scenario: ") and "\n" not in message
+    try:
+        validate_scenario(outcome)
+    except ScenarioError:
+        return False
+    return load_scenario(yaml_text=dump_scenario(outcome)) == outcome
 
 
 @settings(max_examples=300, deadline=None)
@@ -149,10 +152,12 @@ def test_any_values_under_real_keys_give_a_scenario_or_a_scenario_error(entries)
     document: dict = {}
     for key, value in entries:
         _merge(document, _nest(key, value))
-    _load(yaml.safe_dump(document))
+    outcome = _load(yaml.safe_dump(document))
+    assert _acceptable(outcome), outcome
 
 
 @settings(max_examples=200, deadline=None)
 @given(st.text(max_size=80))
 def test_any_text_gives_a_scenario_or_a_scenario_error(text):
-    _load(text)
+    outcome = _load(text)
+    assert _acceptable(outcome), outcome
