@@ -494,9 +494,22 @@ def resolve_localizer(scenario: "Scenario") -> str:
     return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
 
 
-OBJECT_DEPENDENT_KEYS = ("aerodynamics.drag_coefficient", "aerodynamics.reference_area_m2",
-                         "perception.hsv_lower", "perception.hsv_upper",
-                         "predictor.ekf.camera_surface_offset_m")
+# The scenario keys an object sets, and the ThrownObject field each one takes.
+OBJECT_DEPENDENT_KEYS = {
+    "aerodynamics.drag_coefficient": "drag_coefficient",
+    "aerodynamics.reference_area_m2": "reference_area_m2",
+    "perception.hsv_lower": "hsv_lower",
+    "perception.hsv_upper": "hsv_upper",
+    "predictor.ekf.camera_surface_offset_m": "camera_surface_offset_m",
+}
+
+
+def _section_and_key(scenario: Scenario, dotted: str):
+    *path, key = dotted.split(".")
+    section = scenario
+    for part in path:
+        section = getattr(section, part)
+    return section, key
 
 
 def apply_object(scenario: Scenario, name: str, where: str = "scenario") -> None:
@@ -504,17 +517,14 @@ def apply_object(scenario: Scenario, name: str, where: str = "scenario") -> None
     _require_choice(name, tuple(OBJECTS), where, "throw.object")
     thrown = OBJECTS[name]
     scenario.throw.object = name
-    scenario.aerodynamics.drag_coefficient = thrown.drag_coefficient
-    scenario.aerodynamics.reference_area_m2 = thrown.reference_area_m2
-    scenario.perception.hsv_lower = list(thrown.hsv_lower)
-    scenario.perception.hsv_upper = list(thrown.hsv_upper)
-    scenario.predictor.ekf.camera_surface_offset_m = thrown.camera_surface_offset_m
+    for dotted, field_name in OBJECT_DEPENDENT_KEYS.items():
+        value = getattr(thrown, field_name)
+        section, key = _section_and_key(scenario, dotted)
+        setattr(section, key, list(value) if isinstance(value, tuple) else value)
 
 
-def _object_values(s: Scenario) -> tuple:
-    return (s.aerodynamics.drag_coefficient, s.aerodynamics.reference_area_m2,
-            tuple(s.perception.hsv_lower), tuple(s.perception.hsv_upper),
-            s.predictor.ekf.camera_surface_offset_m)
+def _object_values(s: Scenario) -> list:
+    return [getattr(*_section_and_key(s, dotted)) for dotted in OBJECT_DEPENDENT_KEYS]
 
 
 def _object_in(raw, where: str) -> str:

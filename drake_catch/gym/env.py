@@ -30,6 +30,7 @@ from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, world_to_paper_vector
 from drake_catch.scenario import Scenario, load_scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
+from drake_catch.world.models import BASKET_CENTER_FRAME
 
 _MAX_SEED = 2**31 - 1
 
@@ -129,7 +130,7 @@ class DrakeCatchEnv(DrakeGymEnv):
         plant_context = plant.GetMyContextFromRoot(context)
         basket = world_to_paper_point(
             plant.CalcRelativeTransform(plant_context, plant.world_frame(),
-                                        plant.GetFrameByName("basket_center")).translation())
+                                        plant.GetFrameByName(BASKET_CENTER_FRAME)).translation())
         if state.crossing_piglet_xy_m is not None:
             crossing = np.asarray(state.crossing_piglet_xy_m)
         else:

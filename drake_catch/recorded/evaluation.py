@@ -74,13 +74,12 @@ def sample_flight(flight: Flight, sampling: Sampling, rng: np.random.Generator) 
     times = np.arange(first, flight.crossing_time_s, period)
     std = max(sampling.noise_m, _MIN_STD_M)
     covariance = tuple((std**2 * np.eye(3)).ravel())
-    detections = []
-    for t in times:
-        p = np.array([np.interp(t, flight.time_s, flight.position_m[:, i]) for i in range(3)])
-        p = p + rng.normal(0.0, sampling.noise_m, 3) if sampling.noise_m > 0 else p
-        detections.append(Detection(float(t), tuple(map(float, p)), Sensor.CAMERA,
-                                    covariance))
-    return Track(tuple(detections))
+    positions = np.column_stack([np.interp(times, flight.time_s, flight.position_m[:, i])
+                                 for i in range(3)])
+    if sampling.noise_m > 0:
+        positions = positions + rng.normal(0.0, sampling.noise_m, positions.shape)
+    return Track(tuple(Detection(float(t), tuple(map(float, p)), Sensor.CAMERA, covariance)
+                       for t, p in zip(times, positions)))
 
 
 def evaluate_flight(flight: Flight, estimators: dict, sampling: Sampling,

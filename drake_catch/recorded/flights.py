@@ -101,16 +101,16 @@ def _uniform(recording: Recording, search: FlightSearch):
 
 
 def _longest_gap_s(recording: Recording) -> float:
+    """The longest time between two samples in which the object is seen [s]."""
+    t = recording.time_s
     seen = np.all(np.isfinite(recording.position_m), axis=1)
-    longest, start = 0.0, None
-    for i, s in enumerate(seen):
-        if not s and start is None:
-            start = i
-        if s and start is not None:
-            longest = max(longest, recording.time_s[i] - recording.time_s[start - 1]
-                          if start else recording.time_s[i] - recording.time_s[0])
-            start = None
-    return float(longest)
+    return float(np.max(np.diff(np.concatenate([t[:1], t[seen]]))))
+
+
+def _true_runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The [start, end) index ranges where the mask is True."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)))
 
 
 def up_frame(up) -> np.ndarray:
@@ -151,10 +151,9 @@ def free_flight_mask(recording: Recording, search: FlightSearch):
 def _close_flicker(free: np.ndarray, samples: int) -> np.ndarray:
     """The mask with runs of up to `samples` False between two True samples set True."""
     closed = free.copy()
-    true = np.flatnonzero(free)
-    for a, b in zip(true[:-1], true[1:]):
-        if 1 < b - a <= samples + 1:
-            closed[a:b] = True
+    for start, end in _true_runs(~free):
+        if 0 < start and end < len(free) and end - start <= samples:
+            closed[start:end] = True
     return closed
 
 
@@ -165,15 +164,8 @@ def find_flights(recording: Recording, plane: Plane | None = None,
     search = search or FlightSearch()
     clock, p, free, accel = free_flight_mask(recording, search)
     dt = clock[1] - clock[0]
-    runs, start = [], None
-    for i, f in enumerate(np.append(free, False)):
-        if f and start is None:
-            start = i
-        elif not f and start is not None:
-            runs.append((start, i))
-            start = None
     flights = []
-    for start, end in runs:
+    for start, end in _true_runs(free):
         if (end - start) * dt < search.min_duration_s:
             continue
         horizontal = p[end - 1, [0, 2]] - p[start, [0, 2]]
