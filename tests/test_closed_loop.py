@@ -46,8 +46,11 @@ def test_caught_throws_have_small_miss_and_reach_the_goal_first(outcomes, distan
             # Measured on these 20 throws: 1.9 mm median, 4.2 mm at most.
             assert outcome.miss_distance_m < 0.005
             assert outcome.time_to_goal_s < outcome.time_of_flight_s
-            # The commanded joint speeds stay within Franka's limits during the flight.
+            # The commanded joint speeds stay within Franka's limits during the flight,
+            # and the impact, met by the drives' reflected inertia, does not spin a
+            # joint past its limit either (it did, up to 2.3x, with the links alone).
             assert max(outcome.peak_joint_speed_ratio_in_flight) <= 1.0
+            assert max(outcome.peak_joint_speed_ratio) <= 1.0
 
 
 def test_crossings_scatter_around_home(outcomes):

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_catch.world.models import PANDA_JOINTS, PANDA_URDF
+from drake_catch.world.models import PANDA_JOINTS, PANDA_URDF, add_robot
 
 # Franka's datasheet, written out here independently of models/tools/make_models.py.
 DH_A = [0, 0, 0, 0.0825, -0.0825, 0, 0.088]
@@ -18,6 +19,9 @@ Q_MIN = [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
 Q_MAX = [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]
 V_MAX = [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
 TAU_MAX = [87, 87, 87, 87, 12, 12, 12]
+# Reflected inertia of each joint's drive, Franka's FR3 figures [kg m^2].
+REFLECTED_INERTIA = [0.605721456, 0.605721456, 0.462474144, 0.462474144,
+                     0.205544064, 0.205544064, 0.205544064]
 # Gaz et al. 2019 link masses [kg].
 MASSES = [4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522]
 
@@ -95,3 +99,38 @@ def test_link_masses_from_dynamic_identification(panda):
     for i in range(1, 8):
         body = panda.GetBodyByName(f"panda_link{i}")
         assert body.CalcSpatialInertiaInBodyFrame(context).IsPhysicallyValid()
+
+
+def test_each_drive_adds_its_reflected_inertia_to_its_joint(panda):
+    context = panda.CreateDefaultContext()
+    panda.SetPositions(context, [0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.7])
+    with_drives = panda.CalcMassMatrix(context)
+    for i in panda.GetJointActuatorIndices():
+        panda.get_joint_actuator(i).SetRotorInertia(context, 0.0)
+    links_only = panda.CalcMassMatrix(context)
+    assert np.allclose(with_drives - links_only, np.diag(REFLECTED_INERTIA), atol=1e-12)
+
+
+def test_a_toys_whole_momentum_at_the_basket_spins_no_joint_past_its_limit():
+    """The impulse p = m v of a 0.15 kg toy at 7 m/s, stopped at once at the basket
+    centre, changes the joint speeds by M^-1 J^T p: with the drives' inertia no joint
+    gets a quarter of its limit; the links alone would spin joint 6 past it."""
+    plant = MultibodyPlant(0.0)
+    add_robot(plant)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785])
+    basket_center = plant.GetFrameByName("basket_center")
+    J = plant.CalcJacobianTranslationalVelocity(
+        context, JacobianWrtVariable.kV, basket_center, [0, 0, 0],
+        plant.world_frame(), plant.world_frame())
+    axis = basket_center.CalcPoseInWorld(context).rotation().matrix()[:, 2]
+    impulse = 0.15 * 7.0 * -axis  # into the opening
+
+    def speed_change_ratio():
+        return np.abs(np.linalg.solve(plant.CalcMassMatrix(context), J.T @ impulse)) / V_MAX
+
+    assert speed_change_ratio().max() < 0.25
+    for i in plant.GetJointActuatorIndices():
+        plant.get_joint_actuator(i).SetRotorInertia(context, 0.0)
+    assert speed_change_ratio().max() > 1.0
