@@ -23,12 +23,9 @@ from drake_catch.learning.evaluation import localizer_metrics, predictor_metrics
 from drake_catch.learning.generate import generate_dataset
 from drake_catch.learning.localization_data import LocalizationDataConfig
 from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.learning.trajectory_data import (
-    TrajectoryDataConfig,
-    array_to_track,
-    prefix_samples,
-)
-from drake_catch.learning.weights import DEFAULT_WEIGHTS, load_weights
+from drake_catch.learning.trajectory_data import TrajectoryDataConfig, prefix_samples
+from drake_catch.networks.track_features import array_to_track
+from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m

@@ -26,7 +26,7 @@ from drake_catch.experiments.records import throw_record
 from drake_catch.files import write_text_atomically
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
-from drake_catch.learning.errors import WeightsError
+from drake_catch.networks.errors import WeightsError
 from drake_catch.recorded.command import add_command as add_evaluate_predictors_command
 from drake_catch.recorded.command import run_evaluate_predictors
 from drake_catch.scenario import (

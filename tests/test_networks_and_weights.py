@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import torch
 
-from drake_catch.learning.errors import WeightsError
-from drake_catch.learning.networks import LocalizerNet, PredictorNet
-from drake_catch.learning.weights import load_weights, save_weights
+from drake_catch.networks.architectures import LocalizerNet, PredictorNet
+from drake_catch.networks.errors import WeightsError
+from drake_catch.networks.weights import load_weights, save_weights
 
 
 def test_localizer_is_four_conv_pool_blocks_and_two_dense_layers_with_prelu():

@@ -14,8 +14,9 @@ from drake_catch.cli import main
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.evaluation import localizer_metrics, predictor_metrics
 from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.learning.trajectory_data import MAX_POINTS, prefix_samples, track_to_array
-from drake_catch.learning.weights import DEFAULT_WEIGHTS, load_weights
+from drake_catch.learning.trajectory_data import MAX_POINTS, prefix_samples
+from drake_catch.networks.track_features import track_to_array
+from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.world.aerodynamics import propagate_to_plane
 
 

@@ -10,7 +10,7 @@ from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import generate
 from drake_catch.learning.training import TrainingOptions, train_network
 from drake_catch.learning.trajectory_data import KIND, MAX_POINTS
-from drake_catch.learning.weights import load_weights
+from drake_catch.networks.weights import load_weights
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw

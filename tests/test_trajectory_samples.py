@@ -4,12 +4,14 @@ import numpy as np
 
 from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.learning.trajectory_data import (
-    FEATURES,
-    WINDOW,
     add_camera_noise,
-    array_to_track,
     augment_with_shifts,
     prefix_samples,
+)
+from drake_catch.networks.track_features import (
+    FEATURES,
+    WINDOW,
+    array_to_track,
     track_to_array,
     window_features,
 )

@@ -1,9 +1,5 @@
-"""Errors of the learned pipeline, importable without torch (the CLI reports them)."""
+"""Errors of the datasets, importable without torch (the CLI reports them)."""
 
 
 class DatasetError(ValueError):
     """A dataset folder that cannot be used; the message is one line naming the file."""
-
-
-class WeightsError(ValueError):
-    """A weights file that cannot be used; the message is one line naming the file."""

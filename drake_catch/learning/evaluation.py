@@ -14,8 +14,9 @@ import numpy as np
 import torch
 from pydrake.math import RigidTransform
 
-from drake_catch.learning.preprocess import network_input
-from drake_catch.learning.trajectory_data import PrefixSamples, array_to_track
+from drake_catch.learning.trajectory_data import PrefixSamples
+from drake_catch.networks.preprocess import network_input
+from drake_catch.networks.track_features import array_to_track
 from drake_catch.prediction.ballistic import ballistic_intercept
 
 

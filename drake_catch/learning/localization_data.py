@@ -25,9 +25,9 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_catch.contracts import Detection
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.preprocess import resize_frame
 from drake_catch.learning.render_rig import Environment, FrameRig, sample_environment
 from drake_catch.learning.shards import ShardPlan, sample_seed
+from drake_catch.networks.preprocess import resize_frame
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame

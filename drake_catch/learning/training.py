@@ -35,14 +35,15 @@ from drake_catch.learning.evaluation import (
     localizer_outputs,
     predictor_metrics,
 )
-from drake_catch.learning.preprocess import network_input
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import (
     add_camera_noise,
     augment_with_shifts,
     prefix_samples,
 )
-from drake_catch.learning.weights import build_network, load_weights, save_weights
+from drake_catch.networks.preprocess import network_input
+from drake_catch.networks.track_features import FEATURES, WINDOW
+from drake_catch.networks.weights import build_network, load_weights, save_weights
 from drake_catch.scenario import CameraConfig, PredictorConfig
 from drake_catch.sensors.mounting import camera_mount
 
@@ -161,7 +162,7 @@ class PredictorTask:
         self.test_samples = samples["test"]
         self.target_mean = samples["train"].targets.mean(axis=0).astype(np.float64)
         self.target_std = np.maximum(samples["train"].targets.std(axis=0), 1e-3)
-        self.input_shape = [trajectory_data.WINDOW, trajectory_data.FEATURES]
+        self.input_shape = [WINDOW, FEATURES]
         self.splits = {name: Split(torch.from_numpy(s.inputs), torch.from_numpy(
             ((s.targets - self.target_mean) / self.target_std).astype(np.float32)))
             for name, s in samples.items()}

@@ -20,15 +20,13 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from drake_catch.contracts import CAMERA_SENSORS, Detection, Sensor, Track
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import ShardPlan, sample_seed
+from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
 
 KIND = "trajectories"
-WINDOW = 10
-FEATURES = 5  # X, Y, Z, time since the window's first point, sensor flag
 MAX_POINTS = 256  # per stored track; 30 fps camera + 30 fps radar over 1.3 s < 100
 
 
@@ -46,29 +44,6 @@ class TrajectoryDataConfig:
 
     def split_sizes(self) -> dict[str, int]:
         return {"train": self.train, "validation": self.validation, "test": self.test}
-
-
-def track_to_array(track: Track) -> np.ndarray:
-    """(n, 5): capture time, X, Y, Z, sensor flag (camera 1, radar 0)."""
-    return np.array([(d.capture_time_s, *d.position_m, 1.0 if d.sensor in CAMERA_SENSORS else 0.0)
-                     for d in track.detections], dtype=np.float64).reshape(-1, 5)
-
-
-def array_to_track(points: np.ndarray) -> Track:
-    return Track(tuple(Detection(float(t), (float(x), float(y), float(z)),
-                                 Sensor.CAMERA if flag > 0.5 else Sensor.RADAR)
-                       for t, x, y, z, flag in points))
-
-
-def window_features(points: np.ndarray) -> np.ndarray:
-    """The network's (10, 5) input from a track's points (n, 5: t, X, Y, Z, flag)."""
-    last = points[-WINDOW:]
-    window = np.zeros((WINDOW, FEATURES), np.float32)
-    if len(last):
-        window[WINDOW - len(last):, :3] = last[:, 1:4]
-        window[WINDOW - len(last):, 3] = last[:, 0] - last[0, 0]
-        window[WINDOW - len(last):, 4] = last[:, 4]
-    return window
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """CnnLocalizer: the paper's learned localiser, a VGG16-style CNN on the RGB-D frame.
 
-The frame is resized to the network's input (drake_catch.learning.preprocess, the same
+The frame is resized to the network's input (drake_catch.networks.preprocess, the same
 code that made its training data); the network answers Piglet's position in the
 camera frame and whether it is in view. The position goes to the paper frame through
 the *believed* camera pose, as the colour filter's does, and carries the covariance
@@ -18,8 +18,8 @@ import torch
 from pydrake.math import RigidTransform
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
-from drake_catch.learning.preprocess import network_input, resize_frame
-from drake_catch.learning.weights import DEFAULT_WEIGHTS, WeightsError, load_weights
+from drake_catch.networks.preprocess import network_input, resize_frame
+from drake_catch.networks.weights import DEFAULT_WEIGHTS, WeightsError, load_weights
 from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame

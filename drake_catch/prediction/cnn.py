@@ -15,13 +15,8 @@ import torch
 
 from drake_catch.contracts import Track
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.trajectory_data import (
-    FEATURES,
-    WINDOW,
-    track_to_array,
-    window_features,
-)
-from drake_catch.learning.weights import DEFAULT_WEIGHTS, load_weights
+from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
+from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import PredictorConfig
 

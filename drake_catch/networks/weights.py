@@ -15,8 +15,8 @@ from pathlib import Path
 
 import torch
 
-from drake_catch.learning.errors import WeightsError
-from drake_catch.learning.networks import LocalizerNet, PredictorNet
+from drake_catch.networks.architectures import LocalizerNet, PredictorNet
+from drake_catch.networks.errors import WeightsError
 
 FORMAT = "drake-catch-weights"
 VERSION = 1
