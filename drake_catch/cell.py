@@ -82,6 +82,7 @@ from drake_catch.sensors.radar import RadarModel
 from drake_catch.sensors.render_scene import RenderScene, add_render_scene
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
+from drake_catch.world.basket_mount import MountReactionTorque
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
 from drake_catch.world.objects import OBJECTS
@@ -256,7 +257,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
             use_sampled_output_ports=False),
         builder)
     plant.set_name("plant")
-    instances = add_catching_cell_models(plant, scenario.throw.object)
+    instances = add_catching_cell_models(plant, scenario.throw.object, scenario.robot.basket_mount)
     robot, cell_instance = instances.robot, instances.cell
     plant.Finalize()
     _exclude_robot_collisions(plant, scene_graph, robot, cell_instance)
@@ -298,7 +299,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
 
     # The camera renders a twin of the cell on its own SceneGraph (sensors.render_scene).
     localizer = resolve_localizer(scenario)
-    render = (add_render_scene(builder, plant, scenario.throw.object)
+    render = (add_render_scene(builder, plant, scenario.throw.object, scenario.robot.basket_mount)
               if localizer in CAMERA_LOCALIZERS else None)
 
     # The thrower, seen by the sensors (geometry only).
@@ -436,8 +437,17 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     builder.Connect(plant.get_state_output_port(robot.panda), judge.GetInputPort("panda_state"))
     builder.Connect(goal_port, judge.GetInputPort("intercept"))
     builder.Connect(piglet_contact.get_output_port(), judge.GetInputPort("piglet_contact"))
-    builder.Connect(plant.get_generalized_contact_forces_output_port(robot.panda),
-                    judge.GetInputPort("panda_external_torque"))
+    contact_torque = plant.get_generalized_contact_forces_output_port(robot.panda)
+    if scenario.robot.basket_mount.kind == "sprung":
+        # The arm feels the rail's spring and damper, not the contact itself.
+        reaction = builder.AddNamedSystem("mount_reaction_torque", MountReactionTorque(
+            plant, robot.panda, robot.basket))
+        builder.Connect(contact_torque, reaction.GetInputPort("contact_torque"))
+        builder.Connect(plant.get_state_output_port(), reaction.GetInputPort("plant_state"))
+        builder.Connect(plant.get_generalized_acceleration_output_port(robot.basket),
+                        reaction.GetInputPort("rail_acceleration"))
+        contact_torque = reaction.GetOutputPort("external_torque")
+    builder.Connect(contact_torque, judge.GetInputPort("panda_external_torque"))
 
     if agent is not None:
         observation = builder.AddNamedSystem("agent_observation", AgentObservation(

@@ -15,6 +15,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from drake_catch.frames import GRAVITY_M_S2
 from drake_catch.world.objects import OBJECTS
 
 
@@ -84,6 +85,29 @@ class AerodynamicsConfig:
     reference_area_m2: float = 0.015
 
 
+# The sprung basket's moving cup, as in models/basket_sprung.sdf [kg].
+SPRUNG_CUP_MASS_KG = 0.2
+# Its preload must hold it at the stop against its weight and Franka's 13 m/s^2 [N].
+MIN_MOUNT_PRELOAD_N = SPRUNG_CUP_MASS_KG * (GRAVITY_M_S2 + 13.0)
+BASKET_MOUNTS = ("rigid", "sprung")
+
+
+@dataclass
+class BasketMountConfig:
+    """How the cup sits on the flange: rigid (the paper's) or sprung (ours).
+
+    Sprung: the cup slides 8 cm along its axis on a rail, pressed against a stop by a
+    spring with this preload, and a damper (drake_catch/world/basket_mount.py). The
+    defaults keep the force on the arm under 30 N for a 7 m/s Piglet (the lumped model
+    of tests/test_basket_mount.py).
+    """
+
+    kind: str = "rigid"
+    stiffness_n_per_m: float = 100.0
+    preload_n: float = 5.0
+    damping_n_s_per_m: float = 8.0
+
+
 @dataclass
 class RobotConfig:
     """Where the basket waits, and how it faces the throw."""
@@ -97,6 +121,7 @@ class RobotConfig:
     # the middle of its range) or agile (the basket moves fastest in the plane under
     # the joint limits; control/home_pose.py, control/reach.py).
     posture: str = "centred"
+    basket_mount: BasketMountConfig = field(default_factory=BasketMountConfig)
 
 
 @dataclass
@@ -734,6 +759,19 @@ def _validate_collision_behavior(c: CollisionBehaviorConfig, where: str) -> None
                  f"each at least its lower_{kind}_thresholds value {lower}", upper)
 
 
+def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
+    key = "robot.basket_mount"
+    _require_choice(mount.kind, BASKET_MOUNTS, where, f"{key}.kind")
+    _require(math.isfinite(mount.stiffness_n_per_m) and mount.stiffness_n_per_m > 0, where,
+             f"{key}.stiffness_n_per_m", "a positive number", mount.stiffness_n_per_m)
+    _require(math.isfinite(mount.damping_n_s_per_m) and mount.damping_n_s_per_m >= 0, where,
+             f"{key}.damping_n_s_per_m", "a number >= 0", mount.damping_n_s_per_m)
+    _require(math.isfinite(mount.preload_n) and mount.preload_n >= MIN_MOUNT_PRELOAD_N, where,
+             f"{key}.preload_n", f"at least {MIN_MOUNT_PRELOAD_N:.2f} N (the "
+             f"{SPRUNG_CUP_MASS_KG} kg cup's weight plus Franka's 13 m/s^2, so that it stays at "
+             "its stop while the arm moves)", mount.preload_n)
+
+
 def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     """Checks ranges the YAML types cannot express; raises ScenarioError."""
     _require(s.seed >= 0, where, "seed", "a non-negative integer", s.seed)
@@ -805,6 +843,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     _require(len(s.robot.home_xy_m) == 2, where, "robot.home_xy_m", "two numbers [X, Y]",
              s.robot.home_xy_m)
     _require_choice(s.robot.posture, POSTURES, where, "robot.posture")
+    _validate_basket_mount(s.robot.basket_mount, where)
     _require(0.0 <= s.robot.basket_tilt_deg <= 80.0, where, "robot.basket_tilt_deg",
              "0 to 80 degrees from vertical", s.robot.basket_tilt_deg)
     _require_choice(s.predictor.name, PREDICTORS, where, "predictor.name")

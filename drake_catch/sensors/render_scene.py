@@ -20,6 +20,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
+from drake_catch.scenario import BasketMountConfig
 from drake_catch.world.models import add_catching_cell_models
 
 
@@ -33,17 +34,18 @@ class RenderScene:
 
 
 def add_render_scene(builder: DiagramBuilder, plant: MultibodyPlant,
-                     thrown_object: str = "piglet") -> RenderScene:
+                     thrown_object: str = "piglet",
+                     mount: BasketMountConfig | None = None) -> RenderScene:
     """Adds the render SceneGraph, posed from `plant`'s state.
 
     `plant` must hold the models of `add_catching_cell_models` (with this thrown
-    object) and nothing else.
+    object and basket mount) and nothing else.
     """
     scene_graph = builder.AddNamedSystem("render_scene_graph", SceneGraph())
     twin = MultibodyPlant(time_step=0.0)  # geometry and kinematics only; never stepped
     twin.set_name("render_twin")
     twin.RegisterAsSourceForSceneGraph(scene_graph)
-    add_catching_cell_models(twin, thrown_object)
+    add_catching_cell_models(twin, thrown_object, mount)
     twin.Finalize()
     if (twin.num_bodies() != plant.num_bodies()
             or twin.num_multibody_states() != plant.num_multibody_states()):

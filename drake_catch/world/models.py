@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
@@ -12,9 +13,13 @@ from pydrake.multibody.tree import ModelInstanceIndex
 
 from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
 
+if TYPE_CHECKING:  # scenario imports this module (through world.objects)
+    from drake_catch.scenario import BasketMountConfig
+
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 PANDA_URDF = MODELS_DIR / "panda_arm.urdf"
 BASKET_SDF = MODELS_DIR / "basket.sdf"
+SPRUNG_BASKET_SDF = MODELS_DIR / "basket_sprung.sdf"
 PIGLET_SDF = MODELS_DIR / "piglet.sdf"
 CELL_SDF = MODELS_DIR / "cell.sdf"
 
@@ -28,11 +33,20 @@ class RobotInstances:
     basket: ModelInstanceIndex
 
 
-def add_robot(plant: MultibodyPlant) -> RobotInstances:
-    """The Panda on its pedestal with the basket welded to the flange (panda_link8)."""
+def add_robot(plant: MultibodyPlant, mount: BasketMountConfig | None = None) -> RobotInstances:
+    """The Panda on its pedestal with the basket on the flange (panda_link8).
+
+    The basket is rigid unless `mount.kind` is sprung (world/basket_mount.py); the
+    controller's own model of the arm is always the rigid one.
+    """
     parser = Parser(plant)
     panda = parser.AddModels(str(PANDA_URDF))[0]
-    basket = parser.AddModels(str(BASKET_SDF))[0]
+    sprung = mount is not None and mount.kind == "sprung"
+    basket = parser.AddModels(str(SPRUNG_BASKET_SDF if sprung else BASKET_SDF))[0]
+    if sprung:
+        from drake_catch.world.basket_mount import add_mount_spring
+
+        add_mount_spring(plant, basket, mount)
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("panda_link0", panda),
                      RigidTransform(ROBOT_BASE_IN_WORLD_M))
     plant.WeldFrames(plant.GetFrameByName("panda_link8", panda),
@@ -62,13 +76,13 @@ class CellInstances:
     cell: ModelInstanceIndex
 
 
-def add_catching_cell_models(plant: MultibodyPlant,
-                             thrown_object: str = "piglet") -> CellInstances:
+def add_catching_cell_models(plant: MultibodyPlant, thrown_object: str = "piglet",
+                             mount: BasketMountConfig | None = None) -> CellInstances:
     """Robot, the thrown object (Piglet unless named) and the static cell, in this order.
 
     Two plants loaded with it, with the same object, have the same bodies, body indices
     (render labels) and state layout.
     """
-    robot = add_robot(plant)
+    robot = add_robot(plant, mount)
     thrown = add_thrown_object(plant, thrown_object)
     return CellInstances(robot=robot, thrown_object=thrown, cell=add_cell(plant))
