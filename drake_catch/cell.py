@@ -445,7 +445,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         builder.Connect(contact_torque, reaction.GetInputPort("contact_torque"))
         builder.Connect(plant.get_state_output_port(), reaction.GetInputPort("plant_state"))
         builder.Connect(plant.get_generalized_acceleration_output_port(robot.basket),
-                        reaction.GetInputPort("rail_acceleration"))
+                        reaction.GetInputPort("mount_acceleration"))
         contact_torque = reaction.GetOutputPort("external_torque")
     builder.Connect(contact_torque, judge.GetInputPort("panda_external_torque"))
 

@@ -85,10 +85,10 @@ class AerodynamicsConfig:
     reference_area_m2: float = 0.015
 
 
-# The sprung basket's moving cup, as in models/basket_sprung.sdf [kg].
-SPRUNG_CUP_MASS_KG = 0.2
-# Its preload must hold it at the stop against its weight and Franka's 13 m/s^2 [N].
-MIN_MOUNT_PRELOAD_N = SPRUNG_CUP_MASS_KG * (GRAVITY_M_S2 + 13.0)
+# The sprung basket's cup and carriage, as in models/basket_sprung.sdf [kg].
+SPRUNG_MOVING_MASS_KG = 0.2
+# The preload must hold them at the stop against their weight and Franka's 13 m/s^2 [N].
+MIN_MOUNT_PRELOAD_N = SPRUNG_MOVING_MASS_KG * (GRAVITY_M_S2 + 13.0)
 BASKET_MOUNTS = ("rigid", "sprung")
 
 
@@ -96,16 +96,19 @@ BASKET_MOUNTS = ("rigid", "sprung")
 class BasketMountConfig:
     """How the cup sits on the flange: rigid (the paper's) or sprung (ours).
 
-    Sprung: the cup slides 8 cm along its axis on a rail, pressed against a stop by a
-    spring with this preload, and a damper (drake_catch/world/basket_mount.py). The
-    defaults keep the force on the arm under 30 N for a 7 m/s Piglet (the lumped model
-    of tests/test_basket_mount.py).
+    Sprung: the cup's carriage slides 8 cm along the cup's axis on a rail, pressed
+    against a stop by a spring with this preload, with a damper; across the axis the
+    cup floats on the carriage on springs and dampers (drake_catch/world/basket_mount.py).
     """
 
     kind: str = "rigid"
+    # Along the axis: the rail's spring [N/m], its preload at the stop [N], its damper.
     stiffness_n_per_m: float = 100.0
     preload_n: float = 5.0
     damping_n_s_per_m: float = 8.0
+    # Across the axis: the cup on the carriage [N/m], [N s/m].
+    lateral_stiffness_n_per_m: float = 300.0
+    lateral_damping_n_s_per_m: float = 8.0
 
 
 @dataclass
@@ -762,14 +765,18 @@ def _validate_collision_behavior(c: CollisionBehaviorConfig, where: str) -> None
 def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
     key = "robot.basket_mount"
     _require_choice(mount.kind, BASKET_MOUNTS, where, f"{key}.kind")
-    _require(math.isfinite(mount.stiffness_n_per_m) and mount.stiffness_n_per_m > 0, where,
-             f"{key}.stiffness_n_per_m", "a positive number", mount.stiffness_n_per_m)
-    _require(math.isfinite(mount.damping_n_s_per_m) and mount.damping_n_s_per_m >= 0, where,
-             f"{key}.damping_n_s_per_m", "a number >= 0", mount.damping_n_s_per_m)
+    for name in ("stiffness_n_per_m", "lateral_stiffness_n_per_m"):
+        value = getattr(mount, name)
+        _require(math.isfinite(value) and value > 0, where, f"{key}.{name}", "a positive number",
+                 value)
+    for name in ("damping_n_s_per_m", "lateral_damping_n_s_per_m"):
+        value = getattr(mount, name)
+        _require(math.isfinite(value) and value >= 0, where, f"{key}.{name}", "a number >= 0",
+                 value)
     _require(math.isfinite(mount.preload_n) and mount.preload_n >= MIN_MOUNT_PRELOAD_N, where,
              f"{key}.preload_n", f"at least {MIN_MOUNT_PRELOAD_N:.2f} N (the "
-             f"{SPRUNG_CUP_MASS_KG} kg cup's weight plus Franka's 13 m/s^2, so that it stays at "
-             "its stop while the arm moves)", mount.preload_n)
+             f"{SPRUNG_MOVING_MASS_KG} kg cup and carriage's weight plus Franka's 13 m/s^2, so "
+             "that they stay at the stop while the arm moves)", mount.preload_n)
 
 
 def validate_scenario(s: Scenario, where: str = "scenario") -> None:

@@ -1,48 +1,78 @@
-"""The sprung basket (ours): the cup slides on a rail along its axis, on a spring and a damper.
+"""The sprung basket (ours): the cup gives way on springs and dampers instead of the arm.
 
 A rigid cup stops a 0.15 kg toy at 5-7 m/s over the toy's own few centimetres, with
-150-250 N that the arm meets at once: five times Franka's 40 N reflex threshold. On a
-rail the 0.2 kg cup gives way instead. A preloaded spring presses it against a stop
-(so it does not rattle while the arm accelerates), a linear damper takes the energy,
-and the arm feels only the spring and damper force, preload + k x + c xdot, over the
-stroke (models/tools/make_models.py: 8 cm). These are design values, ours, sized by
-the lumped model in tests/test_basket_mount.py, not a product's datasheet.
+150-250 N that the arm meets at once: four to six times Franka's 40 N reflex threshold.
+Sprung, the cup's carriage slides along the cup's axis on an 8 cm rail, pressed against
+a stop by a preloaded spring (so that it stays put while the arm accelerates) and
+braked by a damper; across the axis the cup floats on the carriage on a softer spring
+and a damper, for the toy's hits on the wall. The arm then feels the springs and
+dampers, not the contact. These are design values, ours, sized with the lumped model
+in tests/test_basket_mount.py, not a product's datasheet.
 
 `MountReactionTorque` turns the plant's contact forces into what Franka's joint torque
-sensors would report with such a cup: its model knows the cup as rigid at the stop, so
-the cup's own acceleration along the rail, M_arm,rail * q''_rail, is felt too.
+sensors would report with such a cup: Franka's model knows the cup as rigid at its
+rest, so the arm also feels the mount's own accelerations, M[arm, mount] * v'_mount.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import ModelInstanceIndex, PrismaticSpring
+from pydrake.multibody.tree import (
+    FixedOffsetFrame,
+    LinearBushingRollPitchYaw,
+    ModelInstanceIndex,
+    PlanarJoint,
+    PrismaticSpring,
+)
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_catch.scenario import BasketMountConfig
 
-MOUNT_JOINT = "basket_mount"
+RAIL_JOINT = "basket_mount"
+FLOAT_JOINT = "basket_float"
+# The cup's axis in the links' frames: x, at this height above the flange face [m]
+# (models/tools/make_models.py, BASKET_AXIS_OFFSET_M).
+_AXIS_ORIGIN_M = (0.0, 0.0, 0.10)
+# The cup may turn about its own axis (it is round); a weak spring keeps it from
+# wandering [N m/rad], a damper [N m s/rad].
+_SPIN_STIFFNESS = 0.05
+_SPIN_DAMPING = 0.005
 
 
-def add_mount_spring(plant: MultibodyPlant, basket: ModelInstanceIndex,
+def add_sprung_mount(plant: MultibodyPlant, basket: ModelInstanceIndex,
                      config: BasketMountConfig) -> None:
-    """The rail's damper and its preloaded spring (before Finalize)."""
-    joint = plant.GetJointByName(MOUNT_JOINT, basket)
-    joint.set_default_damping(config.damping_n_s_per_m)
+    """The rail's spring and damper, and the cup's floating joint on the carriage."""
+    rail = plant.GetJointByName(RAIL_JOINT, basket)
+    rail.set_default_damping(config.damping_n_s_per_m)
     # The spring's free length lies preload / k beyond the stop, so at the stop it
-    # pushes the cup outward with the preload.
+    # pushes the carriage outward with the preload.
     plant.AddForceElement(PrismaticSpring(
-        joint, -config.preload_n / config.stiffness_n_per_m, config.stiffness_n_per_m))
+        rail, -config.preload_n / config.stiffness_n_per_m, config.stiffness_n_per_m))
+    # Planar joint frames: z along the cup's axis (the links' x).
+    X_axis = RigidTransform(RotationMatrix.MakeYRotation(np.pi / 2), _AXIS_ORIGIN_M)
+    carriage = plant.GetBodyByName("basket_carriage", basket)
+    cup = plant.GetBodyByName("basket_cup", basket)
+    on_carriage = plant.AddFrame(FixedOffsetFrame("cup_seat", carriage.body_frame(), X_axis))
+    on_cup = plant.AddFrame(FixedOffsetFrame("cup_axis", cup.body_frame(), X_axis))
+    c = config.lateral_damping_n_s_per_m
+    plant.AddJoint(PlanarJoint(FLOAT_JOINT, on_carriage, on_cup, damping=[c, c, _SPIN_DAMPING]))
+    k = config.lateral_stiffness_n_per_m
+    plant.AddForceElement(LinearBushingRollPitchYaw(
+        on_carriage, on_cup, torque_stiffness_constants=[0.0, 0.0, _SPIN_STIFFNESS],
+        torque_damping_constants=[0.0, 0.0, 0.0], force_stiffness_constants=[k, k, 0.0],
+        force_damping_constants=[0.0, 0.0, 0.0]))
 
 
 class MountReactionTorque(LeafSystem):
     """The arm's external joint torques with a sprung cup, as Franka's sensors see them.
 
     In: `contact_torque`, the contact forces' generalized forces on the arm (J^T F, as if
-    the cup were rigid), `plant_state` (the whole plant) and `rail_acceleration`. Out:
-    `external_torque` = contact_torque - M[arm, rail] * q''_rail (Coriolis terms of the
-    rail's speed, under 1 N at the catch's speeds, are left out).
+    the cup were rigid), `plant_state` (the whole plant) and `mount_acceleration` (the
+    basket model's generalized accelerations). Out: `external_torque` = contact_torque -
+    M[arm, mount] * v'_mount. Coriolis terms of the mount's own speeds (under 1 N at
+    the catch's speeds) are left out.
     """
 
     def __init__(self, plant: MultibodyPlant, panda: ModelInstanceIndex,
@@ -50,23 +80,29 @@ class MountReactionTorque(LeafSystem):
         super().__init__()
         self._plant = plant
         self._context = plant.CreateDefaultContext()
-        joint = plant.GetJointByName(MOUNT_JOINT, basket)
-        self._rail = joint.velocity_start()
-        self._arm = np.array([plant.get_joint(j).velocity_start()
-                              for j in plant.GetJointIndices(panda)
-                              if plant.get_joint(j).num_velocities() == 1])
+        self._arm = _velocity_indices(plant, panda)
+        self._mount = _velocity_indices(plant, basket)
         self._contact = self.DeclareVectorInputPort("contact_torque", len(self._arm))
         self._state = self.DeclareVectorInputPort(
             "plant_state", plant.num_positions() + plant.num_velocities())
-        self._acceleration = self.DeclareVectorInputPort("rail_acceleration", 1)
+        self._acceleration = self.DeclareVectorInputPort("mount_acceleration", len(self._mount))
         self.DeclareVectorOutputPort("external_torque", len(self._arm), self._calc)
 
     def coupling(self, state: np.ndarray) -> np.ndarray:
-        """M[arm, rail]: the arm's generalized force per unit rail acceleration."""
+        """M[arm, mount]: the arm's generalized forces per unit mount acceleration."""
         self._plant.SetPositionsAndVelocities(self._context, state)
-        return self._plant.CalcMassMatrix(self._context)[self._arm, self._rail]
+        return self._plant.CalcMassMatrix(self._context)[np.ix_(self._arm, self._mount)]
 
     def _calc(self, context, output: BasicVector) -> None:
-        rail = float(self._acceleration.Eval(context)[0])
+        acceleration = self._acceleration.Eval(context)
         output.SetFromVector(self._contact.Eval(context)
-                             - self.coupling(self._state.Eval(context)) * rail)
+                             - self.coupling(self._state.Eval(context)) @ acceleration)
+
+
+def _velocity_indices(plant: MultibodyPlant, instance: ModelInstanceIndex) -> np.ndarray:
+    """The plant's velocity indices of a model instance's joints, in order."""
+    indices = []
+    for j in plant.GetJointIndices(instance):
+        joint = plant.get_joint(j)
+        indices += range(joint.velocity_start(), joint.velocity_start() + joint.num_velocities())
+    return np.array(sorted(indices), dtype=int)

@@ -44,9 +44,9 @@ def add_robot(plant: MultibodyPlant, mount: BasketMountConfig | None = None) -> 
     sprung = mount is not None and mount.kind == "sprung"
     basket = parser.AddModels(str(SPRUNG_BASKET_SDF if sprung else BASKET_SDF))[0]
     if sprung:
-        from drake_catch.world.basket_mount import add_mount_spring
+        from drake_catch.world.basket_mount import add_sprung_mount
 
-        add_mount_spring(plant, basket, mount)
+        add_sprung_mount(plant, basket, mount)
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("panda_link0", panda),
                      RigidTransform(ROBOT_BASE_IN_WORLD_M))
     plant.WeldFrames(plant.GetFrameByName("panda_link8", panda),

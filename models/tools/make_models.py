@@ -283,33 +283,43 @@ def make_basket_sdf() -> str:
     )
 
 
-# The sprung basket (ours, `robot.basket_mount: sprung`): the same cup slides along its
-# axis on a rail behind it, pressed against a stop by a preloaded spring, with a
-# damper; the bracket's stem sits a stroke further back. The joint's limits, damping
-# and spring come from the scenario (drake_catch/world/basket_mount.py).
-SPRUNG_CUP_MASS_KG = 0.2
+# The sprung basket (ours, `robot.basket_mount: sprung`): the same cup on a carriage
+# that slides along the cup's axis on a rail behind it, pressed against a stop by a
+# preloaded spring, with a damper; the cup floats on the carriage across the axis on
+# springs and dampers (a planar joint added in code). The bracket's stem sits a stroke
+# further back. Limits, springs and dampers: drake_catch/world/basket_mount.py, from
+# the scenario.
+SPRUNG_CARRIAGE_MASS_KG = 0.05
+SPRUNG_CUP_MASS_KG = 0.15
 SPRUNG_STROKE_M = 0.08
 
 
+def _small_inertial(mass_kg: float, x_m: float, z_m: float) -> str:
+    return (f"      <inertial><pose>{x_m:.4f} 0 {z_m:.4f} 0 0 0</pose><mass>{mass_kg:.3g}</mass>"
+            "<inertia><ixx>1e-5</ixx><iyy>1e-5</iyy><izz>1e-5</izz>"
+            "<ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n")
+
+
 def make_sprung_basket_sdf() -> str:
-    """Bracket (link `basket`, welded to the flange) and cup (`basket_cup`) on a rail."""
-    bracket_mass = BASKET_MASS_KG - SPRUNG_CUP_MASS_KG
+    """Bracket (link `basket`, welded to the flange), carriage on the rail, and cup."""
+    bracket_mass = BASKET_MASS_KG - SPRUNG_CARRIAGE_MASS_KG - SPRUNG_CUP_MASS_KG
     return (
         _SDF_HEAD + '  <model name="basket">\n'
         "    <!-- The bracket's link frame is the flange's (panda_link8). -->\n"
         '    <link name="basket">\n'
-        f"      <inertial><pose>{-0.015 - SPRUNG_STROKE_M} 0 0.06 0 0 0</pose>"
-        f"<mass>{bracket_mass:.3g}</mass><inertia><ixx>1e-4</ixx><iyy>1e-4</iyy><izz>1e-4</izz>"
-        "<ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n"
+        + _small_inertial(bracket_mass, -0.015 - SPRUNG_STROKE_M, 0.06)
         + "".join(_bracket_shapes(SPRUNG_STROKE_M))
+        + "    </link>\n"
+        '    <link name="basket_carriage">\n'
+        + _small_inertial(SPRUNG_CARRIAGE_MASS_KG, 0.0, BASKET_AXIS_OFFSET_M)
         + "    </link>\n"
         '    <link name="basket_cup">\n'
         + _cup_inertial(SPRUNG_CUP_MASS_KG)
         + "".join(_cup_shapes())
         + "    </link>\n"
-        "    <!-- Positive: the cup pushed into its rail, from the stop at 0. -->\n"
+        "    <!-- Positive: the carriage pushed into its rail, from the stop at 0. -->\n"
         '    <joint name="basket_mount" type="prismatic">\n'
-        "      <parent>basket</parent><child>basket_cup</child>\n"
+        "      <parent>basket</parent><child>basket_carriage</child>\n"
         "      <axis><xyz>-1 0 0</xyz>"
         f"<limit><lower>0</lower><upper>{SPRUNG_STROKE_M}</upper><effort>0</effort></limit>"
         "</axis>\n"
