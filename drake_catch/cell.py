@@ -82,7 +82,7 @@ from drake_catch.sensors.radar import RadarModel
 from drake_catch.sensors.render_scene import RenderScene, add_render_scene
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.air_drag import AirDrag
-from drake_catch.world.basket_mount import MountReactionTorque
+from drake_catch.world.basket_mount import MountReactionTorque, RailReboundDamper
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
 from drake_catch.world.objects import OBJECTS
@@ -447,6 +447,11 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
         builder.Connect(plant.get_generalized_acceleration_output_port(robot.basket),
                         reaction.GetInputPort("mount_acceleration"))
         contact_torque = reaction.GetOutputPort("external_torque")
+        rebound = builder.AddNamedSystem("rail_rebound_damper", RailReboundDamper(
+            plant, robot.basket, scenario.robot.basket_mount))
+        builder.Connect(plant.get_state_output_port(), rebound.GetInputPort("plant_state"))
+        builder.Connect(rebound.GetOutputPort("generalized_force"),
+                        plant.get_applied_generalized_force_input_port())
     builder.Connect(contact_torque, judge.GetInputPort("panda_external_torque"))
 
     if agent is not None:

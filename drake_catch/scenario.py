@@ -106,6 +106,9 @@ class BasketMountConfig:
     stiffness_n_per_m: float = 100.0
     preload_n: float = 5.0
     damping_n_s_per_m: float = 8.0
+    # Its return (rebound) damping, stiffer, so that the carriage does not strike the
+    # stop on its way back [N s/m].
+    rebound_damping_n_s_per_m: float = 40.0
     # Across the axis: the cup on the carriage [N/m], [N s/m].
     lateral_stiffness_n_per_m: float = 300.0
     lateral_damping_n_s_per_m: float = 8.0
@@ -769,10 +772,14 @@ def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
         value = getattr(mount, name)
         _require(math.isfinite(value) and value > 0, where, f"{key}.{name}", "a positive number",
                  value)
-    for name in ("damping_n_s_per_m", "lateral_damping_n_s_per_m"):
+    for name in ("damping_n_s_per_m", "rebound_damping_n_s_per_m", "lateral_damping_n_s_per_m"):
         value = getattr(mount, name)
         _require(math.isfinite(value) and value >= 0, where, f"{key}.{name}", "a number >= 0",
                  value)
+    _require(mount.rebound_damping_n_s_per_m >= mount.damping_n_s_per_m, where,
+             f"{key}.rebound_damping_n_s_per_m",
+             f"at least {key}.damping_n_s_per_m ({mount.damping_n_s_per_m})",
+             mount.rebound_damping_n_s_per_m)
     _require(math.isfinite(mount.preload_n) and mount.preload_n >= MIN_MOUNT_PRELOAD_N, where,
              f"{key}.preload_n", f"at least {MIN_MOUNT_PRELOAD_N:.2f} N (the "
              f"{SPRUNG_MOVING_MASS_KG} kg cup and carriage's weight plus Franka's 13 m/s^2, so "

@@ -65,6 +65,36 @@ def add_sprung_mount(plant: MultibodyPlant, basket: ModelInstanceIndex,
         force_damping_constants=[0.0, 0.0, 0.0]))
 
 
+class RailReboundDamper(LeafSystem):
+    """The rail damper's rebound side, stiffer than its compression side.
+
+    Like a shock absorber's, it damps the return more (config.rebound_damping_n_s_per_m
+    against damping_n_s_per_m), so the carriage comes back to its stop slowly instead
+    of striking it.
+
+    In: `plant_state`. Out: `generalized_force`, the plant's applied generalized force
+    (the extra rebound damping on the rail's coordinate, zero elsewhere).
+    """
+
+    def __init__(self, plant: MultibodyPlant, basket: ModelInstanceIndex,
+                 config: BasketMountConfig):
+        super().__init__()
+        rail = plant.GetJointByName(RAIL_JOINT, basket)
+        self._rail_v = plant.num_positions() + rail.velocity_start()
+        self._extra = config.rebound_damping_n_s_per_m - config.damping_n_s_per_m
+        self._rail_index = rail.velocity_start()
+        self._n = plant.num_velocities()
+        self._state = self.DeclareVectorInputPort(
+            "plant_state", plant.num_positions() + plant.num_velocities())
+        self.DeclareVectorOutputPort("generalized_force", self._n, self._calc)
+
+    def _calc(self, context, output: BasicVector) -> None:
+        speed = float(self._state.Eval(context)[self._rail_v])
+        force = np.zeros(self._n)
+        force[self._rail_index] = -self._extra * min(speed, 0.0)
+        output.SetFromVector(force)
+
+
 class MountReactionTorque(LeafSystem):
     """The arm's external joint torques with a sprung cup, as Franka's sensors see them.
 
