@@ -64,6 +64,17 @@ def test_yaml_overrides_and_round_trip(tmp_path):
     ("controller:\n  cushion:\n    acceleration_m_s2: 20.0\n",
      "controller.cushion.acceleration_m_s2 = 20.0, expected a positive number at most "
      "controller.max_acceleration_m_s2 (13.0)"),
+    ("robot:\n  basket_mount:\n    kind: springy\n",
+     "robot.basket_mount.kind = 'springy', expected one of rigid, sprung"),
+    ("robot:\n  basket_mount:\n    stiffness_n_per_m: -100.0\n",
+     "robot.basket_mount.stiffness_n_per_m = -100.0, expected a positive number"),
+    ("robot:\n  basket_mount:\n    lateral_damping_n_s_per_m: .nan\n",
+     "robot.basket_mount.lateral_damping_n_s_per_m = nan, expected a number >= 0"),
+    ("robot:\n  basket_mount:\n    preload_n: 2.0\n",
+     "robot.basket_mount.preload_n = 2.0, expected at least 4.56 N"),
+    ("robot:\n  basket_mount:\n    rebound_damping_n_s_per_m: 4.0\n",
+     "robot.basket_mount.rebound_damping_n_s_per_m = 4.0, expected at least "
+     "robot.basket_mount.damping_n_s_per_m (8.0)"),
     ("judge:\n  timeout_s: 3e0\n",
      "judge.timeout_s = '3e0', expected a number (YAML reads 3e0 as text: write it with a "
      "dot and a signed exponent, such as 1.0e+9)"),
