@@ -94,14 +94,18 @@ BASKET_MOUNTS = ("rigid", "sprung")
 
 @dataclass
 class BasketMountConfig:
-    """How the cup sits on the flange: rigid (the paper's) or sprung (ours).
+    """How the cup sits on the flange: sprung (ours, the default) or rigid (the paper's).
+
+    Rigid, every catch's impact (150-330 N) breaks Franka's 40 N reflex threshold; on
+    the tuning block the sprung cup caught more (oracle 40 against 39, colour + EKF 35
+    against 31 of 39) and no catch broke a threshold.
 
     Sprung: the cup's carriage slides 8 cm along the cup's axis on a rail, pressed
     against a stop by a spring with this preload, with a damper; across the axis the
     cup floats on the carriage on springs and dampers (drake_catch/world/basket_mount.py).
     """
 
-    kind: str = "rigid"
+    kind: str = "sprung"
     # Along the axis: the rail's spring [N/m], its preload at the stop [N], its damper.
     stiffness_n_per_m: float = 100.0
     preload_n: float = 5.0

@@ -93,17 +93,35 @@ def test_same_seed_same_outcome(default_cell):
     assert a == b
 
 
-def test_at_the_ros2_collision_thresholds_an_oracle_catch_ends_in_a_reflex():
-    """The default scenario keeps Franka's safety layer on at the ROS 2 driver's thresholds:
+def rigid_basket(scenario: Scenario) -> Scenario:
+    scenario.robot.basket_mount.kind = "rigid"
+    return scenario
+
+
+def test_at_the_ros2_collision_thresholds_a_rigid_basket_catch_ends_in_a_reflex():
+    """Franka's safety layer at the ROS 2 driver's thresholds, with the paper's rigid cup:
     Piglet's impact (over 90 N against the 40 N force threshold) stops the arm at once.
     With the safety layer off the same throw is caught, and the violation is recorded."""
-    on = build_cell(Scenario())
+    on = build_cell(rigid_basket(Scenario()))
     throw = on.sample_throw(5.12, 100)
     result = on.simulate(throw).outcome
     assert result.outcome == "reflex" and not result.caught
     assert result.safety_violation_kind in ("joint_torque", "cartesian_force")
     assert result.decided_time_s == result.safety_violation_time_s
     assert 0.0 <= result.safety_violation_time_s - result.first_contact_time_s < 0.05
-    assert max(result.peak_external_wrench[:3]) > 90.0
-    off = build_cell(without_robot_safety(Scenario())).simulate(throw).outcome
+    assert max(np.abs(result.peak_external_wrench[:3])) > 40.0  # up to the reflex
+    off = build_cell(without_robot_safety(rigid_basket(Scenario()))).simulate(throw).outcome
     assert off.caught and off.safety_violation_time_s == result.safety_violation_time_s
+    assert max(np.abs(off.peak_external_wrench[:3])) > 90.0  # the whole impact
+
+
+def test_the_default_sprung_basket_catches_within_the_ros2_thresholds():
+    """The default cell (sprung basket, safety layer on at the ROS 2 thresholds): the
+    oracle's catches end caught, not in a reflex, the force on the arm well under 40 N
+    (tuning block: 19 N median, 22 N p95)."""
+    cell = build_cell(Scenario())
+    outcomes = [cell.simulate(cell.sample_throw(distance, seed)).outcome
+                for distance in FLIGHT_TIME_RANGES for seed in range(100, 105)]
+    assert sum(o.caught for o in outcomes) >= 9, [o.outcome for o in outcomes]
+    assert not any(o.outcome == "reflex" for o in outcomes)
+    assert max(max(np.abs(o.peak_external_wrench[:3])) for o in outcomes) < 32.0
