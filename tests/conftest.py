@@ -13,8 +13,9 @@ def without_robot_safety(scenario: Scenario) -> Scenario:
 
     Perception, prediction and the arm are tested on whether the toy ends at rest in the
     basket; whether a Panda at the ROS 2 driver's collision thresholds survives the impact
-    (it does not: the impact force is 3-5 times the 40 N threshold) is tested in
-    test_robot_safety.py, test_judge.py and test_closed_loop.py.
+    (with the default sprung basket it does; with the paper's rigid cup the impact is 3-5
+    times the 40 N threshold) is tested in test_robot_safety.py, test_judge.py,
+    test_basket_mount.py and test_closed_loop.py.
     """
     scenario.judge.robot_safety = False
     return scenario
