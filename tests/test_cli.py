@@ -207,5 +207,6 @@ def test_the_robot_safety_example_judges_one_throw_three_ways():
                             timeout=600)
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
-    assert [line.split()[0] for line in lines] == ["ROS", "5x", "safety"]
-    assert "reflex" in lines[0] and "caught" in lines[2]
+    assert [line.split()[0] for line in lines] == ["rigid", "rigid", "sprung"]
+    assert "reflex" in lines[0] and "caught" in lines[1] and "caught" in lines[2]
+    assert "first limit broken: none" in lines[2]

@@ -46,7 +46,7 @@ def _reference_images(x: np.ndarray):
     """The renderer on the plant's own SceneGraph, as before the twin existed."""
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.001), builder)
-    add_catching_cell_models(plant)
+    add_catching_cell_models(plant, mount=Scenario().robot.basket_mount)
     plant.Finalize()
     figure = builder.AddSystem(ThrowerFigure(scene_graph))
     builder.Connect(figure.GetOutputPort("geometry_pose"),

@@ -78,3 +78,12 @@ $DC experiment sweep --out robot_safety_off_0.7 --scenario robot_safety_off.yaml
     --throws 200 --playbacks 1
 $DC experiment sweep --out robot_safety_on_0.7 --param controller.cushion.enabled \
     --values false true --pipelines oracle colour+ekf --throws 100 --playbacks 1
+# drake-catch 0.8.0 (issue 13): the drives' reflected inertia in the Panda model. The
+# paper's rigid cup (run before the sprung basket existed, as robot_safety_off.yaml; the
+# same scenario is now rigid_basket_safety_off.yaml) and the sprung basket (the default),
+# both with Franka's safety layer off: every violation is recorded, and a throw with one
+# would have ended as a reflex with the layer on.
+$DC experiment catch-rate --out rigid_basket_0.8 --scenario rigid_basket_safety_off.yaml \
+    --throws 200 --pipelines oracle colour+ekf --playbacks 1
+$DC experiment catch-rate --out sprung_basket_0.8 --scenario robot_safety_off.yaml \
+    --throws 200 --pipelines oracle colour+ekf --playbacks 1
