@@ -87,3 +87,11 @@ $DC experiment catch-rate --out rigid_basket_0.8 --scenario rigid_basket_safety_
     --throws 200 --pipelines oracle colour+ekf --playbacks 1
 $DC experiment catch-rate --out sprung_basket_0.8 --scenario robot_safety_off.yaml \
     --throws 200 --pipelines oracle colour+ekf --playbacks 1
+# The safety layer on (the default scenario), the first 50 held-out throws per distance:
+# each record is what the safety-off run's record of the same throw gives.
+$DC experiment catch-rate --out sprung_basket_safety_on_0.8 --throws 50 \
+    --pipelines oracle colour+ekf --playbacks 0
+# Colour + EKF at our chain's measured latency, the sprung basket, safety layer off.
+$DC experiment sweep --out sweep_measured_latency_0.8 --scenario robot_safety_off.yaml \
+    --param predictor.latency.preset --values measured --pipelines colour+ekf --throws 200 \
+    --playbacks 1
