@@ -118,10 +118,10 @@ def test_at_the_ros2_collision_thresholds_a_rigid_basket_catch_ends_in_a_reflex(
 def test_the_default_sprung_basket_catches_within_the_ros2_thresholds():
     """The default cell (sprung basket, safety layer on at the ROS 2 thresholds): the
     oracle's catches end caught, not in a reflex, the force on the arm well under 40 N
-    (tuning block: 19 N median, 22 N p95)."""
+    (measured on these 10 throws: 10 caught, 22.5 N at most; the rigid cup: over 40 N)."""
     cell = build_cell(Scenario())
     outcomes = [cell.simulate(cell.sample_throw(distance, seed)).outcome
                 for distance in FLIGHT_TIME_RANGES for seed in range(100, 105)]
     assert sum(o.caught for o in outcomes) >= 9, [o.outcome for o in outcomes]
     assert not any(o.outcome == "reflex" for o in outcomes)
-    assert max(max(np.abs(o.peak_external_wrench[:3])) for o in outcomes) < 32.0
+    assert max(max(np.abs(o.peak_external_wrench[:3])) for o in outcomes) < 28.0
