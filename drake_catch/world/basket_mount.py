@@ -32,9 +32,6 @@ from drake_catch.scenario import BasketMountConfig
 
 RAIL_JOINT = "basket_mount"
 FLOAT_JOINT = "basket_float"
-# The cup's axis in the links' frames: x, at this height above the flange face [m]
-# (models/tools/make_models.py, BASKET_AXIS_OFFSET_M).
-_AXIS_ORIGIN_M = (0.0, 0.0, 0.10)
 # The cup may turn about its own axis (it is round); a weak spring keeps it from
 # wandering [N m/rad], a damper [N m s/rad].
 _SPIN_STIFFNESS = 0.05
@@ -50,8 +47,11 @@ def add_sprung_mount(plant: MultibodyPlant, basket: ModelInstanceIndex,
     # pushes the carriage outward with the preload.
     plant.AddForceElement(PrismaticSpring(
         rail, -config.preload_n / config.stiffness_n_per_m, config.stiffness_n_per_m))
-    # Planar joint frames: z along the cup's axis (the links' x).
-    X_axis = RigidTransform(RotationMatrix.MakeYRotation(np.pi / 2), _AXIS_ORIGIN_M)
+    # Planar joint frames: z along the cup's axis (the links' x), through the centre of
+    # the opening's basket_center frame moved down the axis to the links' origin plane
+    # (the links' frames coincide at rest).
+    p_BC = plant.GetFrameByName("basket_center", basket).GetFixedPoseInBodyFrame().translation()
+    X_axis = RigidTransform(RotationMatrix.MakeYRotation(np.pi / 2), [0.0, p_BC[1], p_BC[2]])
     carriage = plant.GetBodyByName("basket_carriage", basket)
     cup = plant.GetBodyByName("basket_cup", basket)
     on_carriage = plant.AddFrame(FixedOffsetFrame("cup_seat", carriage.body_frame(), X_axis))
