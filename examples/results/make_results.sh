@@ -95,3 +95,7 @@ $DC experiment catch-rate --out sprung_basket_safety_on_0.8 --throws 50 \
 $DC experiment sweep --out sweep_measured_latency_0.8 --scenario robot_safety_off.yaml \
     --param predictor.latency.preset --values measured --pipelines colour+ekf --throws 200 \
     --playbacks 1
+# The paper's CNN pipelines with the sprung basket (safety layer off; issue 10's numbers
+# at 0.8.0).
+$DC experiment catch-rate --out cnn_sprung_basket_0.8 --scenario robot_safety_off.yaml \
+    --throws 200 --pipelines colour+cnn cnn+cnn --playbacks 0
