@@ -79,19 +79,18 @@ class RailReboundDamper(LeafSystem):
     def __init__(self, plant: MultibodyPlant, basket: ModelInstanceIndex,
                  config: BasketMountConfig):
         super().__init__()
-        rail = plant.GetJointByName(RAIL_JOINT, basket)
-        self._rail_v = plant.num_positions() + rail.velocity_start()
+        self._rail = plant.GetJointByName(RAIL_JOINT, basket).velocity_start()
+        self._positions = plant.num_positions()
         self._extra = config.rebound_damping_n_s_per_m - config.damping_n_s_per_m
-        self._rail_index = rail.velocity_start()
         self._n = plant.num_velocities()
         self._state = self.DeclareVectorInputPort(
             "plant_state", plant.num_positions() + plant.num_velocities())
         self.DeclareVectorOutputPort("generalized_force", self._n, self._calc)
 
     def _calc(self, context, output: BasicVector) -> None:
-        speed = float(self._state.Eval(context)[self._rail_v])
+        speed = float(self._state.Eval(context)[self._positions + self._rail])
         force = np.zeros(self._n)
-        force[self._rail_index] = -self._extra * min(speed, 0.0)
+        force[self._rail] = -self._extra * min(speed, 0.0)
         output.SetFromVector(force)
 
 
