@@ -85,10 +85,12 @@ class AerodynamicsConfig:
     reference_area_m2: float = 0.015
 
 
+# Franka's Cartesian translational acceleration limit [m/s^2].
+FRANKA_MAX_ACCELERATION_M_S2 = 13.0
 # The sprung basket's cup and carriage, as in models/basket_sprung.sdf [kg].
 SPRUNG_MOVING_MASS_KG = 0.2
 # The preload must hold them at the stop against their weight and Franka's 13 m/s^2 [N].
-MIN_MOUNT_PRELOAD_N = SPRUNG_MOVING_MASS_KG * (GRAVITY_M_S2 + 13.0)
+MIN_MOUNT_PRELOAD_N = SPRUNG_MOVING_MASS_KG * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
 BASKET_MOUNTS = ("rigid", "sprung")
 
 
@@ -174,7 +176,7 @@ class ControllerConfig:
     braking_gain_per_s: float = 15.0
     # Franka Cartesian limits: 1.7 m/s, 13 m/s^2, 2.5 rad/s.
     max_speed_m_s: float = 1.7
-    max_acceleration_m_s2: float = 13.0
+    max_acceleration_m_s2: float = FRANKA_MAX_ACCELERATION_M_S2
     max_angular_speed_rad_s: float = 2.5
     # Holds the basket's home orientation [1/s].
     orientation_gain_per_s: float = 5.0
