@@ -54,3 +54,14 @@ def check_writable_folder(path: Path, flag: str) -> None:
         raise UsageError(f"{flag} {path}: cannot create the folder ({error.strerror})") from None
     if not os.access(path, os.W_OK):
         raise UsageError(f"{flag} {path}: not writable")
+
+
+def check_writable_file(path: Path, flag: str) -> None:
+    """UsageError unless `path` can be written as a file (its folder exists)."""
+    if path.exists() and path.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder, expected a file path")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"{flag} {path}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise UsageError(f"{flag} {path}: not writable")

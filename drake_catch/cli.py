@@ -10,7 +10,6 @@ import argparse
 import json
 import logging
 import math
-import os
 import shutil
 import subprocess
 import sys
@@ -19,7 +18,12 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from drake_catch.arguments import UsageError, check_writable_folder, whole_number
+from drake_catch.arguments import (
+    UsageError,
+    check_writable_file,
+    check_writable_folder,
+    whole_number,
+)
 from drake_catch.experiments.commands import add_commands as add_experiment_commands
 from drake_catch.experiments.commands import run_experiment, run_report
 from drake_catch.experiments.records import throw_record
@@ -27,6 +31,8 @@ from drake_catch.files import write_text_atomically
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import run_dataset, run_train
 from drake_catch.networks.errors import WeightsError
+from drake_catch.prediction.identify_command import add_command as add_identify_flight_command
+from drake_catch.prediction.identify_command import run_identify_flight
 from drake_catch.recorded.command import add_command as add_evaluate_predictors_command
 from drake_catch.recorded.command import run_evaluate_predictors
 from drake_catch.scenario import (
@@ -129,6 +135,7 @@ def make_parser() -> argparse.ArgumentParser:
                            help="also calibrate the radar against the camera over this many "
                            "throws (default 0: the radar keeps its pose; about 1 deg is "
                            "what 8-10 throws reach)")
+    add_identify_flight_command(commands)
     add_learning_commands(commands)
     add_experiment_commands(commands)
     add_evaluate_predictors_command(commands)
@@ -142,7 +149,7 @@ def _pose_error_text(error) -> str:
 
 def run_calibrate(args) -> int:
     scenario = _scenario_from(args.scenario)
-    _check_writable_file(args.out, "--out")
+    check_writable_file(args.out, "--out")
     from drake_catch.sensors.calibration import calibrate_camera, calibrate_radar
 
     before = scenario.camera.calibration_error
@@ -172,16 +179,6 @@ def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
     if len(seeds) == 1:
         return [html]
     return [html.with_name(f"{html.stem}_seed{seed}{html.suffix or '.html'}") for seed in seeds]
-
-
-def _check_writable_file(path: Path, flag: str) -> None:
-    if path.exists() and path.is_dir():
-        raise UsageError(f"{flag} {path}: is a folder, expected a file path")
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise UsageError(f"{flag} {path}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise UsageError(f"{flag} {path}: not writable")
 
 
 def _summary_line(index: int, total: int, record: dict) -> str:
@@ -225,7 +222,7 @@ def run_simulate(args) -> int:
     seeds = [first_seed + i for i in range(args.throws)]
     html_paths = _html_paths(args.html, seeds) if args.html else []
     for path in html_paths:
-        _check_writable_file(path, "--html")
+        check_writable_file(path, "--html")
 
     # Imported here so that `--help` and bad input answer without loading Drake's plant.
     from pydrake.geometry import Meshcat
@@ -333,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
             return run_report(args)
         if args.command == "calibrate":
             return run_calibrate(args)
+        if args.command == "identify-flight":
+            return run_identify_flight(args, _scenario_from)
         if args.command == "evaluate-predictors":
             return run_evaluate_predictors(args)
         return run_diagram(args)

@@ -260,8 +260,12 @@ class EkfConfig:
 
     # White-noise acceleration of the tumbling toy, beyond the drag model [m/s^2/sqrt(Hz)].
     process_acceleration_psd: float = 0.3
-    # Prior on k = rho Cd A / (2 m): the nominal toy's value, +-25 % (1 sigma), the
-    # spread of Cd 0.8-1.2 (docs/sources.md).
+    # The toy's k = rho Cd A / (2 m) as identified from throws [1/m]
+    # (`drake-catch identify-flight`); None: the nominal value of the object's
+    # aerodynamics (scenario.aerodynamics).
+    drag_per_m: float | None = None
+    # Prior on k: the nominal toy's value, +-25 % (1 sigma), the spread of Cd 0.8-1.2
+    # (docs/sources.md).
     drag_prior_relative_std: float = 0.25
     # Random walk of k [1/m/sqrt(s)].
     drag_random_walk: float = 0.01
@@ -677,6 +681,12 @@ def check_schema(raw, schema, where: str, prefix: str) -> None:
 
 def check_value(value, expected, where: str, name: str) -> None:
     origin = typing.get_origin(expected)
+    arguments = typing.get_args(expected)
+    if type(None) in arguments:  # X | None: null, or a value of X
+        if value is not None:
+            (inner,) = (a for a in arguments if a is not type(None))
+            check_value(value, inner, where, name)
+        return
     if dataclasses.is_dataclass(expected):
         check_schema(value, expected, where, name)
     elif origin is list:
@@ -885,6 +895,10 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         value = getattr(ekf, key)
         _require(math.isfinite(value) and value > 0, where, f"predictor.ekf.{key}",
                  "a positive number", value)
+    _require(ekf.drag_per_m is None or (math.isfinite(ekf.drag_per_m) and ekf.drag_per_m > 0),
+             where, "predictor.ekf.drag_per_m",
+             "a positive drag constant k = rho Cd A / (2 m) [1/m], or null for the object's",
+             ekf.drag_per_m)
     _require_choice(ekf.publish_policy, PUBLISH_POLICIES, where, "predictor.ekf.publish_policy")
     _require(0 <= ekf.radar_after_camera_updates <= 1000, where,
              "predictor.ekf.radar_after_camera_updates", "a count from 0 to 1000",

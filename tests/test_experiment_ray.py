@@ -28,8 +28,10 @@ def local_ray():
 
 
 def test_the_same_seeds_give_identical_records_locally_and_on_ray(local_ray, tmp_path):
+    # One throw per pipeline: the oracle's and the sensors' (their noise is seeded per
+    # system, which must not depend on the process that builds the diagram).
     jobs = [ThrowJob(YAML, pipeline, distance_for_seed(seed, [5.12, 6.70]), seed)
-            for pipeline in ("oracle", "colour+ekf") for seed in (1000, 1001)]
+            for pipeline, seed in (("oracle", 1000), ("colour+ekf", 1001))]
     local = run_jobs(jobs, Journal(tmp_path / "local.jsonl"), workers=2, progress=False)
     on_ray = run_jobs(jobs, Journal(tmp_path / "ray.jsonl"), ray_address="auto", progress=False)
     assert on_ray == local

@@ -80,6 +80,9 @@ class FilterState:
     radar_wait: int = 0  # camera updates before the radar may join
     over: bool = False  # the filtered flight has reached the plane
     late_restart: bool = True  # whether a flight that stops coming in may restart
+    # Sum of log N(innovation; 0, S) over the accepted position updates: how well the
+    # flight model explains the detections (flight_identification maximises it).
+    log_likelihood: float = 0.0
     rejected_run: tuple[Detection, ...] = ()  # the gate's rejections in a row
     waiting: tuple[Detection, ...] = ()  # before the start: the detections to start from
     recent: tuple[Detection, ...] = ()  # the last restart_window finite detections
@@ -141,8 +144,12 @@ class DragEkf:
     """The filter itself, free of Drake, so it can be tested and reused."""
 
     def __init__(self, config: EkfConfig, nominal_drag_per_m: float):
+        """The filter with `nominal_drag_per_m`, the object's k from its aerodynamics.
+
+        An identified `config.drag_per_m` (flight_identification) takes its place.
+        """
         self._config = config
-        self._k0 = nominal_drag_per_m
+        self._k0 = config.drag_per_m if config.drag_per_m is not None else nominal_drag_per_m
 
     def _predict(self, x, P, dt):
         steps = max(1, math.ceil(dt / _MAX_STEP_S))
@@ -285,7 +292,8 @@ class DragEkf:
             if again.x is not None:
                 state = replace(again, used=state.used + again.used,
                                 rejected=state.rejected + again.rejected,
-                                restarts=again.restarts + 1)
+                                restarts=again.restarts + 1,
+                                log_likelihood=state.log_likelihood + again.log_likelihood)
         return state
 
     def _try_start(self, state: FilterState, init_points: int) -> FilterState:
@@ -319,11 +327,12 @@ class DragEkf:
             if x_next[2] < INTERCEPTION_PLANE_Z_M:
                 return replace(state, over=True)  # the filtered flight reached the plane
             x, P, t = x_next, P_next, d.capture_time_s
-        accepted, x, P = self._update(x, P, d,
-                                      gate=state.used >= self._config.gate_after_updates)
+        accepted, x, P, log_likelihood = self._update(
+            x, P, d, gate=state.used >= self._config.gate_after_updates)
         if accepted:
             return replace(state, x=x, P=P, time_s=t, used=state.used + 1, rejected_run=(),
-                           camera_used=state.camera_used + (d.sensor in CAMERA_SENSORS))
+                           camera_used=state.camera_used + (d.sensor in CAMERA_SENSORS),
+                           log_likelihood=state.log_likelihood + log_likelihood)
         run = (*state.rejected_run, d)
         state = replace(state, x=x, P=P, time_s=t, rejected=state.rejected + 1,
                         rejected_run=run)
@@ -340,12 +349,17 @@ class DragEkf:
         return state
 
     def _update(self, x: np.ndarray, P: np.ndarray, d: Detection, gate: bool = True):
-        """(accepted, x, P) after fusing one detection's position, then its Doppler."""
+        """(accepted, x, P, log-likelihood) after fusing one detection.
+
+        Its position, then its Doppler; the log-likelihood is the position innovation's.
+        """
         innovation = self._position_measurement(d, x) - x[:3]
         R = self._covariance(d)
         S = P[:3, :3] + R
-        if gate and innovation @ np.linalg.solve(S, innovation) > self._config.gate_chi2:
-            return False, x, P
+        mahalanobis2 = float(innovation @ np.linalg.solve(S, innovation))
+        if gate and mahalanobis2 > self._config.gate_chi2:
+            return False, x, P, 0.0
+        log_likelihood = -0.5 * (mahalanobis2 + np.linalg.slogdet(2 * np.pi * S)[1])
         x, P = _joseph_update(x, P, _POSITION_H, innovation, R)
         doppler = d.radial_velocity
         if (doppler is not None and d.sensor_position_m is not None
@@ -367,7 +381,7 @@ class DragEkf:
             if innovation_v[0] ** 2 / S_v <= self._config.radial_velocity_gate_chi2:
                 x, P = _joseph_update(x, P, H, innovation_v, R_v)
         x[6] = max(x[6], 0.0)  # drag cannot push forward
-        return True, x, P
+        return True, x, P, float(log_likelihood)
 
     def follow(self, track: Track, history: FilterHistory,
                init_points: int = 4) -> FilterHistory:

@@ -201,11 +201,12 @@ def fit_radar_pose(radar_R: np.ndarray, camera_P: np.ndarray,
     return X, keep
 
 
-def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> RadarCalibration:
-    """Fits the radar's pose to the camera's view of `throws` simulated throws.
+def calibration_tracks(scenario: Scenario, throws: int,
+                       seed: int = 0) -> tuple[list[Track], float]:
+    """The tracks of `throws` simulated throws, and the object's nominal drag k [1/m].
 
-    The scenario's camera calibration is the one the reference comes through, so
-    calibrate the camera first.
+    Seeds SEED, SEED+1, ..., the distances in turn, through the colour filter and the
+    radar, as a lab records its throws.
     """
     from drake_catch.cell import build_cell
 
@@ -214,15 +215,25 @@ def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> Rada
     cell_scenario.perception.radar = True
     cell_scenario.predictor.name = "ekf"
     cell = build_cell(cell_scenario)
+    distances = scenario.throw.distances_m
+    tracks = []
+    for i in range(throws):
+        cell.simulate(cell.sample_throw(distances[(seed + i) % len(distances)], seed + i))
+        tracks.append(cell.final_track(cell.simulator().get_context()))
+    return tracks, cell.drag_constant_per_m
+
+
+def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> RadarCalibration:
+    """Fits the radar's pose to the camera's view of `throws` simulated throws.
+
+    The scenario's camera calibration is the one the reference comes through, so
+    calibrate the camera first.
+    """
     X_PR_true = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
     X_PR_believed = believed_pose(X_PR_true, scenario.radar.calibration_error)
     offset = scenario.predictor.ekf.camera_surface_offset_m
-    distances = scenario.throw.distances_m
     radar_points, camera_points, used = [], [], 0
-    for i in range(throws):
-        throw = cell.sample_throw(distances[(seed + i) % len(distances)], seed + i)
-        cell.simulate(throw)
-        track = cell.final_track(cell.simulator().get_context())
+    for track in calibration_tracks(scenario, throws, seed)[0]:
         radar_R, camera_P = radar_to_camera_pairs(track, X_PR_believed, offset)
         if len(radar_R):
             radar_points.append(radar_R)

@@ -1,0 +1,59 @@
+"""`drake-catch identify-flight`: measure the toy's flight model from throws, for the EKF.
+
+Simulates throws through the scenario's sensors (colour filter and radar, as a lab
+records its throws), identifies the drag and the process noise from their tracks
+(prediction/flight_identification.py) and writes the scenario with the EKF set to them.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from drake_catch.arguments import UsageError, check_writable_file, whole_number
+from drake_catch.files import write_text_atomically
+from drake_catch.scenario import dump_scenario
+
+DEFAULT_THROWS = 40
+DEFAULT_SEED = 1000  # the tuning block
+
+
+def add_command(commands) -> None:
+    command = commands.add_parser("identify-flight", help=(
+        "identify the thrown object's drag and process noise from simulated throws, "
+        "through the sensors; write the scenario with the EKF set to them"),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    command.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    command.add_argument("--out", type=Path, required=True,
+                         help="the scenario YAML to write")
+    command.add_argument("--throws", type=whole_number(3), default=DEFAULT_THROWS,
+                         help="throws to identify from (distances in turn)")
+    command.add_argument("--seed", type=whole_number(0), default=DEFAULT_SEED,
+                         help="first throw's seed (SEED, SEED+1, ...: keep them out of the "
+                         "held-out block)")
+
+
+def run_identify_flight(args, scenario_from) -> int:
+    scenario = scenario_from(args.scenario)
+    check_writable_file(args.out, "--out")
+    from drake_catch.prediction.flight_identification import identify_flight
+    from drake_catch.sensors.calibration import calibration_tracks
+
+    tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
+    try:
+        result = identify_flight(tracks, scenario.predictor.ekf, nominal)
+    except ValueError as error:
+        raise UsageError(f"identify-flight: {error}") from None
+    drag = result.drag
+    print(f"drag: k = {drag.drag_per_m:.4f} 1/m +- {drag.standard_error_per_m:.4f} (the "
+          f"object's nominal {nominal:.4f}) from {drag.throws} of {args.throws} throws; "
+          f"spread of the throws' own fits {drag.between_throws_std_per_m:.4f}")
+    print(f"most likely EKF: drag prior 1-sigma {100 * result.drag_prior_relative_std:.0f} %, "
+          f"white-noise acceleration {result.process_acceleration_psd:g} m/s^2/sqrt(Hz), "
+          f"drag random walk {result.drag_random_walk:g} 1/m/sqrt(s)")
+    scenario.predictor.ekf = result.apply(scenario.predictor.ekf)
+    header = (f"# predictor.ekf from `drake-catch identify-flight --throws {args.throws} "
+              f"--seed {args.seed}`\n")
+    write_text_atomically(args.out, header + dump_scenario(scenario))
+    print(f"wrote {args.out}")
+    return 0

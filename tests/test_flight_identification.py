@@ -1,0 +1,151 @@
+"""Identifying the toy's flight model from tracks, on flights integrated another way."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.stats import multivariate_normal
+
+from drake_catch.contracts import Detection, Sensor, Track
+from drake_catch.prediction.ekf import DragEkf
+from drake_catch.prediction.flight_identification import (
+    fit_throw_drag,
+    identify_flight,
+    innovation_log_likelihood,
+    pool_random_effects,
+)
+from drake_catch.scenario import EkfConfig
+
+from cli_runner import run_cli
+
+G = 9.81
+CAMERA_AT = (0.0, 0.0, 0.0)
+NO_OFFSET = EkfConfig(camera_surface_offset_m=0.0)
+
+
+def _flight(k: float, rng, process_psd: float = 0.0, duration_s: float = 0.8):
+    """A 6.7 m lob toward the robot: scipy's adaptive RK45 (or Euler-Maruyama at 1 ms
+    with white-noise acceleration), positions at the camera's 30 Hz."""
+    p0 = np.array([rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.0), 5.5])
+    v0 = np.array([rng.uniform(-0.3, 0.3), rng.uniform(5.0, 6.0), -rng.uniform(7.5, 8.5)])
+    times = np.arange(0.15, duration_s, 1 / 30)
+    if process_psd == 0.0:
+        def flow(_, s):
+            v = s[3:]
+            return np.concatenate([v, [0.0, -G, 0.0] - k * np.linalg.norm(v) * v])
+        solution = solve_ivp(flow, (0.0, times[-1]), np.concatenate([p0, v0]), t_eval=times,
+                             rtol=1e-10, atol=1e-12)
+        return times, solution.y[:3].T
+    h = 0.001
+    p, v, out, t = p0.copy(), v0.copy(), [], 0.0
+    for target in times:
+        while t < target - 1e-12:
+            a = np.array([0.0, -G, 0.0]) - k * np.linalg.norm(v) * v
+            v = v + a * h + rng.normal(0.0, process_psd * math.sqrt(h), 3)
+            p = p + v * h
+            t += h
+        out.append(p.copy())
+    return times, np.array(out)
+
+
+def _track(times, positions, std_m: float, rng) -> Track:
+    covariance = tuple((std_m**2 * np.eye(3)).ravel())
+    return Track(tuple(
+        Detection(float(t), tuple(map(float, p + rng.normal(0.0, std_m, 3))), Sensor.CAMERA,
+                  covariance, sensor_position_m=CAMERA_AT)
+        for t, p in zip(times, positions)))
+
+
+def test_a_throws_fit_recovers_the_drag_of_an_independent_integration():
+    rng = np.random.default_rng(3)
+    fits = [fit_throw_drag(_track(*_flight(0.05, rng), 0.01, rng), 0.0, 0.06)
+            for _ in range(8)]
+    for fit in fits:
+        assert abs(fit.drag_per_m - 0.05) < 4 * fit.standard_error_per_m + 1e-3
+        # The whitened residual is about one sigma when the covariances are right.
+        assert 0.6 < fit.rms_residual_sigma < 1.4
+    pulls = [(f.drag_per_m - 0.05) / f.standard_error_per_m for f in fits]
+    assert np.std(pulls) < 2.0  # the standard error is about right, not 10x too small
+
+
+def test_a_track_too_short_to_fit_gives_none():
+    rng = np.random.default_rng(4)
+    times, positions = _flight(0.05, rng)
+    assert fit_throw_drag(_track(times[:5], positions[:5], 0.01, rng), 0.0, 0.05) is None
+
+
+def test_random_effects_pooling_matches_the_dersimonian_laird_formulas():
+    # Consistent estimates: no spread between them; the mean is the weighted mean.
+    pooled = pool_random_effects([1.0, 2.0, 3.0], [1.0, 1.0, 1.0])
+    assert pooled.between_throws_std_per_m == 0.0
+    assert pooled.drag_per_m == pytest.approx(2.0)
+    assert pooled.standard_error_per_m == pytest.approx(1 / math.sqrt(3))
+    # Two estimates 10 sigma apart: Q = 50, tau^2 = (50 - 1) / (2 - 1) = 49.
+    pooled = pool_random_effects([0.0, 10.0], [1.0, 1.0])
+    assert pooled.between_throws_std_per_m == pytest.approx(7.0)
+    assert pooled.drag_per_m == pytest.approx(5.0)
+    assert pooled.standard_error_per_m == pytest.approx(1 / math.sqrt(2 / 50))
+    with pytest.raises(ValueError):
+        pool_random_effects([], [])
+
+
+def test_the_position_innovation_log_likelihood_is_the_gaussian_density():
+    ekf = DragEkf(NO_OFFSET, 0.05)
+    x = np.array([0.0, 1.0, 3.0, 0.1, 2.0, -7.0, 0.05])
+    P = np.diag([0.02, 0.03, 0.05, 0.5, 0.5, 0.5, 1e-4]) ** 2
+    d = Detection(0.0, (0.01, 1.02, 2.96), Sensor.CAMERA, tuple((0.01**2 * np.eye(3)).ravel()),
+                  sensor_position_m=CAMERA_AT)
+    accepted, _, _, log_likelihood = ekf._update(x.copy(), P.copy(), d)
+    expected = multivariate_normal(mean=x[:3], cov=P[:3, :3] + 0.01**2 * np.eye(3)).logpdf(
+        d.position_m)
+    assert accepted and log_likelihood == pytest.approx(expected, rel=1e-9)
+
+
+def test_the_likelihood_prefers_the_true_drag_and_the_flights_process_noise():
+    rng = np.random.default_rng(5)
+    calm = [_track(*_flight(0.05, rng), 0.01, rng) for _ in range(6)]
+    config = dataclasses.replace(NO_OFFSET, drag_prior_relative_std=0.02, drag_random_walk=0.0,
+                                 process_acceleration_psd=0.03)
+
+    def likelihood(tracks, **changes):
+        return innovation_log_likelihood(tracks, dataclasses.replace(config, **changes), 0.05)
+
+    assert likelihood(calm, drag_per_m=0.05) > likelihood(calm, drag_per_m=0.075)
+    assert likelihood(calm, process_acceleration_psd=0.03) > likelihood(
+        calm, process_acceleration_psd=1.0)
+    gusty = [_track(*_flight(0.05, rng, process_psd=3.0), 0.01, rng) for _ in range(6)]
+    assert likelihood(gusty, process_acceleration_psd=3.0) > likelihood(
+        gusty, process_acceleration_psd=0.03)
+
+
+def test_identify_flight_measures_an_unknown_drag_and_sets_the_filter_to_it():
+    rng = np.random.default_rng(6)
+    tracks = [_track(*_flight(0.045, rng), 0.01, rng) for _ in range(10)]
+    # The filter believes the nominal 0.06; the toy's is 0.045.
+    result = identify_flight(tracks, NO_OFFSET, 0.06, process_acceleration_grid=(0.03, 1.0),
+                             drag_random_walk_grid=(0.0, 0.01), drag_prior_grid=(0.02, 0.25))
+    assert result.drag.drag_per_m == pytest.approx(0.045, rel=0.05)
+    assert result.drag.throws == 10
+    assert (result.process_acceleration_psd, result.drag_random_walk) == (0.03, 0.0)
+    configured = result.apply(NO_OFFSET)
+    assert configured.drag_per_m == result.drag.drag_per_m
+    assert configured.drag_prior_relative_std == result.drag_prior_relative_std
+    # The filter starts from the identified k, not the nominal one it is given.
+    state = DragEkf(configured, 0.06).run(tracks[0])
+    assert state.x[6] == pytest.approx(result.drag.drag_per_m, rel=0.1)
+    with pytest.raises(ValueError, match="none of the 1 tracks"):
+        identify_flight([Track()], NO_OFFSET, 0.06)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--throws", "2"], "--throws: expected a whole number >= 3"),
+    (["--throws", "4", "--scenario", "missing.yaml"], "missing.yaml"),
+])
+def test_identify_flight_bad_input_exits_2_with_one_line(tmp_path, arguments, message):
+    result = run_cli("identify-flight", "--out", str(tmp_path / "out.yaml"), *arguments,
+                     cwd=tmp_path)
+    assert result.returncode == 2
+    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "out.yaml").exists()
