@@ -16,10 +16,11 @@ from conftest import simulate_seed, without_robot_safety
 CNN_SEEDS = range(10)
 # Measured on CNN_SEEDS (tuning block) with drake-catch 0.5.0: catches, and the median
 # final-estimate error [m]. Each test asserts at most two catches fewer and at most a
-# quarter more error (the only bound that can fail for cnn+ballistic, which catches
-# one). These seeds are not the README's throws; its rates are the held-out reports
-# under examples/results/.
-MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927), "cnn+ballistic": (1, 0.3431)}
+# quarter more error. These seeds are not the README's throws; its rates are the
+# held-out reports under examples/results/. cnn+ballistic (1 catch, 0.3431 m) is left to
+# the CLI test below and the held-out reports: with one catch only its error bound could
+# fail here, for a minute of the suite.
+MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927)}
 
 
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))

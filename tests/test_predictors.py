@@ -1,15 +1,19 @@
 """Track predictors: the paper's ballistic fit and our drag-aware EKF."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_M_S2
 from drake_catch.prediction.ballistic import ballistic_intercept, robust_ballistic_fit
-from drake_catch.prediction.ekf import DragEkf
-from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig
+from drake_catch.prediction.ekf import DragEkf, FilterState
+from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig, load_scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
+
+RESULTS = Path(__file__).resolve().parent.parent / "examples" / "results"
 
 K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
 
@@ -125,3 +129,35 @@ def test_ekf_crossing_matches_the_analytic_drag_free_flight_and_a_fine_integrati
     coarse = DragEkf._crossing(np.array([*p, *v, k]))
     assert np.allclose(coarse.position_m, fine.position_m, atol=1e-7)
     assert coarse.time_to_cross_s == pytest.approx(fine.time_to_cross_s, abs=1e-8)
+
+
+def _final_and_early_errors(ekf: DragEkf, runs, lead_s: float = 0.3):
+    """Per throw: the error of the estimate from all detections, and from those captured
+    up to `lead_s` before the true crossing (the filter stepped once per detection)."""
+    final, early = [], []
+    for _, outcome, _, _, track in runs:
+        state, before = FilterState(), None
+        for d in sorted(track.detections, key=lambda d: d.capture_time_s):
+            state = ekf.step(state, d)
+            if d.capture_time_s <= outcome.time_of_flight_s - lead_s:
+                before = ekf.prediction(state.result()) or before
+        truth = np.asarray(outcome.crossing_xy_m)
+        final.append(np.linalg.norm(ekf.prediction(state.result()).point_m - truth))
+        early.append(np.linalg.norm(before.point_m - truth))
+    return np.median(final), np.median(early)
+
+
+def test_the_identified_flight_model_beats_the_generic_prior_on_the_same_tracks(ekf_runs):
+    """The EKF with the flight model `identify-flight` measured (identified_flight.yaml)
+    against the default's generic one (Cd 0.8-1.2, 0.3 m/s^2/sqrt(Hz)), on the same
+    recorded tracks of the default scenario: the estimate from all of a throw's
+    detections against its true crossing, and the one 300 ms before the crossing."""
+    cell, runs = ekf_runs
+    identified = load_scenario(RESULTS / "identified_flight.yaml").predictor.ekf
+    default_final, default_early = _final_and_early_errors(
+        DragEkf(cell.scenario.predictor.ekf, cell.drag_constant_per_m), runs)
+    final, early = _final_and_early_errors(DragEkf(identified, cell.drag_constant_per_m), runs)
+    # Measured on these 20 seeds (drake-catch 0.9.0): final 2.8 cm against 4.3 cm, 300 ms
+    # before the crossing 3.1 cm against 4.6 cm.
+    assert final <= 0.033 and early <= 0.036, (final, early)
+    assert final <= 0.8 * default_final and early <= 0.8 * default_early
