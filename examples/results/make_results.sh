@@ -99,3 +99,27 @@ $DC experiment sweep --out sweep_measured_latency_0.8 --scenario robot_safety_of
 # at 0.8.0).
 $DC experiment catch-rate --out cnn_sprung_basket_0.8 --scenario robot_safety_off.yaml \
     --throws 200 --pipelines colour+cnn cnn+cnn --playbacks 0
+# drake-catch 0.9.0 (issue 9): the EKF with the flight model identify-flight measured
+# (identified_flight.yaml: through the default sensors; calibrated_lab.yaml: through the
+# calibrated camera), the same 400 held-out throws, safety layer off; the paper's
+# ballistic fit (unchanged) on them; what each error source costs (the first 40 held-out
+# throws per distance, each source off; the default is identified_flight_0.9's records).
+# The two identifications write whole scenarios; identified_flight.yaml and
+# calibrated_lab.yaml keep only the keys they set (and the *_safety_off.yaml files add
+# judge.robot_safety: false).
+$DC identify-flight --out identified.yaml --throws 40 --seed 1000
+$DC calibrate --out calibrated.yaml --stations 80 --seed 0
+$DC identify-flight --scenario calibrated.yaml --out lab.yaml --throws 40 --seed 1000
+$DC experiment catch-rate --out identified_flight_0.9 --scenario identified_flight_safety_off.yaml \
+    --throws 200 --pipelines colour+ekf --playbacks 0
+$DC experiment sweep --out sweep_measured_latency_identified_0.9 \
+    --scenario identified_flight_safety_off.yaml --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 0
+$DC experiment catch-rate --out ballistic_0.9 --scenario robot_safety_off.yaml \
+    --throws 200 --pipelines colour+ballistic --playbacks 0
+$DC experiment catch-rate --out calibrated_lab_0.9 --scenario calibrated_lab_safety_off.yaml \
+    --throws 200 --pipelines colour+ekf --playbacks 0
+for p in calibration_error_scale depth_noise_scale exposure_s; do
+    $DC experiment sweep --out "sweep_error_${p}_0.9" --scenario identified_flight_safety_off.yaml \
+        --param "$p" --values 0 --pipelines colour+ekf --throws 40 --playbacks 0
+done
