@@ -1,11 +1,16 @@
 """Closed loop from the sensors: colour filter + radar filter, ballistic vs EKF."""
 
+from pathlib import Path
+
+import numpy as np
 import pytest
 
 from drake_catch.cell import build_cell
-from drake_catch.scenario import Scenario
+from drake_catch.scenario import Scenario, load_scenario
 
 from conftest import SENSOR_SEEDS, simulate_seed, without_robot_safety
+
+RESULTS = Path(__file__).resolve().parent.parent / "examples" / "results"
 
 
 @pytest.fixture(scope="module")
@@ -52,3 +57,24 @@ def test_sensors_that_cannot_see_the_throw_do_not_crash_the_cell():
     # The throw aims at the home position, so it may land in the still basket; either
     # way the judge decided it before the timeout.
     assert result.outcome.decided_time_s < cell.scenario.judge.timeout_s
+
+
+IDENTIFIED_SEEDS = range(10)
+
+
+def test_the_ekf_with_the_identified_flight_catches_near_its_measured_rate():
+    """The flight model `identify-flight` measured (identified_flight.yaml) in the closed
+    loop on fixed test seeds: catches and the final estimate's median error near what
+    they were measured to be."""
+    scenario = without_robot_safety(load_scenario(RESULTS / "identified_flight.yaml"))
+    scenario.predictor.name = "ekf"
+    cell = build_cell(scenario)
+    results = [simulate_seed(cell, seed) for seed in IDENTIFIED_SEEDS]
+    caught = sum(result.outcome.caught for result in results)
+    errors = [result.perception.final_intercept_error_m for result in results]
+    print(f"\nidentified flight: caught {caught}/10, final error median {np.median(errors):.4f} m")
+    assert None not in errors
+    # Measured on these seeds (drake-catch 0.9.0): 9 of 10 caught, 2.68 cm. At most one
+    # catch fewer, at most a quarter more error.
+    assert caught >= 8
+    assert np.median(errors) <= 1.25 * 0.0268
