@@ -119,6 +119,9 @@ $DC experiment catch-rate --out ballistic_0.9 --scenario robot_safety_off.yaml \
     --throws 200 --pipelines colour+ballistic --playbacks 0
 $DC experiment catch-rate --out calibrated_lab_0.9 --scenario calibrated_lab_safety_off.yaml \
     --throws 200 --pipelines colour+ekf --playbacks 0
+$DC experiment sweep --out sweep_measured_latency_calibrated_lab_0.9 \
+    --scenario calibrated_lab_safety_off.yaml --param predictor.latency.preset \
+    --values measured --pipelines colour+ekf --throws 200 --playbacks 0
 for p in calibration_error_scale depth_noise_scale exposure_s; do
     $DC experiment sweep --out "sweep_error_${p}_0.9" --scenario identified_flight_safety_off.yaml \
         --param "$p" --values 0 --pipelines colour+ekf --throws 40 --playbacks 0
