@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from drake_catch.contracts import Track
-from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
+from drake_catch.frames import GRAVITY_M_S2, GRAVITY_P_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import PredictorConfig
 
@@ -27,6 +27,11 @@ def fit_ballistic(track: Track) -> tuple[np.ndarray, np.ndarray, float] | None:
     rhs = np.column_stack([p[:, 0], y_without_gravity, p[:, 2]])
     coefficients, *_ = np.linalg.lstsq(A, rhs, rcond=None)
     return coefficients[0], coefficients[1], t0
+
+
+def drag_free_state_after(p0: np.ndarray, v0: np.ndarray, dt_s: float):
+    """Position and velocity of the drag-free flight (p0, v0) after dt_s [s]."""
+    return p0 + v0 * dt_s + 0.5 * GRAVITY_P_M_S2 * dt_s**2, v0 + GRAVITY_P_M_S2 * dt_s
 
 
 def robust_ballistic_fit(track: Track, rounds: int = 3, floor_m: float = 0.25):

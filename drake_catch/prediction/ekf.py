@@ -24,7 +24,7 @@ import numpy as np
 
 from drake_catch.contracts import CAMERA_SENSORS, Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_P_M_S2, INTERCEPTION_PLANE_Z_M
-from drake_catch.prediction.ballistic import robust_ballistic_fit
+from drake_catch.prediction.ballistic import drag_free_state_after, robust_ballistic_fit
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.prediction.track_predictor import (
     Prediction,
@@ -60,6 +60,7 @@ class FilterResult:
     used: int
     rejected: int
     restarts: int = 0
+    log_likelihood: float = 0.0  # as FilterState.log_likelihood
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,7 @@ class FilterState:
         if self.x is None:
             return None
         return FilterResult(self.time_s, self.x, self.P, self.used, self.rejected,
-                            self.restarts)
+                            self.restarts, self.log_likelihood)
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,15 @@ class FilterHistory:
         return self.states[-1] if self.states else FilterState()
 
 
-def _capture_order(d: Detection) -> float:
+def prior_drag_per_m(config: EkfConfig, nominal_drag_per_m: float) -> float:
+    """The k the filter's prior is centred on.
+
+    An identified `config.drag_per_m` (flight_identification), else the object's nominal.
+    """
+    return config.drag_per_m if config.drag_per_m is not None else nominal_drag_per_m
+
+
+def capture_order(d: Detection) -> float:
     """Sort key: capture time, with non-finite times last (they are rejected)."""
     return d.capture_time_s if math.isfinite(d.capture_time_s) else math.inf
 
@@ -144,12 +153,9 @@ class DragEkf:
     """The filter itself, free of Drake, so it can be tested and reused."""
 
     def __init__(self, config: EkfConfig, nominal_drag_per_m: float):
-        """The filter with `nominal_drag_per_m`, the object's k from its aerodynamics.
-
-        An identified `config.drag_per_m` (flight_identification) takes its place.
-        """
+        """The filter with `nominal_drag_per_m`, the object's k from its aerodynamics."""
         self._config = config
-        self._k0 = config.drag_per_m if config.drag_per_m is not None else nominal_drag_per_m
+        self._k0 = prior_drag_per_m(config, nominal_drag_per_m)
 
     def _predict(self, x, P, dt):
         steps = max(1, math.ceil(dt / _MAX_STEP_S))
@@ -245,9 +251,7 @@ class DragEkf:
             return None
         (p0, v0, t0), inliers = robust
         first = int(np.argmax(inliers))
-        t_first = detections[first].capture_time_s - t0
-        p0 = p0 + v0 * t_first + 0.5 * GRAVITY_P_M_S2 * t_first**2
-        v0 = v0 + GRAVITY_P_M_S2 * t_first
+        p0, v0 = drag_free_state_after(p0, v0, detections[first].capture_time_s - t0)
         t0 = detections[first].capture_time_s
         x = np.concatenate([p0, v0, [self._k0]])
         P = np.diag([*self._fit_variances(Track(detections), inliers, t0),
@@ -261,7 +265,7 @@ class DragEkf:
         for ties), then one `step` each. A non-finite detection says nothing: rejected.
         """
         state = FilterState()
-        for d in sorted(track.detections, key=_capture_order):
+        for d in sorted(track.detections, key=capture_order):
             state = self.step(state, d, init_points)
         return state.result()
 

@@ -26,9 +26,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from drake_catch.contracts import Sensor, Track
-from drake_catch.frames import GRAVITY_P_M_S2
-from drake_catch.prediction.ballistic import robust_ballistic_fit
-from drake_catch.prediction.ekf import DragEkf, FilterState, _capture_order
+from drake_catch.prediction.ballistic import drag_free_state_after, robust_ballistic_fit
+from drake_catch.prediction.ekf import DragEkf, capture_order, prior_drag_per_m
 from drake_catch.scenario import EkfConfig
 from drake_catch.sensors.mounting import surface_to_centre
 from drake_catch.world.aerodynamics import propagate
@@ -63,11 +62,6 @@ class PooledDrag:
     between_throws_std_per_m: float
     throws: int
 
-    @property
-    def prior_std_per_m(self) -> float:
-        """1-sigma of a new throw's k: the spread between throws and the mean's error."""
-        return math.hypot(self.between_throws_std_per_m, self.standard_error_per_m)
-
 
 @dataclass(frozen=True)
 class FlightIdentification:
@@ -91,11 +85,14 @@ class FlightIdentification:
 
 
 def _centre_points(track: Track, surface_offset_m: float):
-    """(times, centre points, covariances) of the track's main-camera detections."""
+    """(detections, times, centre points, covariances) of the main camera's detections.
+
+    In capture order; each point moved from the visible surface to the toy's centre.
+    """
     camera = sorted((d for d in track.detections if d.sensor == Sensor.CAMERA
                      and d.covariance_m2 is not None and d.sensor_position_m is not None
                      and math.isfinite(d.capture_time_s) and np.all(np.isfinite(d.position_m))),
-                    key=_capture_order)
+                    key=capture_order)
     times = np.array([d.capture_time_s for d in camera])
     points = np.array([surface_to_centre(d.position_m, d.sensor_position_m, surface_offset_m)
                        for d in camera]).reshape(-1, 3)
@@ -128,9 +125,7 @@ def fit_throw_drag(track: Track, surface_offset_m: float,
     if start is None:
         return None
     (p0, v0, t0), _ = start
-    dt0 = times[0] - t0
-    x0 = np.concatenate([p0 + v0 * dt0 + 0.5 * GRAVITY_P_M_S2 * dt0**2,
-                         v0 + GRAVITY_P_M_S2 * dt0, [initial_drag_per_m]])
+    x0 = np.concatenate([*drag_free_state_after(p0, v0, times[0] - t0), [initial_drag_per_m]])
     whiten = np.array([np.linalg.inv(np.linalg.cholesky(c)) for c in covariances])
 
     def residuals(x: np.ndarray) -> np.ndarray:
@@ -176,13 +171,8 @@ def innovation_log_likelihood(tracks, config: EkfConfig, nominal_drag_per_m: flo
                               min_points: int = 4) -> float:
     """The EKF's log-likelihood of its accepted position innovations, over all tracks."""
     ekf = DragEkf(config, nominal_drag_per_m)
-    total = 0.0
-    for track in tracks:
-        state = FilterState()
-        for d in sorted(track.detections, key=_capture_order):
-            state = ekf.step(state, d, min_points)
-        total += state.log_likelihood
-    return total
+    results = (ekf.run(track, min_points) for track in tracks)
+    return sum(result.log_likelihood for result in results if result is not None)
 
 
 def identify_flight(tracks, config: EkfConfig, nominal_drag_per_m: float,
@@ -190,7 +180,7 @@ def identify_flight(tracks, config: EkfConfig, nominal_drag_per_m: float,
                     drag_random_walk_grid=DRAG_RANDOM_WALK_GRID,
                     drag_prior_grid=DRAG_PRIOR_RELATIVE_STD_GRID) -> FlightIdentification:
     """The flight model the tracks support; ValueError if no track can be fitted."""
-    start_k = config.drag_per_m if config.drag_per_m is not None else nominal_drag_per_m
+    start_k = prior_drag_per_m(config, nominal_drag_per_m)
     fits = tuple(fit for fit in (fit_throw_drag(track, config.camera_surface_offset_m, start_k)
                                  for track in tracks) if fit is not None)
     if not fits:

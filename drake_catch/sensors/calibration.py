@@ -23,6 +23,7 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
@@ -201,8 +202,14 @@ def fit_radar_pose(radar_R: np.ndarray, camera_P: np.ndarray,
     return X, keep
 
 
-def calibration_tracks(scenario: Scenario, throws: int,
-                       seed: int = 0) -> tuple[list[Track], float]:
+class CalibrationThrows(NamedTuple):
+    """Recorded throws' tracks, and the thrown object's nominal drag k [1/m]."""
+
+    tracks: list[Track]
+    nominal_drag_per_m: float
+
+
+def calibration_tracks(scenario: Scenario, throws: int, seed: int = 0) -> CalibrationThrows:
     """The tracks of `throws` simulated throws, and the object's nominal drag k [1/m].
 
     Seeds SEED, SEED+1, ..., the distances in turn, through the colour filter and the
@@ -220,7 +227,7 @@ def calibration_tracks(scenario: Scenario, throws: int,
     for i in range(throws):
         cell.simulate(cell.sample_throw(distances[(seed + i) % len(distances)], seed + i))
         tracks.append(cell.final_track(cell.simulator().get_context()))
-    return tracks, cell.drag_constant_per_m
+    return CalibrationThrows(tracks, cell.drag_constant_per_m)
 
 
 def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> RadarCalibration:
@@ -233,7 +240,7 @@ def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> Rada
     X_PR_believed = believed_pose(X_PR_true, scenario.radar.calibration_error)
     offset = scenario.predictor.ekf.camera_surface_offset_m
     radar_points, camera_points, used = [], [], 0
-    for track in calibration_tracks(scenario, throws, seed)[0]:
+    for track in calibration_tracks(scenario, throws, seed).tracks:
         radar_R, camera_P = radar_to_camera_pairs(track, X_PR_believed, offset)
         if len(radar_R):
             radar_points.append(radar_R)
