@@ -55,6 +55,7 @@ from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge
 from drake_catch.perception.cnn_localizer import CnnLocalizer
+from drake_catch.perception.cnn_mask_localizer import CnnMaskLocalizer
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.perception.frame_writer import FrameWriter
 from drake_catch.perception.radar_filter import RadarFilter
@@ -315,16 +316,19 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     detection_ports = []
     camera_model = None
     if render is not None:
-        # The colour filter learns nothing from a frame without Piglet in view; the CNN
+        # The colour filter learns nothing from a frame without Piglet in view; the CNNs
         # (which must tell that Piglet is absent) and the frame writer see every frame.
         camera_model = _add_camera(builder, render, plant, piglet, scenario.camera, "",
                                    render_every_frame=(scenario.camera.render_every_frame
-                                                       or localizer == "cnn"
+                                                       or localizer in ("cnn", "cnn_mask")
                                                        or frames_dir is not None))
         X_PC_believed = believed_pose(camera_mount(scenario.camera),
                                       scenario.camera.calibration_error)
         if localizer == "colour":
             camera_localizer = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
+                scenario.perception, scenario.camera, X_PC_believed))
+        elif localizer == "cnn_mask":
+            camera_localizer = builder.AddNamedSystem("cnn_mask_localizer", CnnMaskLocalizer(
                 scenario.perception, scenario.camera, X_PC_believed))
         else:
             camera_localizer = builder.AddNamedSystem("cnn_localizer", CnnLocalizer(

@@ -29,7 +29,12 @@ from drake_catch.experiments.commands import run_experiment, run_report
 from drake_catch.experiments.records import throw_record
 from drake_catch.files import write_text_atomically
 from drake_catch.learning.commands import add_commands as add_learning_commands
-from drake_catch.learning.commands import run_dataset, run_train
+from drake_catch.learning.commands import (
+    add_evaluate_localizers_command,
+    run_dataset,
+    run_evaluate_localizers,
+    run_train,
+)
 from drake_catch.networks.errors import WeightsError
 from drake_catch.prediction.identify_command import add_command as add_identify_flight_command
 from drake_catch.prediction.identify_command import run_identify_flight
@@ -96,10 +101,12 @@ def make_parser() -> argparse.ArgumentParser:
         "predictor); default: the scenario's"))
     simulate.add_argument("--localizer", choices=LOCALIZERS, help=(
         "camera localiser: colour (the paper's HSV filter), cnn (the paper's learned "
-        "localiser) or none; auto picks colour for track predictors (the radar filter "
+        "localiser), cnn_mask (ours: a CNN marks Piglet's pixels, depth from the depth "
+        "image) or none; auto picks colour for track predictors (the radar filter "
         "runs with it; see the scenario's camera, radar and perception sections)"))
     simulate.add_argument("--localizer-weights", type=Path, help=(
-        "weights file for --localizer cnn (default: models/cnn_localizer.pt)"))
+        "weights file for --localizer cnn or cnn_mask (default: models/cnn_localizer.pt, "
+        "models/cnn_mask_localizer.pt)"))
     simulate.add_argument("--predictor-weights", type=Path, help=(
         "weights file for --predictor cnn (default: models/cnn_predictor.pt)"))
     simulate.add_argument("--frames", type=Path, help=(
@@ -137,6 +144,7 @@ def make_parser() -> argparse.ArgumentParser:
                            "what 8-10 throws reach)")
     add_identify_flight_command(commands)
     add_learning_commands(commands)
+    add_evaluate_localizers_command(commands)
     add_experiment_commands(commands)
     add_evaluate_predictors_command(commands)
     return parser
@@ -276,11 +284,15 @@ def _apply_pipeline_flags(scenario: Scenario, args) -> None:
         scenario.perception.localizer = args.localizer
     if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
         raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
-                         "use --localizer colour or cnn")
+                         "use --localizer colour, cnn or cnn_mask")
     if args.localizer_weights is not None:
-        if resolve_localizer(scenario) != "cnn":
-            raise UsageError("--localizer-weights is for --localizer cnn")
-        scenario.perception.cnn_weights = str(args.localizer_weights)
+        localizer = resolve_localizer(scenario)
+        if localizer not in ("cnn", "cnn_mask"):
+            raise UsageError("--localizer-weights is for --localizer cnn or cnn_mask")
+        if localizer == "cnn":
+            scenario.perception.cnn_weights = str(args.localizer_weights)
+        else:
+            scenario.perception.cnn_mask_weights = str(args.localizer_weights)
     if args.predictor_weights is not None:
         if scenario.predictor.name != "cnn":
             raise UsageError("--predictor-weights is for --predictor cnn")
@@ -332,6 +344,8 @@ def main(argv: list[str] | None = None) -> int:
             return run_calibrate(args)
         if args.command == "identify-flight":
             return run_identify_flight(args, _scenario_from)
+        if args.command == "evaluate-localizers":
+            return run_evaluate_localizers(args, _scenario_from)
         if args.command == "evaluate-predictors":
             return run_evaluate_predictors(args)
         return run_diagram(args)

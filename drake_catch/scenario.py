@@ -443,7 +443,8 @@ class RadarConfig:
 class PerceptionConfig:
     """Localisers and the track."""
 
-    # colour (the paper's HSV filter), cnn (the paper's learned localiser) or none;
+    # colour (the paper's HSV filter), cnn (the paper's learned localiser), cnn_mask
+    # (ours: a CNN marks Piglet's pixels, depth from the depth image) or none;
     # auto: colour for track predictors.
     localizer: str = "auto"
     radar: bool = True
@@ -464,6 +465,10 @@ class PerceptionConfig:
     cnn_input_width: int = 160
     cnn_presence_threshold: float = 0.5
     cnn_threads: int = 1
+    # The segmenting localiser (cnn_mask, ours): its weights (empty: the shipped
+    # models/cnn_mask_localizer.pt; same input as cnn) and its per-pixel threshold.
+    cnn_mask_weights: str = ""
+    cnn_mask_threshold: float = 0.5
 
 
 @dataclass
@@ -564,9 +569,9 @@ MIN_DISTANCE_M = 1.5
 MAX_DISTANCE_M = 7.0
 PREDICTORS = ("oracle", "ballistic", "ekf", "cnn")
 TRACK_PREDICTORS = ("ballistic", "ekf", "cnn")
-LOCALIZERS = ("auto", "colour", "cnn", "none")
+LOCALIZERS = ("auto", "colour", "cnn", "cnn_mask", "none")
 # Localisers that read the camera (the radar filter always runs beside them).
-CAMERA_LOCALIZERS = ("colour", "cnn")
+CAMERA_LOCALIZERS = ("colour", "cnn", "cnn_mask")
 LATENCY_PRESETS = ("paper", "measured", "fixed")
 CONTROLLER_APPROACHES = ("proportional", "braking")
 POSTURES = ("centred", "agile")
@@ -913,9 +918,10 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     _require(8 <= s.perception.cnn_input_height <= 4096 and 8 <= s.perception.cnn_input_width
              <= 4096, where, "perception.cnn_input_height/width", "8 to 4096 pixels",
              [s.perception.cnn_input_height, s.perception.cnn_input_width])
-    _require(0.0 < s.perception.cnn_presence_threshold < 1.0, where,
-             "perception.cnn_presence_threshold", "a probability in (0, 1)",
-             s.perception.cnn_presence_threshold)
+    for key in ("cnn_presence_threshold", "cnn_mask_threshold"):
+        value = getattr(s.perception, key)
+        _require(0.0 < value < 1.0, where, f"perception.{key}", "a probability in (0, 1)",
+                 value)
     for key, threads in (("perception.cnn_threads", s.perception.cnn_threads),
                          ("predictor.cnn_threads", s.predictor.cnn_threads)):
         _require(1 <= threads <= 256, where, key, "1 to 256 threads", threads)

@@ -64,7 +64,14 @@ def test_truth_labels_match_the_geometry(small_dataset):
         window = window[window > 0]
         if len(window):
             assert -0.05 < p_C[2] - np.median(window) < 0.12
+        # The stored mask covers Piglet where its centre projects, and about as many
+        # pixels as the label image showed (at 1/16 of the area).
+        rows, cols = np.nonzero(data["mask"][i] > 127)
+        if rows.min() > 0 and cols.min() > 0 and rows.max() < 119 and cols.max() < 159:
+            assert np.hypot(rows.mean() - v, cols.mean() - u) < 3.0
+        assert 0.7 < data["mask"][i].sum() / 255.0 / (data["visible_px"][i] * scale**2) < 1.3
     assert (data["visible_px"][~present] < 40).all()
+    assert (data["mask"][~present].astype(float).sum(axis=(1, 2)) / 255.0 < 40 * scale**2).all()
     assert np.isnan(data["label_C"][~present]).all()
 
 

@@ -56,14 +56,16 @@ def test_html_is_written_atomically(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["page.html"]
 
 
-def screenshot(page, shot, folder, attempts: int = 2, timeout_s: float = 180.0) -> bool:
-    """Renders the page headless; retried, since a headless start can hang now and then.
+def screenshot(page, shot, folder, attempts: int = 3, timeout_s: float = 120.0) -> str | None:
+    """Renders the page headless; None when a screenshot was written, else why not.
 
-    Software WebGL on a loaded 2-core machine has taken over 60 s for the page's
-    4 s of virtual time, hence the generous limit.
-
-    Output goes to a file, not a pipe (Chromium's helpers can outlive it), and a hung
-    attempt is killed with its whole process group."""
+    Retried, since a headless start can hang now and then; software WebGL on a loaded
+    2-core machine has taken over 60 s for the page's 4 s of virtual time. A written
+    screenshot counts whatever the exit status (Chromium can exit non-zero on shutdown
+    after writing it); the pixel checks decide whether it shows the scene. Output goes to
+    a file, not a pipe (Chromium's helpers can outlive it), and a hung attempt is killed
+    with its whole process group."""
+    failures = []
     for attempt in range(attempts):
         log = folder / f"chromium_{attempt}.log"
         with log.open("w") as stream:
@@ -77,13 +79,18 @@ def screenshot(page, shot, folder, attempts: int = 2, timeout_s: float = 180.0) 
                 stdout=stream, stderr=subprocess.STDOUT, start_new_session=True)
             try:
                 process.wait(timeout=timeout_s)
+                status = f"exit {process.returncode}"
             except subprocess.TimeoutExpired:
                 os.killpg(process.pid, signal.SIGKILL)
                 process.wait()
-                continue
-        if process.returncode == 0 and shot.exists():
-            return True
-    return False
+                status = f"hung over {timeout_s:.0f} s"
+        if shot.exists() and shot.stat().st_size > 0:
+            return None
+        lines = [line for line in log.read_text(errors="replace").splitlines()
+                 if "dbus" not in line and "GL Driver Message" not in line]
+        failures.append(f"attempt {attempt + 1}: {status}, no screenshot; log: "
+                        + " | ".join(lines[-4:]))
+    return "\n".join(failures)
 
 
 @pytest.mark.browser
@@ -91,7 +98,8 @@ def screenshot(page, shot, folder, attempts: int = 2, timeout_s: float = 180.0) 
 def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     path, _ = recorded_html
     shot = tmp_path / "shot.png"
-    assert screenshot(path, shot, tmp_path), "headless Chromium did not render the page"
+    failure = screenshot(path, shot, tmp_path)
+    assert failure is None, f"headless Chromium did not render the page:\n{failure}"
     pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=float) / 255.0
     assert pixels.std() > 0.05, "the page rendered blank"
     hsv = np.asarray(Image.open(shot).convert("HSV"), dtype=float) / 255.0

@@ -1,7 +1,8 @@
 """The pipelines an experiment compares: a camera localiser and a predictor, by name.
 
 `colour+ballistic` is the paper's baseline, `cnn+cnn` its learned pipeline, `colour+ekf`
-ours, and `oracle` the ground truth behind the same latency: the limit of the cell.
+ours, `cnn_mask+...` our segmenting CNN localiser (perception/cnn_mask_localizer.py),
+and `oracle` the ground truth behind the same latency: the limit of the cell.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ PIPELINES: dict[str, tuple[str, str]] = {
     "colour+cnn": ("colour", "cnn"),
     "cnn+ballistic": ("cnn", "ballistic"),
     "cnn+cnn": ("cnn", "cnn"),
+    "cnn_mask+cnn": ("cnn_mask", "cnn"),
+    "cnn_mask+ekf": ("cnn_mask", "ekf"),
 }
 # The paper's catch rates over 20 throws (section V.B; docs/sources.md), by our pipeline names.
 PAPER_CATCH_RATE = {"cnn+cnn": 0.80, "colour+cnn": 0.75, "colour+ballistic": 0.50,

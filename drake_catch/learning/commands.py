@@ -8,12 +8,14 @@ from pathlib import Path
 
 from drake_catch.arguments import (
     UsageError,
+    check_writable_file,
     check_writable_folder,
     finite_number,
     whole_number,
 )
 from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.shards import split_like_paper
+from drake_catch.scenario import CAMERA_LOCALIZERS
 
 PAPER_LOCALIZATION_SPLIT = (5437, 376, 483)
 PAPER_TRAJECTORY_SPLIT = (379, 40, 40)
@@ -80,7 +82,9 @@ def add_commands(commands) -> None:
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     train = commands.add_parser("train", help="train a network on a dataset")
-    train.add_argument("network", choices=("localizer", "predictor"))
+    train.add_argument("network", choices=("localizer", "segmenter", "predictor"), help=(
+        "localizer: the paper's CNN localiser; segmenter: the network of the cnn_mask "
+        "localiser (ours); predictor: the paper's CNN predictor"))
     train.add_argument("--data", type=Path, required=True, help="dataset folder")
     train.add_argument("--out", type=Path, required=True, help=(
         "weights file to write; <out>.json (test metrics), <out>.png (learning curve) "
@@ -88,7 +92,8 @@ def add_commands(commands) -> None:
     train.add_argument("--epochs", type=_positive(int), default=200,
                        help="epochs (default 200, the paper's)")
     train.add_argument("--batch-size", type=_positive(int), help=(
-        "batch size (default 32 for the localiser, 256 for the predictor)"))
+        "batch size (default 32 for the localiser and the segmenter, 256 for the "
+        "predictor)"))
     train.add_argument("--learning-rate", type=_positive(float), default=1e-4,
                        help="Adam learning rate (default 1e-4, the paper's)")
     train.add_argument("--seed", type=whole_number(0), default=0, help="training seed (default 0)")
@@ -104,6 +109,54 @@ def add_commands(commands) -> None:
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def add_evaluate_localizers_command(commands) -> None:
+    evaluate = commands.add_parser("evaluate-localizers", help=(
+        "camera localisers side by side on freshly rendered frames, optionally over a sweep "
+        "of the colour exposure (motion blur)"))
+    evaluate.add_argument("--out", type=Path, required=True, help=(
+        "report to write (JSON); the Markdown table goes beside it (.md)"))
+    evaluate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    evaluate.add_argument("--localizers", nargs="+", choices=CAMERA_LOCALIZERS,
+                          default=list(CAMERA_LOCALIZERS), help="localisers (default: all)")
+    evaluate.add_argument("--samples", type=_positive(int), default=200,
+                          help="frames per exposure (default 200)")
+    evaluate.add_argument("--seed", type=whole_number(0), default=31, help=(
+        "frame seed (default 31; the shipped networks were trained on seeds 1, 3, 11)"))
+    evaluate.add_argument("--environments", type=whole_number(0), default=0, help=(
+        "random lab conditions besides the plain cell (default 0: the loop's own scene)"))
+    evaluate.add_argument("--exposures-ms", type=finite_number(lambda v: v >= 0, "a number "
+                          ">= 0"), nargs="+", help=(
+        "colour exposures to sweep [ms] (default: the scenario's)"))
+    evaluate.add_argument("--strong-blur-px", type=_positive(float), default=8.0,
+                          help="blur reported on its own (default 8 px)")
+    evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run_evaluate_localizers(args, load_scenario) -> int:
+    from drake_catch.learning.localizer_comparison import (
+        ComparisonConfig,
+        compare_localizers,
+        markdown_table,
+        write_report,
+    )
+
+    scenario = load_scenario(args.scenario)
+    check_writable_file(args.out, "--out")
+    frame_ms = 1000.0 / scenario.camera.fps
+    for value in args.exposures_ms or []:
+        if value >= frame_ms:
+            raise UsageError(f"--exposures-ms {value:g}: expected less than the frame "
+                             f"period, {frame_ms:.1f} ms")
+    config = ComparisonConfig(
+        localizers=list(dict.fromkeys(args.localizers)), samples=args.samples, seed=args.seed,
+        environments=args.environments, strong_blur_px=args.strong_blur_px,
+        exposures_s=[v / 1000.0 for v in args.exposures_ms] if args.exposures_ms else None)
+    report = compare_localizers(scenario, config, show_progress=not args.quiet)
+    write_report(report, args.out)
+    print(markdown_table(report), end="")
+    return 0
 
 
 def run_dataset(args, load_scenario) -> int:

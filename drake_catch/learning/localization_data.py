@@ -9,25 +9,33 @@ the scenario's camera model (depth noise, invalid depth, colour noise and motion
 as configured; capture latency does not apply to a single frame), then is stored at
 the network's resolution.
 
-Labels, in the paper frame: ground truth (Piglet's centre; present when at least
-`min_visible_px` of it are in view) or, as the paper did, the colour filter's output on
-the full-resolution frame through the believed camera pose (`labels = "colour"`). Both
-are stored, with the colour filter's answer, so a test can compare the two on the
-same frames.
+Each frame also stores Piglet's pixels at the network's resolution (`mask`, the
+covered share of each pixel, 0-255, from the ideal label image at capture time), the
+target of the segmenting localiser. Labels, in the paper frame: ground truth (Piglet's
+centre; present when at least `min_visible_px` of it are in view) or, as the paper
+did, the colour filter's output on the full-resolution frame through the believed
+camera pose (`labels = "colour"`). Both are stored, with the colour filter's answer,
+so a test can compare the two on the same frames.
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_catch.contracts import Detection
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.render_rig import Environment, FrameRig, sample_environment
+from drake_catch.learning.render_rig import (
+    Environment,
+    FrameRig,
+    RenderedFrame,
+    sample_environment,
+)
 from drake_catch.learning.shards import ShardPlan, sample_seed
-from drake_catch.networks.preprocess import resize_frame
+from drake_catch.networks.preprocess import resize_frame, resize_mask
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame
@@ -79,6 +87,17 @@ def _axis_angle_rotation(rotation_vector: np.ndarray) -> RotationMatrix:
     return RotationMatrix(AngleAxis(angle, np.asarray(rotation_vector) / angle))
 
 
+class DrawnSample(NamedTuple):
+    """One rendered sample and what it was drawn from."""
+
+    frame: RenderedFrame
+    time_s: float
+    distance_m: float
+    velocity_P: np.ndarray  # Piglet's velocity, paper frame [m/s]
+    environment: int  # 0: the plain cell
+    seed: int
+
+
 class LocalizationSampler:
     """Renders the samples of one dataset; build once per process, then call per shard."""
 
@@ -113,7 +132,8 @@ class LocalizationSampler:
         u, v = c.focal_px * x / z + c.cx_px, c.focal_px * y / z + c.cy_px
         return 5 <= u < c.width - 5 and 5 <= v < c.height - 5
 
-    def sample(self, index: int) -> dict[str, np.ndarray]:
+    def draw(self, index: int) -> DrawnSample:
+        """Sample `index`, rendered at the camera's full resolution."""
         c = self.config
         seed = sample_seed(c.seed, index)
         rng = np.random.default_rng(seed)
@@ -136,6 +156,11 @@ class LocalizationSampler:
         frame = self.rig(environment).render(t, ReleaseState(tuple(throw.position_m),
                                                              tuple(throw.velocity_m_s)),
                                 p, v, R, throw.angular_velocity_rad_s, seed)
+        return DrawnSample(frame, t, distance, v, environment, seed)
+
+    def sample(self, index: int) -> dict[str, np.ndarray]:
+        c = self.config
+        frame, t, distance, _, environment, seed = self.draw(index)
         detection = self._colour_filter.locate(CameraFrame(t, 0, frame.colour, frame.depth_m))
         colour_found = isinstance(detection, Detection)
         colour_P = np.array(detection.position_m if colour_found else [np.nan] * 3)
@@ -149,6 +174,7 @@ class LocalizationSampler:
         colour_small, depth_mm = resize_frame(frame.colour, frame.depth_m, c.height, c.width)
         return {
             "colour": colour_small, "depth_mm": depth_mm,
+            "mask": resize_mask(frame.mask, c.height, c.width),
             "label_present": np.bool_(label_present), "label_C": label_C.astype(np.float32),
             "label_P": (label_P if label_present else np.full(3, np.nan)).astype(np.float32),
             "truth_P": frame.p_P.astype(np.float32), "visible_px": np.int32(frame.visible_px),

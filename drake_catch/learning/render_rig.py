@@ -123,6 +123,7 @@ class RenderedFrame:
     depth_m: np.ndarray  # (H, W) float32, 0 = invalid
     visible_px: int  # Piglet's pixels in the (ideal) label image
     p_P: np.ndarray  # Piglet's centre in the paper frame [m]
+    mask: np.ndarray  # (H, W) bool: Piglet's pixels in the label image, at capture time
 
 
 class FrameRig:
@@ -199,4 +200,4 @@ class FrameRig:
         mask = labels == int(self._piglet.index())
         colour, depth = self._model.process(model_context, colour, depth, labels, 0)
         return RenderedFrame(colour=colour, depth_m=depth, visible_px=int(mask.sum()),
-                             p_P=np.asarray(p_P, dtype=float))
+                             p_P=np.asarray(p_P, dtype=float), mask=mask)

@@ -9,7 +9,8 @@ the lowest validation loss is the one written to `<out>`, with the learning curv
 Losses: the predictor's is the paper's MSE on the crossing (X, Y), normalised by the
 training set's spread. The localiser's is the MSE on normalised (x, y, z) of frames
 that show Piglet plus a binary cross-entropy on the presence output (our addition: the
-paper's network always answers a position).
+paper's network always answers a position). The segmenter's (ours): see
+`learning/segmentation.py`.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from drake_catch.learning.evaluation import (
     localizer_outputs,
     predictor_metrics,
 )
+from drake_catch.learning.segmentation import SegmenterTask
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import (
     add_camera_noise,
@@ -73,7 +75,18 @@ class Split:
     targets: torch.Tensor  # normalised; localiser: (x, y, z, present)
 
 
-class LocalizerTask:
+class WholeSampleBatches:
+    """Tasks that train on whole stored samples, as they are."""
+
+    eval_batch = 256
+
+    @staticmethod
+    def training_batch(split: Split, index: torch.Tensor, generator: np.random.Generator
+                       ) -> tuple[torch.Tensor, torch.Tensor]:
+        return split.inputs[index], split.targets[index]
+
+
+class LocalizerTask(WholeSampleBatches):
     network = "localizer"
     default_batch = 32
 
@@ -101,6 +114,13 @@ class LocalizerTask:
         position = np.nan_to_num((arrays["label_C"] - self.target_mean) / self.target_std)
         return Split(inputs, torch.from_numpy(
             np.column_stack([position, present]).astype(np.float32)))
+
+    def constant_output(self, split: Split) -> torch.Tensor:
+        """The training mean position, and presence at the training rate."""
+        constant = torch.zeros_like(split.targets)
+        rate = float(self.splits["train"].targets[:, 3].mean().clamp(1e-4, 1 - 1e-4))
+        constant[:, 3] = math.log(rate / (1 - rate))
+        return constant
 
     @staticmethod
     def loss(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
@@ -132,7 +152,7 @@ class LocalizerTask:
                                  self.target_mean)
 
 
-class PredictorTask:
+class PredictorTask(WholeSampleBatches):
     network = "predictor"
     default_batch = 256
 
@@ -170,6 +190,11 @@ class PredictorTask:
     @staticmethod
     def loss(output: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
         return nn.functional.mse_loss(output, target)
+
+    @staticmethod
+    def constant_output(split: Split) -> torch.Tensor:
+        """The training mean crossing (normalised target 0)."""
+        return torch.zeros_like(split.targets)
 
     def metadata(self) -> dict:
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
@@ -222,8 +247,13 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     started = time.monotonic()
     torch.set_num_threads(options.threads or os.cpu_count() or 1)
     torch.manual_seed(options.seed)
-    task = (LocalizerTask(data) if network == "localizer" else
-            PredictorTask(data, options.seed, options.camera_noise_from))
+    if network == "localizer":
+        task = LocalizerTask(data)
+    elif network == "segmenter":
+        task = SegmenterTask(data)
+    else:
+        task = PredictorTask(data, options.seed, options.camera_noise_from)
+    crops = np.random.default_rng([options.seed, 0xC0])
     batch = options.batch_size or task.default_batch
     model = build_network(network, task.input_shape)
     optimiser = torch.optim.Adam(model.parameters(), lr=options.learning_rate)
@@ -247,6 +277,8 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
             history, best = saved["history"], saved["best"]
             epoch, compute_s = saved["epoch"], saved["compute_s"]
             torch.set_rng_state(saved["rng"])
+            if "crop_rng" in saved:
+                crops.bit_generator.state = json.loads(saved["crop_rng"])
     stop_reason = "epochs"
     bar = tqdm(total=options.epochs, initial=min(epoch, options.epochs), unit="epoch",
                disable=not options.show_progress, desc=f"train {network}")
@@ -268,12 +300,13 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
         for start in range(0, len(order), batch):
             index = order[start:start + batch]
             optimiser.zero_grad()
-            loss = task.loss(model(train.inputs[index]), train.targets[index])
+            inputs, targets = task.training_batch(train, index, crops)
+            loss = task.loss(model(inputs), targets)
             loss.backward()
             optimiser.step()
             total += loss.item() * len(index)
         epoch += 1
-        validation = _evaluate(model, task.loss, task.splits["validation"], 256)
+        validation = _evaluate(model, task.loss, task.splits["validation"], task.eval_batch)
         history["epoch"].append(epoch)
         history["train_loss"].append(total / len(order))
         history["validation_loss"].append(validation)
@@ -284,7 +317,8 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
         _save_atomically({"identity": identity, "model": model.state_dict(),
                           "optimiser": optimiser.state_dict(), "history": history,
                           "best": best, "epoch": epoch, "compute_s": compute_s,
-                          "rng": torch.get_rng_state()}, checkpoint_path)
+                          "rng": torch.get_rng_state(),
+                          "crop_rng": json.dumps(crops.bit_generator.state)}, checkpoint_path)
         bar.update(1)
         bar.set_postfix(train=f"{history['train_loss'][-1]:.4f}", val=f"{validation:.4f}")
     bar.close()
@@ -319,13 +353,9 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
 
 
 def _evaluate_constant(task) -> float:
-    """Validation loss of always answering the training mean (normalised target 0)."""
+    """Validation loss of always answering the training mean."""
     split = task.splits["validation"]
-    constant = torch.zeros((len(split.inputs), split.targets.shape[1]))
-    if split.targets.shape[1] == 4:  # localiser: presence at the training rate
-        rate = float(task.splits["train"].targets[:, 3].mean().clamp(1e-4, 1 - 1e-4))
-        constant[:, 3] = math.log(rate / (1 - rate))
-    return float(task.loss(constant, split.targets))
+    return float(task.loss(task.constant_output(split), split.targets))
 
 
 def _write_json(path: Path, report: dict) -> None:

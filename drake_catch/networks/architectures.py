@@ -5,6 +5,10 @@ dense layers (PReLU after the first) on RGB-D; out (x, y, z) in the camera frame
 (normalised by the training set's statistics) plus a presence logit, so that a frame
 without Piglet gives "no detection" rather than a made-up position.
 
+SegmenterNet (ours, beside the paper's): a small encoder-decoder (U-Net style) on the same
+RGB-D input; out one logit per pixel, whether it shows Piglet. The localiser that uses it
+reads Piglet's depth from the camera's depth image instead of regressing it.
+
 PredictorNet: one 1D convolution over the ten time steps, three dense layers, PReLU
 after each hidden layer; in the (10, 5) window, out the crossing's (X, Y) [m].
 """
@@ -16,6 +20,8 @@ from torch import nn
 
 LOCALIZER_CHANNELS = (16, 32, 64, 64)
 LOCALIZER_HIDDEN = 128
+SEGMENTER_CHANNELS = (8, 16, 32)
+SEGMENTER_DECODER = (16, 8, 8)
 PREDICTOR_FILTERS = 32
 PREDICTOR_HIDDEN = (64, 32)
 
@@ -41,6 +47,52 @@ class LocalizerNet(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.head(self.features(x))
+
+
+def _conv(inputs: int, outputs: int) -> nn.Sequential:
+    return nn.Sequential(nn.Conv2d(inputs, outputs, 3, padding=1), nn.PReLU(outputs))
+
+
+class SegmenterNet(nn.Module):
+    """(B, 4, H, W) RGB-D in [0, 1] -> (B, 1, H, W): per-pixel logit of "Piglet".
+
+    Three encoder levels (3x3 convolution, PReLU, 2x2 max-pool), a bottleneck at 1/8
+    resolution, and a narrower decoder that upsamples and joins each level's features
+    (skip connections), so that the answer keeps full input resolution; about 65 M
+    multiply-adds at 120x160, a few milliseconds on one core. Being fully convolutional
+    it trains on crops and runs on whole frames. H and W must be multiples of 8.
+    """
+
+    def __init__(self, height: int, width: int, channels=SEGMENTER_CHANNELS,
+                 decoder=SEGMENTER_DECODER):
+        super().__init__()
+        levels = len(channels)
+        if height % 2**levels or width % 2**levels:
+            raise ValueError(f"input {height}x{width} is not a multiple of {2**levels}")
+        self.encoder = nn.ModuleList()
+        previous = 4
+        for out in channels:
+            self.encoder.append(_conv(previous, out))
+            previous = out
+        self.pool = nn.MaxPool2d(2)
+        self.bottleneck = _conv(previous, previous)
+        self.decoder = nn.ModuleList()
+        for skip, out in zip(reversed(channels), decoder):
+            self.decoder.append(_conv(previous + skip, out))
+            previous = out
+        self.head = nn.Conv2d(previous, 1, 1)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        skips = []
+        for block in self.encoder:
+            x = block(x)
+            skips.append(x)
+            x = self.pool(x)
+        x = self.bottleneck(x)
+        for block, skip in zip(self.decoder, reversed(skips)):
+            x = nn.functional.interpolate(x, scale_factor=2, mode="nearest")
+            x = block(torch.cat([x, skip], dim=1))
+        return self.head(x)
 
 
 class PredictorNet(nn.Module):

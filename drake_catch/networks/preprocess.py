@@ -30,3 +30,10 @@ def network_input(colour: np.ndarray, depth_mm: np.ndarray) -> np.ndarray:
     rgb = np.moveaxis(colour.astype(np.float32) / 255.0, -1, -3)
     depth = (depth_mm.astype(np.float32) / 1000.0 / DEPTH_SCALE_M)[..., None, :, :]
     return np.concatenate([rgb, depth], axis=-3)
+
+
+def resize_mask(mask: np.ndarray, height: int, width: int) -> np.ndarray:
+    """uint8 (height, width): the share of each network pixel that the mask covers, 0-255."""
+    share = cv2.resize(np.ascontiguousarray(mask, dtype=np.float32), (width, height),
+                       interpolation=cv2.INTER_AREA)
+    return np.clip(np.round(share * 255.0), 0, 255).astype(np.uint8)

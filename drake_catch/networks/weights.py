@@ -15,19 +15,23 @@ from pathlib import Path
 
 import torch
 
-from drake_catch.networks.architectures import LocalizerNet, PredictorNet
+from drake_catch.networks.architectures import LocalizerNet, PredictorNet, SegmenterNet
 from drake_catch.networks.errors import WeightsError
 
 FORMAT = "drake-catch-weights"
 VERSION = 1
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 DEFAULT_WEIGHTS = {"localizer": MODELS_DIR / "cnn_localizer.pt",
+                   "segmenter": MODELS_DIR / "cnn_mask_localizer.pt",
                    "predictor": MODELS_DIR / "cnn_predictor.pt"}
+NETWORKS = tuple(DEFAULT_WEIGHTS)
 
 
 def build_network(network: str, input_shape: list[int]) -> torch.nn.Module:
     if network == "localizer":
         return LocalizerNet(int(input_shape[1]), int(input_shape[2]))
+    if network == "segmenter":
+        return SegmenterNet(int(input_shape[1]), int(input_shape[2]))
     return PredictorNet(int(input_shape[0]), int(input_shape[1]))
 
 
@@ -79,3 +83,15 @@ def load_weights(path: Path, network: str, expected_input_shape: list[int] | Non
     model.eval()
     metadata = {k: v for k, v in payload.items() if k != "state_dict"}
     return model, metadata
+
+
+CAMERA_KEYS = ("width", "height", "focal_px", "cx_px", "cy_px")
+
+
+def check_camera(path: Path, metadata: dict, camera) -> None:
+    """WeightsError unless the file was trained for this camera's image and intrinsics."""
+    trained = metadata.get("camera", {})
+    ours = {key: getattr(camera, key) for key in CAMERA_KEYS}
+    if any(abs(float(trained.get(k, float("nan"))) - float(v)) > 1e-6 for k, v in ours.items()):
+        raise WeightsError(f"{path}: trained for camera {trained}; the scenario's camera "
+                           f"is {ours}")

@@ -19,12 +19,10 @@ from pydrake.math import RigidTransform
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
-from drake_catch.networks.weights import DEFAULT_WEIGHTS, WeightsError, load_weights
+from drake_catch.networks.weights import DEFAULT_WEIGHTS, check_camera, load_weights
 from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame
-
-_CAMERA_KEYS = ("width", "height", "focal_px", "cx_px", "cy_px")
 
 
 def localizer_weights_path(perception: PerceptionConfig) -> Path:
@@ -44,11 +42,7 @@ class CnnLocalizer(FrameLocalizer):
         path = localizer_weights_path(perception)
         self._shape = [4, perception.cnn_input_height, perception.cnn_input_width]
         self._model, metadata = load_weights(path, "localizer", self._shape)
-        trained = metadata.get("camera", {})
-        ours = {key: getattr(camera, key) for key in _CAMERA_KEYS}
-        if any(abs(float(trained.get(k, np.nan)) - float(v)) > 1e-6 for k, v in ours.items()):
-            raise WeightsError(f"{path}: trained for camera {trained}; the scenario's camera "
-                               f"is {ours}")
+        check_camera(path, metadata, camera)
         self._mean = np.asarray(metadata["target_mean"], np.float32)
         self._std = np.asarray(metadata["target_std"], np.float32)
         covariance_C = np.asarray(metadata.get("residual_covariance_C", np.eye(3) * 0.01))

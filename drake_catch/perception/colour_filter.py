@@ -43,13 +43,56 @@ def colour_mask(frame: CameraFrame, perception: PerceptionConfig,
     hsv = cv2.cvtColor(np.ascontiguousarray(colour, dtype=np.uint8), cv2.COLOR_RGB2HSV)
     mask = cv2.inRange(hsv, np.array(perception.hsv_lower, np.uint8),
                        np.array(perception.hsv_upper, np.uint8))
+    return ColourMaskResult(mask=mask, points_C=back_project(mask, depth, camera))
+
+
+def back_project(mask: np.ndarray, depth_m: np.ndarray, camera: CameraConfig) -> np.ndarray:
+    """(N, 3) camera-frame points of the mask's pixels that have valid depth."""
     rows, cols = np.nonzero(mask)
-    z = depth[rows, cols].astype(float)
+    z = depth_m[rows, cols].astype(float)
     valid = np.isfinite(z) & (z > 0)
     rows, cols, z = rows[valid], cols[valid], z[valid]
-    points = np.column_stack([(cols - camera.cx_px) * z / camera.focal_px,
-                              (rows - camera.cy_px) * z / camera.focal_px, z])
-    return ColourMaskResult(mask=mask, points_C=points)
+    return np.column_stack([(cols - camera.cx_px) * z / camera.focal_px,
+                            (rows - camera.cy_px) * z / camera.focal_px, z])
+
+
+def surface_detection(capture_time_s: float, points_C: np.ndarray, mask: np.ndarray,
+                      X_PC_believed: RigidTransform, camera: CameraConfig,
+                      sensor: Sensor) -> Detection:
+    """The median of a blob's back-projected points, in the paper frame, with its covariance.
+
+    The point lies on the visible surface; `sensor_position_m` lets a filter move it to
+    the centre along the line of sight.
+    """
+    median_C = np.median(points_C, axis=0)
+    depth_spread = 1.4826 * float(np.median(np.abs(points_C[:, 2] - median_C[2])))
+    covariance = surface_covariance(X_PC_believed, camera, float(median_C[2]), len(points_C),
+                                    depth_spread, touches_border(mask))
+    return Detection(capture_time_s=capture_time_s,
+                     position_m=tuple(float(v) for v in X_PC_believed @ median_C),
+                     sensor=sensor, covariance_m2=covariance,
+                     sensor_position_m=tuple(float(v) for v in X_PC_believed.translation()))
+
+
+def surface_covariance(X_PC: RigidTransform, camera: CameraConfig, depth_m: float,
+                       pixels: int, depth_spread_m: float, at_border: bool
+                       ) -> tuple[float, ...]:
+    """A blob's uncertainty in the paper frame, for filters that use one (not the paper's).
+
+    Depth: the D435 RMS error of the median, the toy's radius (the visible surface lies
+    in front of its centre), and the robust spread of the blob's depths, which grows when
+    motion blur smears the toy over the background. A blob cut by the image border has a
+    biased median: five times the standard deviation.
+    """
+    n = min(pixels, _MAX_INDEPENDENT_PIXELS)
+    lateral = _LATERAL_STD_PX * depth_m / camera.focal_px + 0.01
+    axial = float(depth_rms_m(np.array(depth_m), camera)) / np.sqrt(n)
+    axial = float(np.sqrt(axial**2 + 0.03**2 + depth_spread_m**2))
+    if at_border:
+        lateral, axial = 5 * lateral, 5 * axial
+    R = X_PC.rotation().matrix()
+    covariance = R @ np.diag([lateral**2, lateral**2, axial**2]) @ R.T
+    return tuple(float(v) for v in covariance.ravel())
 
 
 def touches_border(mask: np.ndarray, margin_px: int = 2) -> bool:
@@ -88,16 +131,8 @@ class ColourFilterLocalizer(FrameLocalizer):
         if len(result.points_C) < self._min_pixels:
             reason = "no pixel in range" if not result.mask.any() else "no valid depth"
             return NoDetection(frame.capture_time_s, self.sensor, reason), result
-        median_C = np.median(result.points_C, axis=0)
-        p_P = self._X_PC @ median_C
-        depth_spread = 1.4826 * float(np.median(np.abs(result.points_C[:, 2] - median_C[2])))
-        detection = Detection(capture_time_s=frame.capture_time_s,
-                              position_m=tuple(float(v) for v in p_P), sensor=self.sensor,
-                              covariance_m2=self._covariance(median_C[2], len(result.points_C),
-                                                             depth_spread,
-                                                             touches_border(result.mask)),
-                              sensor_position_m=tuple(float(v)
-                                                      for v in self._X_PC.translation()))
+        detection = surface_detection(frame.capture_time_s, result.points_C, result.mask,
+                                      self._X_PC, self._camera, self.sensor)
         return detection, result
 
     def project(self, position_P) -> tuple[float, float]:
@@ -105,22 +140,3 @@ class ColourFilterLocalizer(FrameLocalizer):
         x, y, z = self._X_PC.inverse() @ np.asarray(position_P, dtype=float)
         c = self._camera
         return c.focal_px * x / z + c.cx_px, c.focal_px * y / z + c.cy_px
-
-    def _covariance(self, depth_m: float, pixels: int, depth_spread_m: float,
-                    at_border: bool) -> tuple[float, ...]:
-        """The detection's uncertainty, for filters that use one (the paper's fit does not).
-
-        Depth: the D435 RMS error of the median, the toy's radius (the visible surface
-        lies in front of its centre), and the robust spread of the blob's depths, which
-        grows when motion blur smears pink over the background. A blob cut by the image
-        border has a biased median: five times the standard deviation.
-        """
-        n = min(pixels, _MAX_INDEPENDENT_PIXELS)
-        lateral = _LATERAL_STD_PX * depth_m / self._camera.focal_px + 0.01
-        axial = float(depth_rms_m(np.array(depth_m), self._camera)) / np.sqrt(n)
-        axial = float(np.sqrt(axial**2 + 0.03**2 + depth_spread_m**2))
-        if at_border:
-            lateral, axial = 5 * lateral, 5 * axial
-        R = self._X_PC.rotation().matrix()
-        covariance = R @ np.diag([lateral**2, lateral**2, axial**2]) @ R.T
-        return tuple(float(v) for v in covariance.ravel())

@@ -1,10 +1,11 @@
-"""Writes models/cnn_localizer.md and models/cnn_predictor.md from the training reports.
+"""Writes the model cards in models/ (cnn_*.md) from the training reports.
 
-    python models/tools/write_model_cards.py [--accuracy FILE]
+    python models/tools/write_model_cards.py [--accuracy FILE] [--comparison FILE]
 
-Reads models/cnn_*.json (written by `drake-catch train`, beside the weights) and, if
-given, the JSON printed by benchmarks/cnn_accuracy.py (fresh data), so that every
-number in a card is one that a command measured.
+Reads models/cnn_*.json (written by `drake-catch train`, beside the weights), if given
+the JSON printed by benchmarks/cnn_accuracy.py (fresh data), and the report of
+`drake-catch evaluate-localizers` (default: models/localizer_comparison.json), so that
+every number in a card is one that a command measured.
 """
 
 from __future__ import annotations
@@ -208,16 +209,124 @@ def predictor_card(report: dict, fresh: dict | None) -> str:
     return "\n".join(lines)
 
 
+def _comparison_rows(comparison: dict) -> list[str]:
+    rows = ["| exposure (median blur) | localiser | detected | false detections | error p50 /"
+            " p95 | at the centre p50 / p95 | strong blur: detected, p50 |",
+            "|---|---|---|---|---|---|---|"]
+    for result in comparison["results"]:
+        for name, r in result["localizers"].items():
+            rows.append(
+                f"| {1000 * result['exposure_s']:.0f} ms ({result['median_blur_px']:.1f} px) "
+                f"| {name} | {pct(r['detection_rate'])} | {pct(r['false_detection_rate'])} "
+                f"| {cm(r['error']['median_m'])} / {cm(r['error']['p95_m'])} "
+                f"| {cm(r['centre_error']['median_m'])} / {cm(r['centre_error']['p95_m'])} "
+                f"| {pct(r['strong_blur_detection_rate'])} of "
+                f"{result['frames_with_strong_blur']}, "
+                f"{cm(r['strong_blur_centre_error']['median_m'])} |")
+    return rows
+
+
+def segmenter_card(report: dict, comparison: dict | None) -> str:
+    s, t = report["summary"], report["test"]
+    lines = [
+        "# Model card: CNN mask localiser (`cnn_mask_localizer.pt`, ours)",
+        "",
+        "Beside the paper's CNN, not instead of it (`perception.localizer: cnn_mask`). The"
+        " paper's network regresses (x, y, z) from a 120x160 image and most of its error is"
+        " depth; this one is asked only where Piglet is. `SegmenterNet`: a small U-Net (three"
+        " encoder levels of 8/16/32 channels, 3x3 convolutions, PReLU, 2x2 max-pool; a"
+        " bottleneck at 1/8 resolution; a 16/8/8-channel decoder with skip connections; 28 k"
+        " parameters) on the same 120x160 RGB-D input, out one logit per pixel. `CnnMaskLocalizer`"
+        " keeps the connected region above the threshold (0.5) with the most probability,"
+        " upsamples its probabilities to 640x480, back-projects those pixels with the"
+        " full-resolution depth image, drops depths more than 0.15 m plus three D435 RMS errors"
+        " behind the blob's front (the upsampled edge overlaps the background), and answers"
+        " the median visible-surface point with the colour filter's covariance model.",
+        "",
+        "## Data",
+        "",
+        f"`drake-catch dataset localization --out DIR --samples 4000 --seed 11` (the defaults:"
+        f" a quarter of the frames in the plain cell as the closed loop renders it, the rest"
+        f" in 64 random lab conditions; about 80 % show Piglet): {s['train_samples']} /"
+        f" {s['validation_samples']} / {t['frames']} frames. Targets: the share of each"
+        " 120x160 pixel that Piglet covers in the ideal label image at capture time (the"
+        " centre of the motion-blur smear).",
+        "",
+        "## Training",
+        "",
+        "`drake-catch train segmenter --data DIR --out models/cnn_mask_localizer.pt --threads 2"
+        " --learning-rate 1e-3 --epochs 80 --patience 12 --time-limit-min 40`",
+        "",
+        *_training_lines(s)[:1],
+        f"- Recipe: per-pixel binary cross-entropy plus a soft Dice term, Adam, learning rate"
+        f" {s['learning_rate']:g}, batch {s['batch_size']}, seed {s['seed']}; random 64x64"
+        " crops (70 % around Piglet), flipped left-right, a random gain of +-15 % per colour"
+        " channel; validated on whole frames.",
+        *_training_lines(s)[2:],
+        "- The learning curve: `cnn_mask_localizer.png`; everything measured:"
+        " `cnn_mask_localizer.json`.",
+        "",
+        "## Test metrics (the dataset's test split, network resolution)",
+        "",
+        "| metric | value |",
+        "|---|---|",
+        f"| frames (with Piglet) | {t['frames']} ({t['frames_with_piglet']}) |",
+        f"| presence accuracy | {pct(t['presence_accuracy'])} |",
+        f"| detection rate (Piglet in view) | {pct(t['detection_rate'])} |",
+        f"| false detections (Piglet not in view) | {pct(t['false_detection_rate'])} |",
+        f"| mean IoU with the true mask | {t['mean_iou_with_piglet']:.2f} |",
+        f"| centroid error, median / p95 (120x160 px) | {t['median_centroid_error_px']:.2f} /"
+        f" {t['p95_centroid_error_px']:.2f} |",
+    ]
+    if comparison:
+        c = comparison["config"]
+        scene = ("the plain cell" if c["environments"] == 0
+                 else f"{c['environments']} lab conditions")
+        lines += [
+            "",
+            f"## Next to the colour filter and the paper's CNN on fresh frames"
+            f" (`drake-catch evaluate-localizers`, seed {c['seed']}, {c['samples']} frames per"
+            f" exposure, {scene};"
+            " `localizer_comparison.json`)",
+            "",
+            *_comparison_rows(comparison),
+            "",
+            "Errors are 3D distances in the paper frame to Piglet's true centre through the"
+            " believed camera pose (the default calibration error), on the full 640x480 frame;"
+            " \"at the centre\": surface points moved 4 cm along the line of sight, as the EKF"
+            f" does. Strong blur: at least {c['strong_blur_px']:g} px of Piglet's motion"
+            " during the exposure.",
+        ]
+    lines += [
+        "",
+        "## Limits",
+        "",
+        "- Trained for the default camera (640x480, f = 610 px); another camera is refused at"
+        " load, another mounting is not checked.",
+        "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
+        "- Its depth is the D435's: where the depth image has none (motion smear, edges, out"
+        " of range) it has none either, like the colour filter.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
+    parser.add_argument("--comparison", type=Path, default=MODELS / "localizer_comparison.json",
+                        help="JSON from drake-catch evaluate-localizers")
     args = parser.parse_args()
     fresh = json.loads(args.accuracy.read_text()) if args.accuracy else {}
     localizer = json.loads((MODELS / "cnn_localizer.json").read_text())
     predictor = json.loads((MODELS / "cnn_predictor.json").read_text())
     (MODELS / "cnn_localizer.md").write_text(localizer_card(localizer, fresh.get("localizer")))
     (MODELS / "cnn_predictor.md").write_text(predictor_card(predictor, fresh.get("predictor")))
-    print("wrote models/cnn_localizer.md and models/cnn_predictor.md")
+    segmenter = json.loads((MODELS / "cnn_mask_localizer.json").read_text())
+    comparison = (json.loads(args.comparison.read_text()) if args.comparison.is_file()
+                  else None)
+    (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparison))
+    print("wrote models/cnn_localizer.md, cnn_mask_localizer.md and cnn_predictor.md")
 
 
 if __name__ == "__main__":
