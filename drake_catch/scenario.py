@@ -325,6 +325,8 @@ class PredictorConfig:
     bias_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
     # The CNN predictor's weights file; empty: the shipped models/cnn_predictor.pt.
     cnn_weights: str = ""
+    # Track points the CNN predictor sees (the paper's 10; its weights must match).
+    cnn_window: int = 10
     # torch CPU threads for the CNN predictor's inference.
     cnn_threads: int = 1
 
@@ -922,6 +924,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
         value = getattr(s.perception, key)
         _require(0.0 < value < 1.0, where, f"perception.{key}", "a probability in (0, 1)",
                  value)
+    _require(3 <= s.predictor.cnn_window <= 200, where, "predictor.cnn_window",
+             "3 to 200 track points (its convolution is 3 wide)", s.predictor.cnn_window)
     for key, threads in (("perception.cnn_threads", s.perception.cnn_threads),
                          ("predictor.cnn_threads", s.predictor.cnn_threads)):
         _require(1 <= threads <= 256, where, key, "1 to 256 threads", threads)

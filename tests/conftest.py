@@ -27,6 +27,19 @@ def default_cell():
     return build_cell(without_robot_safety(Scenario()))
 
 
+# Session fixtures that take minutes to build: under pytest-xdist's `--dist loadgroup`
+# (the README's test command) every test that uses one runs on the same worker, so each
+# is built once. Other tests are grouped by module, so module fixtures are built once too.
+_SHARED_FIXTURES = ("ekf_runs", "default_cell")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        shared = [name for name in _SHARED_FIXTURES if name in getattr(item, "fixturenames", ())]
+        group = shared[0] if shared else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
 SENSOR_SEEDS = range(20)
 
 

@@ -20,7 +20,8 @@ CNN_SEEDS = range(10)
 # held-out reports under examples/results/. cnn+ballistic (1 catch, 0.3431 m) is left to
 # the CLI test below and the held-out reports: with one catch only its error bound could
 # fail here, for a minute of the suite.
-MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927)}
+# cnn_mask+cnn (our segmenting localiser, drake-catch 0.10.0): 9 catches, 0.0654 m.
+MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927), "cnn_mask+cnn": (9, 0.0654)}
 
 
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))
@@ -41,7 +42,8 @@ def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_p
 
 
 @pytest.mark.parametrize("localizer, predictor", [
-    ("colour", "ballistic"), ("colour", "cnn"), ("cnn", "ballistic"), ("cnn", "cnn")])
+    ("colour", "ballistic"), ("colour", "cnn"), ("cnn", "ballistic"), ("cnn", "cnn"),
+    ("cnn_mask", "ekf")])
 def test_every_localiser_and_predictor_pair_runs_from_the_cli(localizer, predictor):
     result = subprocess.run(
         [sys.executable, "-m", "drake_catch.cli", "simulate", "--localizer", localizer,

@@ -111,13 +111,16 @@ def plain_frames(tmp_path_factory):
 
 def test_a_short_training_finds_piglet_better_than_the_constant_answer(plain_frames, tmp_path):
     out = tmp_path / "segmenter.pt"
-    options = TrainingOptions(epochs=25, learning_rate=3e-3, threads=1, show_progress=False,
-                              batch_size=16)
+    options = TrainingOptions(epochs=60, learning_rate=3e-3, threads=1, show_progress=False,
+                              batch_size=8)
     report = train_network("segmenter", plain_frames, out, options)
     summary = report["summary"]
-    assert summary["best_validation_loss"] < 0.6 * summary["validation_loss_of_training_mean"]
+    # 41 frames, 300 steps: the loss (cross-entropy + Dice) falls from about 1.0 to 0.15.
+    assert summary["best_validation_loss"] < 0.4 * summary["validation_loss_of_training_mean"]
     metrics = json.loads(out.with_suffix(".json").read_text())["test"]
-    assert metrics["frames"] == 4
+    assert metrics["frames"] == 4 and metrics["frames_with_piglet"] == 2
+    assert metrics["mean_iou_with_piglet"] > 0.5
+    assert metrics["median_centroid_error_px"] < 1.5
     model, metadata = load_weights(out, "segmenter", [4, 120, 160])
     assert metadata["output"] == "piglet_logit_per_pixel"
     assert metadata["camera"]["focal_px"] == CameraConfig().focal_px
@@ -141,3 +144,19 @@ def test_a_dataset_without_masks_is_refused_by_name(plain_frames, tmp_path, caps
                  "--epochs", "1", "--quiet"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and "carry no Piglet mask" in error and len(error.splitlines()) == 1
+
+
+def test_evaluate_localizers_writes_its_report_and_refuses_a_long_exposure(tmp_path, capsys):
+    out = tmp_path / "comparison.json"
+    assert main(["evaluate-localizers", "--out", str(out), "--samples", "4", "--seed", "3",
+                 "--exposures-ms", "0", "20", "--quiet"]) == 0
+    report = json.loads(out.read_text())
+    assert [r["exposure_s"] for r in report["results"]] == [0.0, 0.02]
+    assert set(report["results"][0]["localizers"]) == {"colour", "cnn", "cnn_mask"}
+    assert report["results"][0]["median_blur_px"] == 0.0
+    assert "| cnn_mask |" in out.with_suffix(".md").read_text()
+    capsys.readouterr()
+    code = main(["evaluate-localizers", "--out", str(tmp_path / "x.json"),
+                 "--exposures-ms", "40"])
+    error = capsys.readouterr().err.strip()
+    assert code == 2 and "--exposures-ms 40: expected less than the frame period" in error

@@ -70,6 +70,8 @@ def add_commands(commands) -> None:
         "tracks of simulated throws (both sensors, baseline filters) with true intercepts"))
     trajectories.add_argument("--throws", type=_count, help=(
         "throws in all, split like the paper (default: the paper's 379/40/40)"))
+    trajectories.add_argument("--localizer", choices=CAMERA_LOCALIZERS, default="colour", help=(
+        "camera localiser whose detections make the tracks (default colour, as the paper)"))
     for parser in (loc, trajectories):
         parser.add_argument("--out", type=Path, required=True, help="dataset folder")
         parser.add_argument("--seed", type=whole_number(0), default=1,
@@ -106,6 +108,9 @@ def add_commands(commands) -> None:
     train.add_argument("--camera-noise-from", type=Path, help=(
         "predictor: add the camera-point errors of these localiser weights (their validation "
         "residual covariance) to every second augmented training track"))
+    train.add_argument("--window", type=whole_number(3), default=10, help=(
+        "predictor: track points per input (default 10, the paper's; a scenario uses other "
+        "weights with predictor.cnn_window)"))
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -178,7 +183,7 @@ def run_dataset(args, load_scenario) -> int:
                 args.samples, PAPER_LOCALIZATION_SPLIT)
         kind = LOCALIZATION
     else:
-        config = TrajectoryDataConfig(seed=args.seed)
+        config = TrajectoryDataConfig(seed=args.seed, localizer=args.localizer)
         if args.throws is not None:
             config.train, config.validation, config.test = split_like_paper(
                 args.throws, PAPER_TRAJECTORY_SPLIT)
@@ -208,7 +213,7 @@ def run_train(args) -> int:
                               patience=args.patience, time_limit_min=args.time_limit_min,
                               threads=args.threads, show_progress=not args.quiet,
                               camera_noise_from=args.camera_noise_from,
-                              init_from=args.init_from)
+                              init_from=args.init_from, window=args.window)
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:

@@ -4,9 +4,11 @@ Each frame is a seeded throw seen at a random time of its drag flight (the local
 dataset's sampler, at the camera's full resolution, through the scenario's camera
 model), by default in the plain cell the closed loop renders. Every localiser sees the
 same frames through the same believed camera pose, and each answer is compared with
-Piglet's true centre in the paper frame: as answered, and with surface points (colour
+Piglet's true centre in the paper frame: as answered; with surface points (colour
 filter, cnn_mask) moved to the centre by the EKF's surface offset along the line of
-sight, the way the EKF uses them. A sweep over the colour exposure scales the motion
+sight, the way the EKF uses them; and the localiser's own error, the same but through
+the camera's true pose instead of the believed one (the calibration error is the
+camera's, not the localiser's). A sweep over the colour exposure scales the motion
 blur (Piglet's image-plane velocity times the exposure), the paper's argument for its
 CNN; frames whose blur is at least `strong_blur_px` are reported on their own.
 """
@@ -63,6 +65,21 @@ def blur_px(sampler: LocalizationSampler, p_P: np.ndarray, v_P: np.ndarray,
                                       (v[1] * p[2] - p[1] * v[2]) / p[2] ** 2])
 
 
+def answer_errors(answer: Detection, sampler: LocalizationSampler, offset_m: float,
+                  truth_P: np.ndarray) -> tuple[float, float, float]:
+    """(as answered, at the centre, own: at the centre through the true pose) [m]."""
+    p = np.asarray(answer.position_m)
+    surface = answer.sensor_position_m is not None
+
+    def centre(point, sensor):
+        return surface_to_centre(point, sensor, offset_m) if surface else point
+
+    p_true = sampler.X_PC_true @ (sampler.X_PC_believed.inverse() @ p)
+    return (float(np.linalg.norm(p - truth_P)),
+            float(np.linalg.norm(centre(p, answer.sensor_position_m) - truth_P)),
+            float(np.linalg.norm(centre(p_true, sampler.X_PC_true.translation()) - truth_P)))
+
+
 def _stats(errors: np.ndarray) -> dict:
     if len(errors) == 0:
         return {"median_m": None, "p95_m": None}
@@ -90,14 +107,8 @@ def compare_at_exposure(scenario: Scenario, config: ComparisonConfig, exposure_s
         camera_frame = CameraFrame(drawn.time_s, 0, frame.colour, frame.depth_m)
         for name, localizer in localizers.items():
             answer = localizer.locate(camera_frame)
-            if isinstance(answer, Detection):
-                p = np.asarray(answer.position_m)
-                centre = (surface_to_centre(p, answer.sensor_position_m, offset)
-                          if answer.sensor_position_m is not None else p)
-                row[name] = (float(np.linalg.norm(p - frame.p_P)),
-                             float(np.linalg.norm(centre - frame.p_P)))
-            else:
-                row[name] = None
+            row[name] = (answer_errors(answer, sampler, offset, frame.p_P)
+                         if isinstance(answer, Detection) else None)
         rows.append(row)
     return summarise(rows, config, exposure_s)
 
@@ -118,14 +129,18 @@ def summarise(rows: list[dict], config: ComparisonConfig, exposure_s: float) -> 
         found = np.array([r[name] is not None for r in rows])
         raw = np.array([r[name][0] if r[name] else np.nan for r in rows])
         centre = np.array([r[name][1] if r[name] else np.nan for r in rows])
+        own = np.array([r[name][2] if r[name] else np.nan for r in rows])
         result["localizers"][name] = {
             "detection_rate": float(found[present].mean()) if present.any() else None,
             "false_detection_rate": float(found[~present].mean()) if (~present).any() else None,
             "error": _stats(raw[present & found]),
             "centre_error": _stats(centre[present & found]),
             "centre_error_all_detect": _stats(centre[all_detect]),
+            "own_error": _stats(own[present & found]),
+            "own_error_all_detect": _stats(own[all_detect]),
             "strong_blur_detection_rate": float(found[strong].mean()) if strong.any() else None,
             "strong_blur_centre_error": _stats(centre[strong & found]),
+            "strong_blur_own_error": _stats(own[strong & found]),
         }
     return result
 
@@ -149,8 +164,9 @@ def _pct(value: float | None) -> str:
 def markdown_table(report: dict) -> str:
     """One row per exposure and localiser."""
     lines = ["| exposure | median blur | localiser | detected | false | error p50 / p95 | "
-             "centre error p50 / p95 | all detect p50 | strong blur: detected, p50 |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "centre error p50 / p95 | own error p50 / p95 | all detect: own p50 | "
+             "strong blur: detected, own p50 |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for result in report["results"]:
         for name, r in result["localizers"].items():
             lines.append(
@@ -158,10 +174,11 @@ def markdown_table(report: dict) -> str:
                 f"| {name} | {_pct(r['detection_rate'])} | {_pct(r['false_detection_rate'])} "
                 f"| {_cm(r['error']['median_m'])} / {_cm(r['error']['p95_m'])} cm "
                 f"| {_cm(r['centre_error']['median_m'])} / {_cm(r['centre_error']['p95_m'])} cm "
-                f"| {_cm(r['centre_error_all_detect']['median_m'])} cm "
+                f"| {_cm(r['own_error']['median_m'])} / {_cm(r['own_error']['p95_m'])} cm "
+                f"| {_cm(r['own_error_all_detect']['median_m'])} cm "
                 f"| {_pct(r['strong_blur_detection_rate'])} "
                 f"({result['frames_with_strong_blur']}), "
-                f"{_cm(r['strong_blur_centre_error']['median_m'])} cm |")
+                f"{_cm(r['strong_blur_own_error']['median_m'])} cm |")
     return "\n".join(lines) + "\n"
 
 

@@ -67,6 +67,8 @@ class TrainingOptions:
     camera_noise_from: Path | None = None
     # Start from these weights (fine-tuning) instead of a random initialisation.
     init_from: Path | None = None
+    # Predictor: track points per input window (the paper's 10).
+    window: int = WINDOW
 
 
 @dataclass
@@ -156,8 +158,10 @@ class PredictorTask(WholeSampleBatches):
     network = "predictor"
     default_batch = 256
 
-    def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None):
+    def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None,
+                 window: int = WINDOW):
         self.min_points = PredictorConfig().min_points
+        self.window = window
         arrays = {name: load_split(data, name, trajectory_data.KIND)
                   for name in ("train", "validation", "test")}
         train = arrays["train"]
@@ -169,11 +173,11 @@ class PredictorTask(WholeSampleBatches):
             covariance = localizer_covariance_P(camera_noise_from)
             augmented = (add_camera_noise(augmented[0], augmented[1], covariance, 2, seed),
                          *augmented[1:])
-        samples = {"train": prefix_samples(*augmented, self.min_points)}
+        samples = {"train": prefix_samples(*augmented, self.min_points, window)}
         for name in ("validation", "test"):
             a = arrays[name]
             samples[name] = prefix_samples(a["points"], a["length"], a["intercept_xy_m"],
-                                           a["arrival_time_s"], self.min_points)
+                                           a["arrival_time_s"], self.min_points, window)
         if len(samples["train"].targets) == 0:
             raise DatasetError(f"{data}: no training track has {self.min_points} points "
                                "before its crossing")
@@ -182,7 +186,7 @@ class PredictorTask(WholeSampleBatches):
         self.test_samples = samples["test"]
         self.target_mean = samples["train"].targets.mean(axis=0).astype(np.float64)
         self.target_std = np.maximum(samples["train"].targets.std(axis=0), 1e-3)
-        self.input_shape = [WINDOW, FEATURES]
+        self.input_shape = [window, FEATURES]
         self.splits = {name: Split(torch.from_numpy(s.inputs), torch.from_numpy(
             ((s.targets - self.target_mean) / self.target_std).astype(np.float32)))
             for name, s in samples.items()}
@@ -199,6 +203,7 @@ class PredictorTask(WholeSampleBatches):
     def metadata(self) -> dict:
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
                 "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
+                "window": self.window,
                 "camera_noise_from": self.camera_noise_from or ""}
 
     def fitted_metadata(self, model, metadata) -> dict:
@@ -252,7 +257,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     elif network == "segmenter":
         task = SegmenterTask(data)
     else:
-        task = PredictorTask(data, options.seed, options.camera_noise_from)
+        task = PredictorTask(data, options.seed, options.camera_noise_from, options.window)
     crops = np.random.default_rng([options.seed, 0xC0])
     batch = options.batch_size or task.default_batch
     model = build_network(network, task.input_shape)
@@ -262,7 +267,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     identity = {"network": network, "data": _data_fingerprint(data), "batch_size": batch,
                 "learning_rate": options.learning_rate, "seed": options.seed,
                 "camera_noise_from": str(options.camera_noise_from or ""),
-                "init_from": str(options.init_from or "")}
+                "init_from": str(options.init_from or ""), "window": options.window}
     if options.init_from is not None:
         initial, _ = load_weights(options.init_from, network, task.input_shape)
         model.load_state_dict(initial.state_dict())

@@ -1,9 +1,10 @@
 """The predictor's dataset: tracks of simulated throws with their true interception points.
 
-Generation simulates each seeded throw in the full cell with both sensors and the
-baseline filters (colour filter, radar filter, track), the arm catching with the
-oracle, and stores the throw's track (capture time, X, Y, Z, sensor flag; camera 1,
-radar 0) with the true crossing of the plane Z = -0.4 m (the drag flight from the
+Generation simulates each seeded throw in the full cell with both sensors and their
+localisers (by default the colour filter; `localizer` picks cnn or cnn_mask so that a
+predictor can learn that localiser's errors), the radar filter and the track, the arm
+catching with the oracle, and stores the throw's track (capture time, X, Y, Z, sensor
+flag; camera 1, radar 0) with the true crossing of the plane Z = -0.4 m (the drag flight from the
 release, i.e. what a perfect predictor would say).
 
 Training samples are the track's prefixes that end before the crossing: the last ten
@@ -41,6 +42,8 @@ class TrajectoryDataConfig:
     test: int = 40
     distance_range_m: list[float] = field(default_factory=lambda: [4.5, 7.0])
     shard_size: int = 8
+    # The camera localiser whose detections make the tracks (a CAMERA_LOCALIZERS name).
+    localizer: str = "colour"
 
     def split_sizes(self) -> dict[str, int]:
         return {"train": self.train, "validation": self.validation, "test": self.test}
@@ -58,7 +61,8 @@ class PrefixSamples:
 
 
 def prefix_samples(points: np.ndarray, lengths: np.ndarray, intercepts: np.ndarray,
-                   arrivals: np.ndarray, min_points: int) -> PrefixSamples:
+                   arrivals: np.ndarray, min_points: int, window: int = WINDOW
+                   ) -> PrefixSamples:
     """All prefixes with at least `min_points` points whose last point precedes the crossing."""
     inputs, targets, index, length, lead = [], [], [], [], []
     for i, (n, xy, arrival) in enumerate(zip(lengths, intercepts, arrivals)):
@@ -66,12 +70,12 @@ def prefix_samples(points: np.ndarray, lengths: np.ndarray, intercepts: np.ndarr
         for end in range(min_points, n + 1):
             if track[end - 1, 0] >= arrival:
                 break
-            inputs.append(window_features(track[:end]))
+            inputs.append(window_features(track[:end], window))
             targets.append(xy)
             index.append(i)
             length.append(end)
             lead.append(arrival - track[end - 1, 0])
-    return PrefixSamples(np.array(inputs, np.float32).reshape(-1, WINDOW, FEATURES),
+    return PrefixSamples(np.array(inputs, np.float32).reshape(-1, window, FEATURES),
                          np.array(targets, np.float32).reshape(-1, 2),
                          np.array(index, int), np.array(length, int), np.array(lead, float))
 
@@ -121,7 +125,7 @@ class TrajectorySampler:
     def __init__(self, scenario: Scenario, config: TrajectoryDataConfig):
         from drake_catch.cell import build_cell
 
-        scenario = tracking_scenario(scenario)
+        scenario = tracking_scenario(scenario, config.localizer)
         self.scenario = scenario
         self.config = config
         self.cell = build_cell(scenario)
@@ -150,17 +154,17 @@ class TrajectorySampler:
 
 
 
-def tracking_scenario(scenario: Scenario) -> Scenario:
-    """The scenario with both sensors and the baseline filters, the arm on the oracle."""
+def tracking_scenario(scenario: Scenario, localizer: str = "colour") -> Scenario:
+    """The scenario with both sensors and their localisers, the arm on the oracle."""
     scenario = copy.deepcopy(scenario)
     scenario.predictor.name = "oracle"
-    scenario.perception.localizer = "colour"
+    scenario.perception.localizer = localizer
     scenario.perception.radar = True
     return scenario
 
 
 def manifest_config(scenario: Scenario, config: TrajectoryDataConfig) -> dict:
     """The config as the manifest records it, with the sensors that made the tracks."""
-    scenario = tracking_scenario(scenario)
+    scenario = tracking_scenario(scenario, config.localizer)
     return {**asdict(config), "camera": asdict(scenario.camera), "radar": asdict(scenario.radar),
             "perception": asdict(scenario.perception)}

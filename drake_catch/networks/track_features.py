@@ -1,8 +1,8 @@
-"""The CNN predictor's input: a track as an array, and its last ten points as a window.
+"""The CNN predictor's input: a track as an array, and its last points as a window.
 
 Each point is (capture time, X, Y, Z, sensor flag: camera 1, radar 0) in the paper
-frame; the network sees the last ten as (X, Y, Z, time since the window's first point,
-flag), zero-padded at the front when fewer than ten exist. The loop and the dataset
+frame; the network sees the last `window` (the paper's ten) as (X, Y, Z, time since the
+window's first point, flag), zero-padded at the front when fewer exist. The loop and the dataset
 code build windows with these same functions.
 """
 
@@ -29,12 +29,12 @@ def array_to_track(points: np.ndarray) -> Track:
                        for t, x, y, z, flag in points))
 
 
-def window_features(points: np.ndarray) -> np.ndarray:
-    """The network's (10, 5) input from a track's points (n, 5: t, X, Y, Z, flag)."""
-    last = points[-WINDOW:]
-    window = np.zeros((WINDOW, FEATURES), np.float32)
+def window_features(points: np.ndarray, size: int = WINDOW) -> np.ndarray:
+    """The network's (size, 5) input from a track's points (n, 5: t, X, Y, Z, flag)."""
+    last = points[-size:]
+    window = np.zeros((size, FEATURES), np.float32)
     if len(last):
-        window[WINDOW - len(last):, :3] = last[:, 1:4]
-        window[WINDOW - len(last):, 3] = last[:, 0] - last[0, 0]
-        window[WINDOW - len(last):, 4] = last[:, 4]
+        window[size - len(last):, :3] = last[:, 1:4]
+        window[size - len(last):, 3] = last[:, 0] - last[0, 0]
+        window[size - len(last):, 4] = last[:, 4]
     return window

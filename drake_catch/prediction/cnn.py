@@ -1,5 +1,8 @@
 """The paper's learned predictor: a small CNN from the last ten track points to (X, Y).
 
+`predictor.cnn_window` gives the network a longer window (ours; its weights must be
+trained for it); the paper's is ten points.
+
 The network answers only where Piglet crosses the plane Z = -0.4 m, as in the paper.
 The estimate's arrival time, which our controller contract also carries, comes from a
 straight-line fit of Z over the same ten points (Z is nearly linear in time over the
@@ -40,8 +43,9 @@ class CnnEstimator:
     """Track -> ((X, Y), arrival time) with the CNN, or None."""
 
     def __init__(self, config: PredictorConfig):
+        self._window = config.cnn_window
         self._model, metadata = load_weights(predictor_weights_path(config), "predictor",
-                                             [WINDOW, FEATURES])
+                                             [self._window, FEATURES])
         self._mean = np.asarray(metadata["target_mean"], np.float32)
         self._std = np.asarray(metadata["target_std"], np.float32)
         # A process-wide torch setting: set once here, not on every estimate.
@@ -49,7 +53,7 @@ class CnnEstimator:
 
     def point(self, points: np.ndarray) -> np.ndarray:
         """The network's (X, Y) for a track's points (n, 5: t, X, Y, Z, flag)."""
-        x = torch.from_numpy(window_features(points)[None])
+        x = torch.from_numpy(window_features(points, self._window)[None])
         with torch.inference_mode():
             return self._model(x)[0].numpy() * self._std + self._mean
 
