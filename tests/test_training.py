@@ -7,10 +7,10 @@ import pytest
 
 from drake_catch.cli import main
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.shards import generate
+from drake_catch.learning.shards import generate, load_split
 from drake_catch.learning.training import TrainingOptions, train_network
 from drake_catch.learning.trajectory_data import KIND, MAX_POINTS
-from drake_catch.networks.weights import load_weights
+from drake_catch.networks.weights import WeightsError, load_weights
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
@@ -116,3 +116,30 @@ def test_training_refuses_an_altered_dataset(session_tracks, tmp_path, capsys):
                  str(tmp_path / "l.pt"), "--quiet"])
     assert code == 2
     assert "a trajectories dataset, expected a localization dataset" in capsys.readouterr().err
+
+
+def test_a_longer_window_with_standardised_inputs_trains_and_runs_in_the_loop(
+        session_tracks, tmp_path):
+    from drake_catch.networks.track_features import array_to_track
+    from drake_catch.prediction.cnn import CnnEstimator
+    from drake_catch.scenario import PredictorConfig
+
+    out = tmp_path / "long.pt"
+    report = train_network("predictor", session_tracks, out,
+                           _options(window=20, normalise_inputs=True))
+    summary = report["summary"]
+    assert summary["best_validation_loss"] < 0.7 * summary["validation_loss_of_training_mean"]
+    _, metadata = load_weights(out, "predictor", [20, 5])
+    assert metadata["window"] == 20 and len(metadata["input_mean"]) == 5
+    # The Z feature's spread is metres (the throws start 4.5-7 m away), time's a fraction
+    # of a second: without standardising, one feature would dominate the first layer.
+    assert metadata["input_std"][2] > 10 * metadata["input_std"][3]
+    estimator = CnnEstimator(PredictorConfig(name="cnn", cnn_weights=str(out), cnn_window=20))
+    test = load_split(session_tracks, "test", KIND)
+    n = int(test["length"][0])
+    answer = estimator(array_to_track(test["points"][0, :n - 3]))
+    assert answer is not None
+    (x, y), _ = answer
+    assert np.hypot(x - test["intercept_xy_m"][0][0], y - test["intercept_xy_m"][0][1]) < 0.3
+    with pytest.raises(WeightsError, match="trained for input 20x5; expected input 10x5"):
+        CnnEstimator(PredictorConfig(name="cnn", cnn_weights=str(out)))

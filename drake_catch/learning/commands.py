@@ -111,6 +111,9 @@ def add_commands(commands) -> None:
     train.add_argument("--window", type=whole_number(3), default=10, help=(
         "predictor: track points per input (default 10, the paper's; a scenario uses other "
         "weights with predictor.cnn_window)"))
+    train.add_argument("--normalise-inputs", action="store_true", help=(
+        "predictor: standardise each input feature (ours; the paper's network sees raw "
+        "metres and seconds)"))
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -213,7 +216,8 @@ def run_train(args) -> int:
                               patience=args.patience, time_limit_min=args.time_limit_min,
                               threads=args.threads, show_progress=not args.quiet,
                               camera_noise_from=args.camera_noise_from,
-                              init_from=args.init_from, window=args.window)
+                              init_from=args.init_from, window=args.window,
+                              normalise_inputs=args.normalise_inputs)
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:

@@ -16,7 +16,7 @@ from pydrake.math import RigidTransform
 
 from drake_catch.learning.trajectory_data import PrefixSamples
 from drake_catch.networks.preprocess import network_input
-from drake_catch.networks.track_features import array_to_track
+from drake_catch.networks.track_features import array_to_track, normalise_windows
 from drake_catch.prediction.ballistic import ballistic_intercept
 
 
@@ -82,8 +82,11 @@ def localizer_metrics(model, metadata: dict, test: dict[str, np.ndarray],
 
 @torch.no_grad()
 def predictor_outputs(model: torch.nn.Module, metadata: dict, inputs: np.ndarray) -> np.ndarray:
+    """Crossings (N, 2) [m] for raw windows (N, size, 5), as `prefix_samples` makes them."""
     mean = np.asarray(metadata["target_mean"], np.float32)
     std = np.asarray(metadata["target_std"], np.float32)
+    if "input_mean" in metadata:
+        inputs = normalise_windows(inputs, metadata["input_mean"], metadata["input_std"])
     return model(torch.from_numpy(inputs)).numpy() * std + mean
 
 

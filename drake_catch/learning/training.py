@@ -20,7 +20,7 @@ import json
 import math
 import os
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -44,7 +44,12 @@ from drake_catch.learning.trajectory_data import (
     prefix_samples,
 )
 from drake_catch.networks.preprocess import network_input
-from drake_catch.networks.track_features import FEATURES, WINDOW
+from drake_catch.networks.track_features import (
+    FEATURES,
+    WINDOW,
+    input_statistics,
+    normalise_windows,
+)
 from drake_catch.networks.weights import build_network, load_weights, save_weights
 from drake_catch.scenario import CameraConfig, PredictorConfig
 from drake_catch.sensors.mounting import camera_mount
@@ -67,8 +72,10 @@ class TrainingOptions:
     camera_noise_from: Path | None = None
     # Start from these weights (fine-tuning) instead of a random initialisation.
     init_from: Path | None = None
-    # Predictor: track points per input window (the paper's 10).
+    # Predictor: track points per input window (the paper's 10), and whether to
+    # standardise its features (ours; the paper's network sees raw metres and seconds).
     window: int = WINDOW
+    normalise_inputs: bool = False
 
 
 @dataclass
@@ -159,7 +166,7 @@ class PredictorTask(WholeSampleBatches):
     default_batch = 256
 
     def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None,
-                 window: int = WINDOW):
+                 window: int = WINDOW, normalise_inputs: bool = False):
         self.min_points = PredictorConfig().min_points
         self.window = window
         arrays = {name: load_split(data, name, trajectory_data.KIND)
@@ -187,6 +194,12 @@ class PredictorTask(WholeSampleBatches):
         self.target_mean = samples["train"].targets.mean(axis=0).astype(np.float64)
         self.target_std = np.maximum(samples["train"].targets.std(axis=0), 1e-3)
         self.input_shape = [window, FEATURES]
+        self.input_normalisation = {}
+        if normalise_inputs:
+            mean, std = input_statistics(samples["train"].inputs)
+            self.input_normalisation = {"input_mean": mean.tolist(), "input_std": std.tolist()}
+            samples = {name: replace(s, inputs=normalise_windows(s.inputs, mean, std))
+                       for name, s in samples.items()}
         self.splits = {name: Split(torch.from_numpy(s.inputs), torch.from_numpy(
             ((s.targets - self.target_mean) / self.target_std).astype(np.float32)))
             for name, s in samples.items()}
@@ -203,7 +216,7 @@ class PredictorTask(WholeSampleBatches):
     def metadata(self) -> dict:
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
                 "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
-                "window": self.window,
+                "window": self.window, **self.input_normalisation,
                 "camera_noise_from": self.camera_noise_from or ""}
 
     def fitted_metadata(self, model, metadata) -> dict:
@@ -257,7 +270,8 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     elif network == "segmenter":
         task = SegmenterTask(data)
     else:
-        task = PredictorTask(data, options.seed, options.camera_noise_from, options.window)
+        task = PredictorTask(data, options.seed, options.camera_noise_from, options.window,
+                             options.normalise_inputs)
     crops = np.random.default_rng([options.seed, 0xC0])
     batch = options.batch_size or task.default_batch
     model = build_network(network, task.input_shape)
@@ -267,7 +281,8 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     identity = {"network": network, "data": _data_fingerprint(data), "batch_size": batch,
                 "learning_rate": options.learning_rate, "seed": options.seed,
                 "camera_noise_from": str(options.camera_noise_from or ""),
-                "init_from": str(options.init_from or ""), "window": options.window}
+                "init_from": str(options.init_from or ""), "window": options.window,
+                "normalise_inputs": options.normalise_inputs}
     if options.init_from is not None:
         initial, _ = load_weights(options.init_from, network, task.input_shape)
         model.load_state_dict(initial.state_dict())

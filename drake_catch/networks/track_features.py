@@ -38,3 +38,22 @@ def window_features(points: np.ndarray, size: int = WINDOW) -> np.ndarray:
         window[size - len(last):, 3] = last[:, 0] - last[0, 0]
         window[size - len(last):, 4] = last[:, 4]
     return window
+
+
+def normalise_windows(windows: np.ndarray, mean, std) -> np.ndarray:
+    """Windows (..., size, 5) with each point's features standardised; padding stays 0.
+
+    Ours, for predictors trained with input normalisation (their weights file carries
+    `input_mean` and `input_std`); the paper's network sees raw metres and seconds.
+    """
+    windows = np.asarray(windows, np.float32)
+    padding = (windows == 0).all(axis=-1, keepdims=True)
+    scaled = (windows - np.asarray(mean, np.float32)) / np.asarray(std, np.float32)
+    return np.where(padding, 0.0, scaled).astype(np.float32)
+
+
+def input_statistics(windows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-feature mean and spread over the points (not the padding) of training windows."""
+    points = windows.reshape(-1, windows.shape[-1])
+    points = points[~(points == 0).all(axis=1)]
+    return points.mean(axis=0), np.maximum(points.std(axis=0), 1e-3)

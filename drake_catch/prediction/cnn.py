@@ -18,7 +18,13 @@ import torch
 
 from drake_catch.contracts import Track
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
+from drake_catch.networks.track_features import (
+    FEATURES,
+    WINDOW,
+    normalise_windows,
+    track_to_array,
+    window_features,
+)
 from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import PredictorConfig
@@ -46,6 +52,8 @@ class CnnEstimator:
         self._window = config.cnn_window
         self._model, metadata = load_weights(predictor_weights_path(config), "predictor",
                                              [self._window, FEATURES])
+        self._input_normalisation = ((metadata["input_mean"], metadata["input_std"])
+                                     if "input_mean" in metadata else None)
         self._mean = np.asarray(metadata["target_mean"], np.float32)
         self._std = np.asarray(metadata["target_std"], np.float32)
         # A process-wide torch setting: set once here, not on every estimate.
@@ -53,7 +61,10 @@ class CnnEstimator:
 
     def point(self, points: np.ndarray) -> np.ndarray:
         """The network's (X, Y) for a track's points (n, 5: t, X, Y, Z, flag)."""
-        x = torch.from_numpy(window_features(points, self._window)[None])
+        window = window_features(points, self._window)[None]
+        if self._input_normalisation is not None:
+            window = normalise_windows(window, *self._input_normalisation)
+        x = torch.from_numpy(window)
         with torch.inference_mode():
             return self._model(x)[0].numpy() * self._std + self._mean
 
