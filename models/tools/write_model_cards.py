@@ -211,8 +211,8 @@ def predictor_card(report: dict, fresh: dict | None) -> str:
 
 def _comparison_rows(comparison: dict) -> list[str]:
     rows = ["| exposure (median blur) | localiser | detected | false detections | error p50 /"
-            " p95 | at the centre p50 / p95 | strong blur: detected, p50 |",
-            "|---|---|---|---|---|---|---|"]
+            " p95 | at the centre p50 / p95 | own p50 / p95 | strong blur: detected, own p50 |",
+            "|---|---|---|---|---|---|---|---|"]
     for result in comparison["results"]:
         for name, r in result["localizers"].items():
             rows.append(
@@ -220,13 +220,26 @@ def _comparison_rows(comparison: dict) -> list[str]:
                 f"| {name} | {pct(r['detection_rate'])} | {pct(r['false_detection_rate'])} "
                 f"| {cm(r['error']['median_m'])} / {cm(r['error']['p95_m'])} "
                 f"| {cm(r['centre_error']['median_m'])} / {cm(r['centre_error']['p95_m'])} "
+                f"| {cm(r['own_error']['median_m'])} / {cm(r['own_error']['p95_m'])} "
                 f"| {pct(r['strong_blur_detection_rate'])} of "
                 f"{result['frames_with_strong_blur']}, "
-                f"{cm(r['strong_blur_centre_error']['median_m'])} |")
+                f"{cm(r['strong_blur_own_error']['median_m'])} |")
     return rows
 
 
-def segmenter_card(report: dict, comparison: dict | None) -> str:
+def _comparison_section(comparison: dict) -> list[str]:
+    c = comparison["config"]
+    scene = ("the plain cell, as the closed loop renders it" if c["environments"] == 0
+             else f"{c['environments']} random lab conditions not seen in training")
+    return [
+        f"On fresh frames (`drake-catch evaluate-localizers`, seed {c['seed']}, {c['samples']}"
+        f" frames per exposure, {scene}):",
+        "",
+        *_comparison_rows(comparison),
+    ]
+
+
+def segmenter_card(report: dict, comparisons: list[dict]) -> str:
     s, t = report["summary"], report["test"]
     lines = [
         "# Model card: CNN mask localiser (`cnn_mask_localizer.pt`, ours)",
@@ -265,6 +278,7 @@ def segmenter_card(report: dict, comparison: dict | None) -> str:
         *_training_lines(s)[2:],
         "- The learning curve: `cnn_mask_localizer.png`; everything measured:"
         " `cnn_mask_localizer.json`.",
+        "- Inference: about 6 ms per frame on one core (120x160 input).",
         "",
         "## Test metrics (the dataset's test split, network resolution)",
         "",
@@ -278,24 +292,21 @@ def segmenter_card(report: dict, comparison: dict | None) -> str:
         f"| centroid error, median / p95 (120x160 px) | {t['median_centroid_error_px']:.2f} /"
         f" {t['p95_centroid_error_px']:.2f} |",
     ]
-    if comparison:
-        c = comparison["config"]
-        scene = ("the plain cell" if c["environments"] == 0
-                 else f"{c['environments']} lab conditions")
+    if comparisons:
+        lines += ["", "## Next to the colour filter and the paper's CNN"
+                  " (`localizer_comparison*.json`)"]
+        for comparison in comparisons:
+            lines += ["", *_comparison_section(comparison)]
+        blur = comparisons[0]["config"]["strong_blur_px"]
         lines += [
             "",
-            f"## Next to the colour filter and the paper's CNN on fresh frames"
-            f" (`drake-catch evaluate-localizers`, seed {c['seed']}, {c['samples']} frames per"
-            f" exposure, {scene};"
-            " `localizer_comparison.json`)",
-            "",
-            *_comparison_rows(comparison),
-            "",
-            "Errors are 3D distances in the paper frame to Piglet's true centre through the"
-            " believed camera pose (the default calibration error), on the full 640x480 frame;"
-            " \"at the centre\": surface points moved 4 cm along the line of sight, as the EKF"
-            f" does. Strong blur: at least {c['strong_blur_px']:g} px of Piglet's motion"
-            " during the exposure.",
+            "Errors are 3D distances in the paper frame to Piglet's true centre, on the full"
+            " 640x480 frame. \"error\": as answered, through the believed camera pose (the"
+            " default calibration error, 1.2/-0.8/1.5 cm and 0.6/-0.8/0.4 deg, which alone"
+            " puts a point 5-7 cm off at 5 m); \"at the centre\": surface points moved 4 cm"
+            " along the line of sight, as the EKF does; \"own\": the same through the true"
+            " pose, the localiser's own error. Strong blur: at least"
+            f" {blur:g} px of Piglet's motion during the colour exposure.",
         ]
     lines += [
         "",
@@ -314,8 +325,9 @@ def segmenter_card(report: dict, comparison: dict | None) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
-    parser.add_argument("--comparison", type=Path, default=MODELS / "localizer_comparison.json",
-                        help="JSON from drake-catch evaluate-localizers")
+    parser.add_argument("--comparison", type=Path, nargs="*", default=[
+        MODELS / "localizer_comparison.json", MODELS / "localizer_comparison_lab_conditions.json"],
+                        help="JSON reports of drake-catch evaluate-localizers")
     args = parser.parse_args()
     fresh = json.loads(args.accuracy.read_text()) if args.accuracy else {}
     localizer = json.loads((MODELS / "cnn_localizer.json").read_text())
@@ -323,9 +335,8 @@ def main() -> None:
     (MODELS / "cnn_localizer.md").write_text(localizer_card(localizer, fresh.get("localizer")))
     (MODELS / "cnn_predictor.md").write_text(predictor_card(predictor, fresh.get("predictor")))
     segmenter = json.loads((MODELS / "cnn_mask_localizer.json").read_text())
-    comparison = (json.loads(args.comparison.read_text()) if args.comparison.is_file()
-                  else None)
-    (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparison))
+    comparisons = [json.loads(path.read_text()) for path in args.comparison if path.is_file()]
+    (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
     print("wrote models/cnn_localizer.md, cnn_mask_localizer.md and cnn_predictor.md")
 
 
