@@ -27,6 +27,21 @@ DEFAULT_WEIGHTS = {"localizer": MODELS_DIR / "cnn_localizer.pt",
 NETWORKS = tuple(DEFAULT_WEIGHTS)
 
 
+def weights_path(text: str, network: str) -> Path:
+    """A scenario's weights file: empty names the shipped one.
+
+    A relative path is taken from the working directory, else from the drake-catch
+    checkout, so that a scenario can name `models/<file>.pt` and run from any folder.
+    """
+    if not text:
+        return DEFAULT_WEIGHTS[network]
+    path = Path(text)
+    if path.is_absolute() or path.exists():
+        return path
+    in_checkout = MODELS_DIR.parent / path
+    return in_checkout if in_checkout.exists() else path
+
+
 def build_network(network: str, input_shape: list[int]) -> torch.nn.Module:
     if network == "localizer":
         return LocalizerNet(int(input_shape[1]), int(input_shape[2]))

@@ -19,14 +19,14 @@ from pydrake.math import RigidTransform
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
-from drake_catch.networks.weights import DEFAULT_WEIGHTS, check_camera, load_weights
+from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame
 
 
 def localizer_weights_path(perception: PerceptionConfig) -> Path:
-    return Path(perception.cnn_weights) if perception.cnn_weights else DEFAULT_WEIGHTS["localizer"]
+    return weights_path(perception.cnn_weights, "localizer")
 
 
 class CnnLocalizer(FrameLocalizer):

@@ -21,7 +21,7 @@ from pydrake.math import RigidTransform
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
-from drake_catch.networks.weights import DEFAULT_WEIGHTS, check_camera, load_weights
+from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.colour_filter import back_project, surface_detection
 from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import CameraConfig, PerceptionConfig
@@ -34,8 +34,7 @@ _FRONT_QUANTILE = 30
 
 
 def mask_weights_path(perception: PerceptionConfig) -> Path:
-    return (Path(perception.cnn_mask_weights) if perception.cnn_mask_weights
-            else DEFAULT_WEIGHTS["segmenter"])
+    return weights_path(perception.cnn_mask_weights, "segmenter")
 
 
 def strongest_blob(probability: np.ndarray, threshold: float) -> np.ndarray | None:

@@ -25,13 +25,13 @@ from drake_catch.networks.track_features import (
     track_to_array,
     window_features,
 )
-from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
+from drake_catch.networks.weights import load_weights, weights_path
 from drake_catch.prediction.track_predictor import TrackPredictor
 from drake_catch.scenario import PredictorConfig
 
 
 def predictor_weights_path(config: PredictorConfig) -> Path:
-    return Path(config.cnn_weights) if config.cnn_weights else DEFAULT_WEIGHTS["predictor"]
+    return weights_path(config.cnn_weights, "predictor")
 
 
 def arrival_time_from_window(points: np.ndarray) -> float | None:
