@@ -3,13 +3,14 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from drake_catch.cell import build_cell
 from drake_catch.experiments.pipelines import apply_pipeline
-from drake_catch.scenario import Scenario
+from drake_catch.scenario import load_scenario
 
 from conftest import simulate_seed, without_robot_safety
 
@@ -24,9 +25,16 @@ CNN_SEEDS = range(10)
 MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927), "cnn_mask+cnn": (9, 0.0654)}
 
 
+# Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.
+LONG_PREDICTOR = Path(__file__).parents[1] / "examples/results/cnn_mask_long_predictor.yaml"
+SCENARIOS = {"cnn_mask+cnn, long predictor": (LONG_PREDICTOR, "cnn_mask+cnn")}
+MEASURED["cnn_mask+cnn, long predictor"] = (10, 0.0480)
+
+
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))
 def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_property):
-    scenario = apply_pipeline(without_robot_safety(Scenario()), pipeline)
+    path, name = SCENARIOS.get(pipeline, (None, pipeline))
+    scenario = apply_pipeline(without_robot_safety(load_scenario(path)), name)
     cell = build_cell(scenario)
     results = [simulate_seed(cell, seed) for seed in CNN_SEEDS]
     caught = sum(result.outcome.caught for result in results)

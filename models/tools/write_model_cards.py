@@ -322,6 +322,58 @@ def segmenter_card(report: dict, comparisons: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def long_predictor_card(report: dict) -> str:
+    s, t = report["summary"], report["test"]
+    lines = [
+        "# Model card: CNN predictor with a long window (`cnn_predictor_long.pt`, ours)",
+        "",
+        "The paper's predictor design (one 1D convolution, 32 filters of width 3, PReLU;"
+        " dense 64, 32, 2) with two changes, beside the paper's `cnn_predictor.pt`: it sees"
+        f" the last {s['window']} track points (the paper: 10, about 0.17 s of camera and radar"
+        " points; 30 are about half a second), and each input feature is standardised by the"
+        " training points' mean and spread (the paper's network sees raw metres and seconds,"
+        " where Z spans 7 m and time a fraction of a second). Trained on the tracks that our"
+        " cnn_mask localiser produces in the loop, so that it learns that localiser's errors."
+        " Select it with `predictor.cnn_weights: models/cnn_predictor_long.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/cnn_mask_long_predictor.yaml`).",
+        "",
+        "## Data",
+        "",
+        "`drake-catch dataset trajectories --out DIR --localizer cnn_mask --seed 21 --workers"
+        " 2`: 379 / 40 / 40 throws (the paper's split) from 4.5-7 m, each simulated in the full"
+        " cell with the cnn_mask localiser, the radar filter and the track, the arm on the"
+        " oracle (39 minutes with 2 workers, sharing the 2 cores with other jobs). Augmented five times with"
+        f" X/Y shifts: {s['augmented_train_tracks']} tracks.",
+        "",
+        "## Training",
+        "",
+        "`drake-catch train predictor --data DIR --out models/cnn_predictor_long.pt --threads 1"
+        " --window 30 --normalise-inputs --learning-rate 3e-4 --epochs 400 --patience 60`."
+        " Chosen over the same with learning rate 1e-3 (validation loss 0.1590, best at"
+        " epoch 20) by its validation loss.",
+        "",
+        *_training_lines(s),
+        "- The learning curve: `cnn_predictor_long.png`; everything measured:"
+        " `cnn_predictor_long.json`.",
+        "",
+        "## Test metrics (the dataset's 40 test throws, cnn_mask tracks)",
+        "",
+        *_predictor_table(t),
+        "",
+        "On the same 40 test throws the paper's `cnn_predictor.pt` (trained on colour-filter"
+        " tracks) is 7.1 cm off at the median over all prefixes, 4.7 cm 300 ms before the"
+        " crossing and 7.1 cm at the last prefix.",
+        "",
+        "## Limits",
+        "",
+        "- Trained on tracks of the default sensors, the cnn_mask localiser and the default"
+        " mounting; 379 throws, no colour-filter tracks in the mix.",
+        "- Throws from 4.5-7 m aimed near the basket's home.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
@@ -337,7 +389,10 @@ def main() -> None:
     segmenter = json.loads((MODELS / "cnn_mask_localizer.json").read_text())
     comparisons = [json.loads(path.read_text()) for path in args.comparison if path.is_file()]
     (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
-    print("wrote models/cnn_localizer.md, cnn_mask_localizer.md and cnn_predictor.md")
+    long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
+    (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
+    print("wrote models/cnn_localizer.md, cnn_mask_localizer.md, cnn_predictor.md and "
+          "cnn_predictor_long.md")
 
 
 if __name__ == "__main__":
