@@ -126,3 +126,16 @@ for p in calibration_error_scale depth_noise_scale exposure_s; do
     $DC experiment sweep --out "sweep_error_${p}_0.9" --scenario identified_flight_safety_off.yaml \
         --param "$p" --values 0 --pipelines colour+ekf --throws 40 --playbacks 0
 done
+# drake-catch 0.10.0 (issue 10): the cnn_mask localiser (ours) on the same 400 held-out
+# throws, with the paper's CNN predictor and with the long-window predictor trained on
+# cnn_mask tracks; safety layer off. The localisers side by side on fresh frames (the
+# blur sweep) are written to models/ by:
+#   drake-catch evaluate-localizers --out models/localizer_comparison.json --samples 300 \
+#       --seed 31 --exposures-ms 0 10 20 30
+#   drake-catch evaluate-localizers --out models/localizer_comparison_lab_conditions.json \
+#       --samples 300 --seed 31 --environments 64
+$DC experiment catch-rate --out cnn_mask_0.10 --scenario robot_safety_off.yaml \
+    --throws 200 --pipelines cnn_mask+cnn --playbacks 0
+$DC experiment catch-rate --out cnn_mask_long_predictor_0.10 \
+    --scenario cnn_mask_long_predictor_safety_off.yaml --throws 200 --pipelines cnn_mask+cnn \
+    --playbacks 0

@@ -342,8 +342,8 @@ def long_predictor_card(report: dict) -> str:
         "`drake-catch dataset trajectories --out DIR --localizer cnn_mask --seed 21 --workers"
         " 2`: 379 / 40 / 40 throws (the paper's split) from 4.5-7 m, each simulated in the full"
         " cell with the cnn_mask localiser, the radar filter and the track, the arm on the"
-        " oracle (39 minutes with 2 workers, sharing the 2 cores with other jobs). Augmented five times with"
-        f" X/Y shifts: {s['augmented_train_tracks']} tracks.",
+        " oracle (39 minutes with 2 workers, sharing the 2 cores with other jobs). Augmented"
+        f" five times with X/Y shifts: {s['augmented_train_tracks']} tracks.",
         "",
         "## Training",
         "",
