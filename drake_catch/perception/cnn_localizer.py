@@ -20,7 +20,7 @@ from pydrake.math import RigidTransform
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
-from drake_catch.perception.frame_localizer import FrameLocalizer
+from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame
 
@@ -63,13 +63,9 @@ class CnnLocalizer(FrameLocalizer):
         return out[:3] * self._std + self._mean, float(1.0 / (1.0 + np.exp(-out[3])))
 
     def locate(self, frame) -> Detection | NoDetection:
-        if not isinstance(frame, CameraFrame):
-            return NoDetection(0.0, Sensor.CAMERA, "no frame")
-        colour, depth = frame.colour, frame.depth_m
-        if (colour is None or depth is None or colour.ndim != 3 or colour.shape[2] != 3
-                or colour.size == 0 or depth.shape != colour.shape[:2]
-                or not np.isfinite(depth).all()):
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image")
+        refusal = unusable_frame(frame)
+        if refusal is not None:
+            return refusal
         p_C, presence = self.network_answer(frame)
         if presence < self._threshold:
             return NoDetection(frame.capture_time_s, Sensor.CAMERA,

@@ -23,7 +23,7 @@ from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.colour_filter import back_project, surface_detection
-from drake_catch.perception.frame_localizer import FrameLocalizer
+from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
 from drake_catch.scenario import CameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
@@ -94,19 +94,15 @@ class CnnMaskLocalizer(FrameLocalizer):
     def locate(self, frame) -> Detection | NoDetection:
         if isinstance(frame, OutOfViewFrame):
             return NoDetection(frame.capture_time_s, Sensor.CAMERA, "Piglet out of view")
-        if not isinstance(frame, CameraFrame):
-            return NoDetection(0.0, Sensor.CAMERA, "no frame")
-        colour, depth = frame.colour, frame.depth_m
-        if (colour is None or depth is None or colour.ndim != 3 or colour.shape[2] != 3
-                or colour.size == 0 or depth.shape != colour.shape[:2]
-                or not np.isfinite(depth).all()):
-            return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image")
+        refusal = unusable_frame(frame)
+        if refusal is not None:
+            return refusal
         probability = self.probability(frame)
         mask = self.full_resolution_mask(probability)
         if mask is None:
             return NoDetection(frame.capture_time_s, Sensor.CAMERA,
                                f"cnn_mask: no Piglet (peak {probability.max():.2f})")
-        points = back_project(mask, depth, self._camera)
+        points = back_project(mask, frame.depth_m, self._camera)
         if len(points) >= self._min_pixels:
             points = front_cluster(points, self._camera)
         if len(points) < self._min_pixels:

@@ -8,11 +8,12 @@ each frame once and answers again from a one-entry memo keyed on the frame objec
 
 from __future__ import annotations
 
+import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
-from drake_catch.sensors.camera_model import NoFrame
+from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 
 class FrameLocalizer(LeafSystem):
@@ -38,3 +39,15 @@ class FrameLocalizer(LeafSystem):
             # Holding the frame keeps its identity from being reused by another object.
             self._memo = (frame, self.locate(frame))
         output.set_value(self._memo[1])
+
+
+def unusable_frame(frame) -> NoDetection | None:
+    """Why a network cannot look at `frame` (not a frame, or a broken image), or None."""
+    if not isinstance(frame, CameraFrame):
+        return NoDetection(0.0, Sensor.CAMERA, "no frame")
+    colour, depth = frame.colour, frame.depth_m
+    if (colour is None or depth is None or colour.ndim != 3 or colour.shape[2] != 3
+            or colour.size == 0 or depth.shape != colour.shape[:2]
+            or not np.isfinite(depth).all()):
+        return NoDetection(frame.capture_time_s, Sensor.CAMERA, "unusable image")
+    return None

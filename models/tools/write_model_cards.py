@@ -14,6 +14,8 @@ import argparse
 import json
 from pathlib import Path
 
+from drake_catch.learning.localizer_comparison import markdown_table
+
 MODELS = Path(__file__).resolve().parents[1]
 
 
@@ -209,24 +211,6 @@ def predictor_card(report: dict, fresh: dict | None) -> str:
     return "\n".join(lines)
 
 
-def _comparison_rows(comparison: dict) -> list[str]:
-    rows = ["| exposure (median blur) | localiser | detected | false detections | error p50 /"
-            " p95 | at the centre p50 / p95 | own p50 / p95 | strong blur: detected, own p50 |",
-            "|---|---|---|---|---|---|---|---|"]
-    for result in comparison["results"]:
-        for name, r in result["localizers"].items():
-            rows.append(
-                f"| {1000 * result['exposure_s']:.0f} ms ({result['median_blur_px']:.1f} px) "
-                f"| {name} | {pct(r['detection_rate'])} | {pct(r['false_detection_rate'])} "
-                f"| {cm(r['error']['median_m'])} / {cm(r['error']['p95_m'])} "
-                f"| {cm(r['centre_error']['median_m'])} / {cm(r['centre_error']['p95_m'])} "
-                f"| {cm(r['own_error']['median_m'])} / {cm(r['own_error']['p95_m'])} "
-                f"| {pct(r['strong_blur_detection_rate'])} of "
-                f"{result['frames_with_strong_blur']}, "
-                f"{cm(r['strong_blur_own_error']['median_m'])} |")
-    return rows
-
-
 def _comparison_section(comparison: dict) -> list[str]:
     c = comparison["config"]
     scene = ("the plain cell, as the closed loop renders it" if c["environments"] == 0
@@ -235,7 +219,7 @@ def _comparison_section(comparison: dict) -> list[str]:
         f"On fresh frames (`drake-catch evaluate-localizers`, seed {c['seed']}, {c['samples']}"
         f" frames per exposure, {scene}):",
         "",
-        *_comparison_rows(comparison),
+        *markdown_table(comparison).splitlines(),
     ]
 
 
