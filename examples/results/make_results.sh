@@ -139,3 +139,6 @@ $DC experiment catch-rate --out cnn_mask_0.10 --scenario robot_safety_off.yaml \
 $DC experiment catch-rate --out cnn_mask_long_predictor_0.10 \
     --scenario cnn_mask_long_predictor_safety_off.yaml --throws 200 --pipelines cnn_mask+cnn \
     --playbacks 0
+$DC experiment catch-rate --out long_predictor_colour_0.10 \
+    --scenario cnn_mask_long_predictor_safety_off.yaml --throws 200 --pipelines colour+cnn \
+    --playbacks 0
