@@ -19,7 +19,7 @@ from torch import nn
 
 from drake_catch.learning import localization_data
 from drake_catch.learning.errors import DatasetError
-from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.shards import load_splits, read_manifest
 from drake_catch.networks.preprocess import network_input
 
 CROP_PX = 64
@@ -44,8 +44,7 @@ class SegmenterTask:
     def __init__(self, data: Path):
         manifest = read_manifest(data)
         self.config = manifest["config"]
-        arrays = {name: load_split(data, name, localization_data.KIND)
-                  for name in ("train", "validation", "test")}
+        arrays = load_splits(data, localization_data.KIND)
         if "mask" not in arrays["train"]:
             raise DatasetError(f"{data}: its frames carry no Piglet mask (made before "
                                "drake-catch 0.10); generate the dataset again")

@@ -200,3 +200,8 @@ def split_like_paper(total: int, paper: tuple[int, int, int]) -> tuple[int, int,
     validation = max(1, round(total * paper[1] / whole))
     test = max(1, round(total * paper[2] / whole))
     return total - validation - test, validation, test
+
+
+def load_splits(folder: Path, kind: str) -> dict[str, dict[str, np.ndarray]]:
+    """The train, validation and test splits of a dataset (`load_split` each)."""
+    return {split: load_split(folder, split, kind) for split in ("train", "validation", "test")}

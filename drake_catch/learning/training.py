@@ -37,7 +37,7 @@ from drake_catch.learning.evaluation import (
     predictor_metrics,
 )
 from drake_catch.learning.segmentation import SegmenterTask
-from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.shards import load_splits, read_manifest
 from drake_catch.learning.trajectory_data import (
     add_camera_noise,
     augment_with_shifts,
@@ -102,8 +102,7 @@ class LocalizerTask(WholeSampleBatches):
     def __init__(self, data: Path):
         manifest = read_manifest(data)
         self.config = manifest["config"]
-        splits = {name: load_split(data, name, localization_data.KIND)
-                  for name in ("train", "validation", "test")}
+        splits = load_splits(data, localization_data.KIND)
         self.test_arrays = splits["test"]
         self.validation_arrays = splits["validation"]
         train = splits["train"]
@@ -169,8 +168,7 @@ class PredictorTask(WholeSampleBatches):
                  window: int = WINDOW, normalise_inputs: bool = False):
         self.min_points = PredictorConfig().min_points
         self.window = window
-        arrays = {name: load_split(data, name, trajectory_data.KIND)
-                  for name in ("train", "validation", "test")}
+        arrays = load_splits(data, trajectory_data.KIND)
         train = arrays["train"]
         augmented = augment_with_shifts(train["points"], train["length"],
                                         train["intercept_xy_m"], train["arrival_time_s"],
