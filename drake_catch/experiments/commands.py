@@ -37,10 +37,11 @@ def _pipeline(text: str) -> str:
 
 
 def _add_common(parser, default_throws: int, pipelines: bool = True,
-                default_pipelines=tuple(PIPELINES)) -> None:
+                default_pipelines=tuple(PIPELINES), one_scenario: bool = True) -> None:
     parser.add_argument("--out", type=Path, required=True, help=(
         "experiment folder: records, report, figures, playbacks (a re-run resumes)"))
-    parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    if one_scenario:
+        parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
     parser.add_argument("--throws", type=whole_number(1), default=default_throws, help=(
         f"throws per pipeline and distance (default {default_throws})"))
     parser.add_argument("--first-seed", type=whole_number(0), default=HELD_OUT_START, help=(
@@ -55,8 +56,9 @@ def _add_common(parser, default_throws: int, pipelines: bool = True,
     parser.add_argument("--ray", metavar="ADDRESS", help=(
         "run the throws on a Ray cluster: auto (the running one) or HOST:PORT "
         "(needs pip install 'drake-catch[ray]')"))
-    parser.add_argument("--playbacks", type=whole_number(0), default=2, help=(
-        "HTML playbacks of this many caught and as many missed throws (default 2)"))
+    if one_scenario:
+        parser.add_argument("--playbacks", type=whole_number(0), default=2, help=(
+            "HTML playbacks of this many caught and as many missed throws (default 2)"))
 
 
 def add_commands(commands) -> None:
@@ -76,6 +78,21 @@ def add_commands(commands) -> None:
         "a dotted scenario key (camera.exposure_s) or one of "
         f"{', '.join(NAMED_PARAMETERS)}"))
     sweep.add_argument("--values", required=True, nargs="+", help="values to run (YAML)")
+    compare = kinds.add_parser("compare", help=(
+        "named pipeline + scenario entries on the same throws in one report, reusing "
+        "earlier runs' records that today's code reproduces"))
+    _add_common(compare, 10, pipelines=False, one_scenario=False)
+    compare.add_argument("--entry", nargs=3, action="append", required=True,
+                         metavar=("LABEL", "PIPELINE", "SCENARIO"), help=(
+                             "a compared entry: its label, a pipeline "
+                             f"({', '.join(PIPELINES)}) and a scenario YAML ('default': "
+                             "the built-in one); repeat for each entry"))
+    compare.add_argument("--reuse", type=Path, nargs="+", default=[], metavar="FOLDER", help=(
+        "earlier catch-rate runs whose records of the same throws, pipeline and scenario "
+        "are taken instead of simulating them again"))
+    compare.add_argument("--verify", type=whole_number(1), default=3, help=(
+        "re-simulate this many reused throws per entry first; an entry whose stored "
+        "records differ from today's code is simulated afresh (default 3)"))
     latency = kinds.add_parser("latency", help=(
         "compute time per stage and for the whole chain, per pipeline"))
     _add_common(latency, 2)
@@ -105,6 +122,9 @@ def _validate_cells(scenario_yaml: str, pipelines: list[str], param, values) -> 
 
 
 def run_experiment(args) -> int:
+    if args.experiment_kind == "compare":
+        from drake_catch.experiments.compare import run_compare
+        return run_compare(args)
     scenario = _scenario(args)
     scenario_yaml = dump_scenario(scenario)
     kind = args.experiment_kind

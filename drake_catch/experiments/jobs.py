@@ -14,7 +14,8 @@ class ThrowJob:
     """One throw of an experiment; `key` names it in the results (unique per run).
 
     scenario_yaml is the experiment's base scenario; the pipeline and, for sweeps,
-    `param` = `value` are applied on top of it in the worker.
+    `param` = `value` are applied on top of it in the worker. `label` names the entry of
+    a comparison, whose entries may share a pipeline.
     """
 
     scenario_yaml: str
@@ -23,11 +24,12 @@ class ThrowJob:
     seed: int
     param: str | None = None
     value: float | int | str | bool | None = None
+    label: str | None = None  # the compared entry's name (`experiment compare`)
 
     @property
     def key(self) -> str:
         swept = "" if self.param is None else f"|{self.param}={self.value!r}"
-        return f"{self.pipeline}|{self.distance_m:.3f}|{self.seed}{swept}"
+        return f"{self.label or self.pipeline}|{self.distance_m:.3f}|{self.seed}{swept}"
 
     @property
     def cell_key(self) -> tuple:

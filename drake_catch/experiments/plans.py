@@ -10,12 +10,18 @@ from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.seeds import seeds_per_distance
 from drake_catch.scenario import load_scenario
 
-KINDS = ("catch-rate", "tof", "sweep", "latency")
+KINDS = ("catch-rate", "tof", "sweep", "latency", "compare")
 
 
 def plan_jobs(manifest: dict) -> list[ThrowJob]:
     """Every throw of the experiment, pipeline by pipeline (and value by value)."""
     settings = manifest["settings"]
+    if manifest["kind"] == "compare":  # entry by entry, each in its own scenario
+        distances = load_scenario(yaml_text=manifest["scenario_yaml"]).throw.distances_m
+        pairs = seeds_per_distance(settings["first_seed"], settings["throws"], distances)
+        return [ThrowJob(entry["scenario_yaml"], entry["pipeline"], distance, seed,
+                         label=entry["label"])
+                for entry in settings["entries"] for distance, seed in pairs]
     scenario_yaml = manifest["scenario_yaml"]
     distances = load_scenario(yaml_text=scenario_yaml).throw.distances_m
     param = manifest.get("param")

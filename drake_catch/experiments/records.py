@@ -51,14 +51,20 @@ def throw_record(throw, result, scenario: Scenario) -> dict:
 
 def experiment_record(job, throw, result, scenario: Scenario) -> dict:
     """A throw record plus what names it in an experiment: job, pipeline, version, hash."""
-    return {"job": job.key, "status": "ok", "pipeline": job.pipeline,
+    return {"job": job.key, "status": "ok", "pipeline": job.pipeline, **_entry(job),
             "param": job.param, "value": job.value, **throw_record(throw, result, scenario),
             "version": __version__, "scenario_sha256": scenario_sha256(scenario)}
 
 
+def _entry(job) -> dict:
+    """The compared entry's label, in the records of `experiment compare` only."""
+    label = getattr(job, "label", None)
+    return {} if label is None else {"entry": label}
+
+
 def error_record(job, message: str, scenario_hash: str | None) -> dict:
     """The record of a throw that could not be simulated (the run goes on)."""
-    return {"job": job.key, "status": "error", "pipeline": job.pipeline,
+    return {"job": job.key, "status": "error", "pipeline": job.pipeline, **_entry(job),
             "param": job.param, "value": job.value, "seed": job.seed,
             "distance_m": job.distance_m, "caught": False, "outcome": "error",
             "error": message, "version": __version__, "scenario_sha256": scenario_hash}

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import io
 import json
+from collections import Counter
 from pathlib import Path
 
 from drake_catch.experiments.journal import Journal, JournalError
@@ -15,7 +16,12 @@ from drake_catch.experiments.manifest import RECORDS, read_manifest
 from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.seeds import block_name
-from drake_catch.experiments.statistics import group, safety_summary, summarise
+from drake_catch.experiments.statistics import (
+    group,
+    paired_comparisons,
+    safety_summary,
+    summarise,
+)
 from drake_catch.files import write_bytes_atomically, write_text_atomically
 from drake_catch.scenario import load_scenario
 
@@ -73,7 +79,8 @@ def _pyplot():
     return plt
 
 
-def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict) -> bytes:
+def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict,
+                       paper_pipeline: dict[str, str]) -> bytes:
     plt = _pyplot()
     names = list(by_pipeline)
     distances = sorted({d for _, d in by_distance})
@@ -90,7 +97,8 @@ def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict) -> bytes
         label = "both distances" if distance is None else f"{distance:.2f} m"
         axes.bar(x, rates, width, yerr=[lows, highs], capsize=3, label=label,
                  alpha=1.0 if distance is None else 0.55)
-    paper = [(j, 100 * PAPER_CATCH_RATE[n]) for j, n in enumerate(names) if n in PAPER_CATCH_RATE]
+    paper = [(j, 100 * PAPER_CATCH_RATE[paper_pipeline[n]]) for j, n in enumerate(names)
+             if paper_pipeline[n] in PAPER_CATCH_RATE]
     if paper:
         axes.scatter([p[0] for p in paper], [p[1] for p in paper], marker="D", color="black",
                      zorder=5, label="paper (20 throws)")
@@ -188,8 +196,14 @@ def _safety_lines(manifest: dict, groups: dict[tuple, list[dict]]) -> list[str]:
             + " / ".join(str(n) for n in s["caught_within_scaled_thresholds"].values()) + " |")
     if not rows:
         return []
-    state = "on: a violation ends the throw as reflex" if judge.robot_safety else (
-        "off: violations are recorded, the throw goes on")
+    state = _safety_state(judge.robot_safety)
+    if manifest["kind"] == "compare":  # entries may differ in it
+        states = {e["label"]: load_scenario(yaml_text=e["scenario_yaml"]).judge.robot_safety
+                  for e in manifest["settings"]["entries"]}
+        if len(set(states.values())) > 1:
+            state = "per entry: " + "; ".join(
+                f"{label} {'on' if on else 'off'}" for label, on in states.items()) + (
+                " (on: a violation ends the throw as reflex; off: it is recorded)")
     return ["", "### Franka's safety layer", "",
             f"judge.robot_safety {state}. Upper thresholds: joint torque "
             f"{'/'.join(f'{v:g}' for v in thresholds.upper_torque_thresholds)} N m, "
@@ -203,20 +217,30 @@ def _safety_lines(manifest: dict, groups: dict[tuple, list[dict]]) -> list[str]:
             "|---|---|---|---|---|---|---|---|---|---|", *rows]
 
 
-def _catch_rate_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
-    pipelines = manifest["settings"]["pipelines"]
-    by_pipeline = {p: summarise(rs) for (p,), rs in group(records, "pipeline").items()}
-    by_pipeline = {p: by_pipeline[p] for p in pipelines if p in by_pipeline}
-    by_distance = {k: summarise(rs) for k, rs in group(records, "pipeline", "distance_m").items()}
-    lines = ["", "| pipeline | distance | caught (rate, 95 % interval) | paper | caught / floor "
+def _safety_state(on: bool) -> str:
+    return ("on: a violation ends the throw as reflex" if on else
+            "off: violations are recorded, the throw goes on")
+
+
+def _catch_rate_sections(manifest, records, by: str = "pipeline",
+                         paper_pipeline: dict[str, str] | None = None
+                         ) -> tuple[dict, list[str], dict[str, bytes]]:
+    """Catch rates per pipeline (or per compared entry: `by`="entry"), per distance."""
+    names = manifest["settings"]["pipelines"]
+    paper_pipeline = paper_pipeline or {name: name for name in names}
+    by_name = {p: summarise(rs) for (p,), rs in group(records, by).items()}
+    by_name = {p: by_name[p] for p in names if p in by_name}
+    by_distance = {k: summarise(rs) for k, rs in group(records, by, "distance_m").items()}
+    lines = ["", f"| {by} | distance | caught (rate, 95 % interval) | paper | caught / floor "
              "/ left basket / timeout / error | miss p50 / p95 [cm] | final estimate error "
              "p50 / p95 [cm] | no estimate | goal after crossing |",
              "|---|---|---|---|---|---|---|---|---|"]
-    for name, total in by_pipeline.items():
+    for name, total in by_name.items():
         rows = [(d, by_distance[(n, d)]) for (n, d) in sorted(by_distance) if n == name]
         for distance, s in [*rows, ("both", total)]:
             o = s["outcomes"]
-            paper = PAPER_CATCH_RATE_TEXT.get(name, "-") if distance == "both" else ""
+            paper = (PAPER_CATCH_RATE_TEXT.get(paper_pipeline[name], "-")
+                     if distance == "both" else "")
             label = distance if distance == "both" else f"{distance:.2f} m"
             lines.append(
                 f"| {name} | {label} | {_rate(s)} | {paper} | {o['caught']} / {o['floor']} / "
@@ -225,18 +249,90 @@ def _catch_rate_sections(manifest, records) -> tuple[dict, list[str], dict[str, 
                 f"{_cm(s['final_estimate_error_m']['p50'])} / "
                 f"{_cm(s['final_estimate_error_m']['p95'])} | {_pct(s['share_no_estimate'])} |"
                 f" {_pct(s['share_goal_after_crossing'])} |")
-    lines += _safety_lines(manifest, group(records, "pipeline"))
-    lines += ["", "![catch rate per pipeline](catch_rate.png)", "", "### Why the misses missed",
+    lines += _safety_lines(manifest, group(records, by))
+    lines += ["", f"![catch rate per {by}](catch_rate.png)", "", "### Why the misses missed",
               "", "First reason that applies, from each missed throw's record:", ""]
-    for name in by_pipeline:
-        reasons = _miss_reasons([r for r in records if r["pipeline"] == name])
+    for name in by_name:
+        reasons = _miss_reasons([r for r in records if r[by] == name])
         text = ", ".join(f"{k}: {v}" for k, v in reasons.items()) or "no misses"
-        seeds = by_pipeline[name]["seeds_missed"]
+        seeds = by_name[name]["seeds_missed"]
         shown = ", ".join(map(str, seeds[:12])) + (" ..." if len(seeds) > 12 else "")
         lines.append(f"- **{name}**: {text}" + (f" (seeds {shown})" if seeds else ""))
-    summary = {"pipelines": by_pipeline,
+    summary = {"pipelines": by_name,
                "per_distance": {f"{p}@{d:.2f}": s for (p, d), s in by_distance.items()}}
-    return summary, lines, {"catch_rate.png": _catch_rate_figure(by_pipeline, by_distance)}
+    figure = _catch_rate_figure(by_name, by_distance, {n: paper_pipeline[n] for n in by_name})
+    return summary, lines, {"catch_rate.png": figure}
+
+
+def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
+    """The entries' catch rates, where each came from, and every pair's sign test."""
+    entries = manifest["settings"]["entries"]
+    paper_pipeline = {e["label"]: e["pipeline"] for e in entries}
+    summary, lines, figures = _catch_rate_sections(manifest, records, "entry", paper_pipeline)
+    lines += ["", "### The entries", "",
+              "| entry | pipeline | scenario (sha256) | weights (sha256) | records |",
+              "|---|---|---|---|---|"]
+    for e in entries:
+        mine = [r for r in records if r["entry"] == e["label"]]
+        sources = Counter(r.get("reused_from") or f"simulated here (drake-catch "
+                          f"{r.get('version', '?')})" for r in mine)
+        weights = ", ".join(f"{k} `{v[:12]}`" for k, v in e["weights_sha256"].items()) or "-"
+        lines.append(f"| {e['label']} | {e['pipeline']} | {e['scenario_file']} "
+                     f"(`{e['scenario_sha256'][:12]}`) | {weights} | "
+                     + "; ".join(f"{n} {s}" for s, n in sources.items()) + " |")
+    verification = _verification(manifest, records)
+    if verification:
+        lines += ["", "Reused records are taken from a run only where it simulated the "
+                  "entry's pipeline in the same scenario (today's defaults over its stored "
+                  "one), and only after today's code re-simulated the first "
+                  f"{manifest['settings']['verify']} of them per entry and matched every "
+                  "recorded value (to 1e-9): " + "; ".join(
+                      f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
+    pairs = paired_comparisons(records, [e["label"] for e in entries])
+    labels = [e["label"] for e in entries]
+    lines += ["", "### Throw by throw (sign tests)", "",
+              "Row against column on the same throws: throws the row caught and the column "
+              "missed / the other way round, and the exact two-sided sign test's p on those "
+              "discordant throws.", "", "| | " + " | ".join(labels) + " |",
+              "|---|" + "---|" * len(labels)]
+    for a in labels:
+        cells = []
+        for b in labels:
+            p = pairs.get((a, b))
+            cells.append("" if p is None else
+                         f"+{p['only_first']} / -{p['only_second']} ({_p_text(p['p_value'])})")
+        lines.append(f"| {a} | " + " | ".join(cells) + " |")
+    lines += ["", "### The entries' scenarios", ""]
+    for e in entries:
+        lines += [f"<details><summary>{e['label']}: {e['scenario_file']}</summary>", "",
+                  "```yaml", e["scenario_yaml"].rstrip(), "```", "", "</details>", ""]
+    summary["sign_tests"] = [{"first": a, "second": b, **p} for (a, b), p in pairs.items()
+                             if labels.index(a) < labels.index(b)]
+    summary["verification"] = {k: {"identical": v[0], "checked": v[1]}
+                               for k, v in verification.items()}
+    return summary, lines, figures
+
+
+def _p_text(p: float) -> str:
+    return "p < 1e-6" if p < 1e-6 else f"p = {p:.2g}"
+
+
+def _verification(manifest, records) -> dict[str, tuple[int, int]]:
+    """Per entry with reused records: re-simulated throws identical to them / checked."""
+    from drake_catch.experiments.compare import VERIFICATION, same_throw
+    path = Path(manifest.get("folder", "")) / VERIFICATION
+    if not path.is_file():
+        return {}
+    stored = {r["job"]: r for r in records if r.get("reused_from")}
+    result: dict[str, list[int]] = {}
+    for record in Journal(path).load():
+        original = stored.get(record["job"])
+        if original is None:
+            continue
+        counts = result.setdefault(original["entry"], [0, 0])
+        counts[0] += not same_throw(original, record)
+        counts[1] += 1
+    return {label: (ok, n) for label, (ok, n) in result.items()}
 
 
 def _tof_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes]]:
@@ -313,7 +409,9 @@ def crossing_values(points: list[tuple[float, float]], level: float) -> list[flo
 
 _SECTIONS = {"catch-rate": ("Catch rate (the paper's section V.B)", _catch_rate_sections),
              "tof": ("Time of flight (the paper's Table I)", _tof_sections),
-             "sweep": ("Catch rate against one parameter", _sweep_sections)}
+             "sweep": ("Catch rate against one parameter", _sweep_sections),
+             "compare": ("Catch rate of compared entries on the same throws",
+                         _compare_sections)}
 
 
 def build_report(folder: Path) -> dict:
@@ -326,7 +424,7 @@ def build_report(folder: Path) -> dict:
     if not records:
         raise ReportError(f"{folder}: no records yet; run the experiment first")
     title, sections = _SECTIONS[kind]
-    summary, body, figures = sections(manifest, records)
+    summary, body, figures = sections({**manifest, "folder": str(folder)}, records)
     summary = {"kind": kind, "version": manifest["version"],
                "scenario_sha256": manifest["scenario_sha256"], "settings": manifest["settings"],
                "records": len(records), "missing": missing, **summary}
@@ -336,10 +434,12 @@ def build_report(folder: Path) -> dict:
         lines += ["", "## Playbacks", "", "Re-simulated from their seeds (open in a browser):",
                   ""] + [f"- [{p.stem}]({PLAYBACKS}/{p.name})" for p in playbacks]
     scenario = load_scenario(yaml_text=manifest["scenario_yaml"])
-    lines += ["", "## Made by", "", f"`drake-catch {manifest.get('command', '')}`".rstrip(),
-              "", f"Scenario (seed {scenario.seed} unused: each throw has its own), "
-              "the defaults with the file's values over them:", "", "```yaml",
-              manifest["scenario_yaml"].rstrip(), "```", ""]
+    lines += ["", "## Made by", "", f"`drake-catch {manifest.get('command', '')}`".rstrip()]
+    if kind != "compare":  # a comparison lists its entries' scenarios above
+        lines += ["", f"Scenario (seed {scenario.seed} unused: each throw has its own), "
+                  "the defaults with the file's values over them:", "", "```yaml",
+                  manifest["scenario_yaml"].rstrip(), "```"]
+    lines.append("")
     for name, data in figures.items():
         write_bytes_atomically(folder / name, data)
     write_text_atomically(folder / "summary.json", json.dumps(summary, indent=1) + "\n")

@@ -125,3 +125,34 @@ def group(records: list[dict], *keys: str) -> dict[tuple, list[dict]]:
     for record in records:
         groups.setdefault(tuple(record.get(k) for k in keys), []).append(record)
     return groups
+
+
+def sign_test(only_first: int, only_second: int) -> float:
+    """The exact two-sided sign test's p on discordant pairs (McNemar's exact test)."""
+    from scipy.stats import binomtest
+    n = only_first + only_second
+    return 1.0 if n == 0 else float(binomtest(only_first, n, 0.5).pvalue)
+
+
+def paired_comparisons(records: list[dict], names: list[str], by: str = "entry"
+                       ) -> dict[tuple[str, str], dict]:
+    """Each ordered pair of groups on the throws both ran: who caught what the other missed.
+
+    Throws pair up by distance and seed; p is the exact sign test's on the discordant ones.
+    """
+    caught = {name: {} for name in names}
+    for record in records:
+        if record.get(by) in caught:
+            caught[record[by]][(round(record["distance_m"], 3), record["seed"])] = bool(
+                record["caught"])
+    pairs = {}
+    for a in names:
+        for b in names:
+            if a == b:
+                continue
+            common = caught[a].keys() & caught[b].keys()
+            only_a = sum(caught[a][k] and not caught[b][k] for k in common)
+            only_b = sum(caught[b][k] and not caught[a][k] for k in common)
+            pairs[(a, b)] = {"throws": len(common), "only_first": only_a,
+                             "only_second": only_b, "p_value": sign_test(only_a, only_b)}
+    return pairs

@@ -1,0 +1,279 @@
+"""`experiment compare`: named (pipeline, scenario) entries on the same throws, one report.
+
+Pipelines that need different scenarios (the identified flight model, another predictor's
+weights) can only be compared throw by throw if they run on the same seeds; an entry
+names its label, pipeline and scenario. Earlier runs' records are reused where they were
+simulated for exactly the entry's scenario and pipeline (today's schema and defaults
+over the run's stored scenario), and only after today's code reproduces a sample of them:
+an entry whose sample differs is simulated afresh.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import shlex
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from drake_catch.arguments import UsageError, check_writable_folder
+from drake_catch.experiments.jobs import ThrowJob
+from drake_catch.experiments.journal import Journal, JournalError
+from drake_catch.experiments.manifest import RECORDS, claim_folder, new_manifest
+from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
+from drake_catch.experiments.plans import plan_jobs
+from drake_catch.experiments.records import scenario_sha256
+from drake_catch.experiments.seeds import HELD_OUT_START, block_name
+from drake_catch.scenario import (
+    Scenario,
+    ScenarioError,
+    dump_scenario,
+    load_scenario,
+    resolve_localizer,
+)
+
+VERIFICATION = "verification.jsonl"
+DEFAULT_SCENARIO = "default"
+# Record keys that name a record rather than say what happened in its throw.
+_NAMING_KEYS = frozenset({"job", "version", "scenario_sha256", "pipeline", "entry", "param",
+                          "value", "reused_from", "status", "traceback"})
+# Scenario sections that decide the throw itself: entries must agree on them.
+_THROW_SECTIONS = ("seed", "throw", "aerodynamics")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One compared pipeline: its label, the pipeline name and the scenario it runs in."""
+
+    label: str
+    pipeline: str
+    scenario_file: str
+    scenario_yaml: str
+
+    def scenario(self) -> Scenario:
+        """The scenario a throw of this entry runs: the file's, with the pipeline applied."""
+        return apply_pipeline(load_scenario(yaml_text=self.scenario_yaml), self.pipeline)
+
+
+def parse_entry(values: list[str]) -> Entry:
+    """An entry from --entry LABEL PIPELINE SCENARIO; UsageError naming what is wrong."""
+    label, pipeline, scenario_file = values
+    if not label.strip() or "|" in label:
+        raise UsageError(f"--entry {label!r}: a label must be non-empty and without '|'")
+    try:
+        check_pipeline(pipeline)
+        scenario = (Scenario() if scenario_file == DEFAULT_SCENARIO
+                    else load_scenario(scenario_file))
+    except ScenarioError as error:
+        raise UsageError(f"--entry {label}: {error}") from None
+    return Entry(label, pipeline, scenario_file, dump_scenario(scenario))
+
+
+def _file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest() if Path(path).is_file() else ""
+
+
+def entry_weights(scenario: Scenario) -> dict[str, str]:
+    """The sha256 of each weights file the entry's networks load (none for the others)."""
+    from drake_catch.networks.weights import weights_path
+    files = {}
+    localizer = resolve_localizer(scenario)
+    if localizer == "cnn":
+        files["localizer"] = weights_path(scenario.perception.cnn_weights, "localizer")
+    elif localizer == "cnn_mask":
+        files["segmenter"] = weights_path(scenario.perception.cnn_mask_weights, "segmenter")
+    if scenario.predictor.name == "cnn":
+        files["predictor"] = weights_path(scenario.predictor.cnn_weights, "predictor")
+    return {network: _file_sha256(path) for network, path in files.items()}
+
+
+def _check_same_throws(entries: list[Entry]) -> None:
+    """Entries must throw the same toys the same way, or their records do not pair up."""
+    first = load_scenario(yaml_text=entries[0].scenario_yaml)
+    for entry in entries[1:]:
+        other = load_scenario(yaml_text=entry.scenario_yaml)
+        for section in _THROW_SECTIONS:
+            if dump_scenario(_only(first, section)) != dump_scenario(_only(other, section)):
+                raise UsageError(
+                    f"--entry {entry.label}: its scenario's {section} differs from that of "
+                    f"--entry {entries[0].label}; compared entries must make the same throws")
+
+
+def _only(scenario: Scenario, section: str) -> Scenario:
+    """A default scenario holding only `section` of `scenario` (to compare one section)."""
+    only = Scenario()
+    setattr(only, section, getattr(scenario, section))
+    return only
+
+
+def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify: int,
+                     reuse: list[Path]) -> dict:
+    described = []
+    for entry in entries:
+        scenario = entry.scenario()
+        described.append({"label": entry.label, "pipeline": entry.pipeline,
+                          "scenario_file": entry.scenario_file,
+                          "scenario_sha256": scenario_sha256(scenario),
+                          "weights_sha256": entry_weights(scenario),
+                          "scenario_yaml": entry.scenario_yaml})
+    identity = [{k: e[k] for k in ("label", "pipeline", "scenario_sha256", "weights_sha256")}
+                for e in described]
+    combined = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()
+    return new_manifest("compare", entries[0].scenario_yaml, combined, entries=described,
+                        pipelines=[e.label for e in entries], throws=throws,
+                        first_seed=first_seed, values=None, verify=verify,
+                        reuse=[str(folder) for folder in reuse])
+
+
+def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict, str]:
+    """An earlier run's records of `pipeline` by (distance, seed), and why (or why not).
+
+    Records are returned only if the run simulated exactly the entry's scenario.
+    """
+    from drake_catch.experiments.report import ReportError, load_results
+    try:
+        manifest, records, _ = load_results(folder)
+    except ReportError as error:
+        raise UsageError(f"--reuse {error}") from None
+    if manifest["kind"] not in ("catch-rate", "tof") or manifest.get("param") is not None:
+        return {}, f"a {manifest['kind']} experiment (only catch-rate and tof are reused)"
+    if pipeline not in manifest["settings"]["pipelines"]:
+        return {}, f"no {pipeline} throws"
+    try:
+        scenario = apply_pipeline(load_scenario(yaml_text=manifest["scenario_yaml"]), pipeline)
+    except ScenarioError as error:
+        return {}, f"its scenario no longer loads ({error})"
+    if scenario_sha256(scenario) != entry_hash:
+        return {}, "another scenario"
+    found = {(round(r["distance_m"], 3), r["seed"]): r for r in records
+             if r["pipeline"] == pipeline and r.get("status") == "ok"}
+    return found, f"{len(found)} records (drake-catch {manifest['version']})"
+
+
+def same_throw(stored: dict, simulated: dict) -> list[str]:
+    """The record keys on which two records of one throw disagree (floats to 1e-9)."""
+    differing = []
+    for key in sorted((set(stored) & set(simulated)) - _NAMING_KEYS):
+        if not _close(stored[key], simulated[key]):
+            differing.append(key)
+    return differing
+
+
+def _close(a, b) -> bool:
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
+    if isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
+        return a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+    return a == b
+
+
+def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
+                reuse: list[Path], done: set[str]) -> dict[str, list[tuple[ThrowJob, dict]]]:
+    """Per entry: (job, stored record, source) for the throws an earlier run holds."""
+    hashes = {e["label"]: e["scenario_sha256"] for e in manifest["settings"]["entries"]}
+    found: dict[str, list] = {entry.label: [] for entry in entries}
+    for entry in entries:
+        sources = []
+        for folder in reuse:
+            records, reason = reusable_records(folder, entry.pipeline, hashes[entry.label])
+            if records:
+                print(f"{entry.label}: {folder}: {reason}, simulated for this scenario",
+                      file=sys.stderr)
+                sources.append((folder, records))
+        for job in jobs:
+            if job.label != entry.label or job.key in done:
+                continue
+            for folder, records in sources:
+                record = records.get((round(job.distance_m, 3), job.seed))
+                if record is not None:
+                    found[entry.label].append((job, record, folder))
+                    break
+    return found
+
+
+def _verify_and_reuse(args, jobs, entries, manifest, journal: Journal) -> None:
+    """Re-simulates a sample of each entry's reusable records; copies them if reproduced."""
+    from drake_catch.experiments.engine import run_jobs
+    done = {record["job"] for record in journal.load()}
+    candidates = _candidates(jobs, entries, manifest, args.reuse, done)
+    samples = {label: found[:args.verify] for label, found in candidates.items()}
+    sample_jobs = [job for found in samples.values() for job, _, _ in found]
+    checked = {}
+    if sample_jobs:
+        try:
+            for record in run_jobs(sample_jobs, Journal(args.out / VERIFICATION),
+                                   workers=args.workers, ray_address=args.ray,
+                                   description="verify reused"):
+                checked[record["job"]] = record
+        except JournalError as error:
+            raise UsageError(str(error)) from None
+    for label, found in candidates.items():
+        if not found:
+            continue
+        differences = {job.key: same_throw(stored, checked[job.key])
+                       for job, stored, _ in samples[label]}
+        bad = {key: keys for key, keys in differences.items() if keys}
+        if bad:
+            key, keys = next(iter(bad.items()))
+            print(f"drake-catch: {label}: {len(bad)} of {len(differences)} re-simulated "
+                  f"throws differ from the stored records ({key}: {', '.join(keys[:4])}); "
+                  "its throws are simulated afresh", file=sys.stderr)
+            continue
+        for job, stored, folder in found:
+            journal.append({**stored, "job": job.key, "entry": label,
+                            "reused_from": f"{folder.name} (drake-catch "
+                                           f"{stored.get('version', '?')})"})
+
+
+def run_compare(args) -> int:
+    """Checks the entries, claims the folder, reuses what it may, simulates the rest."""
+    entries = [parse_entry(values) for values in args.entry]
+    labels = [entry.label for entry in entries]
+    duplicated = sorted({label for label in labels if labels.count(label) > 1})
+    if duplicated:
+        raise UsageError(f"--entry {duplicated[0]}: the label is given twice")
+    _check_same_throws(entries)
+    for folder in args.reuse:
+        if not (folder / RECORDS).is_file():
+            raise UsageError(f"--reuse {folder}: no {RECORDS}; not an experiment folder")
+    check_writable_folder(args.out, "--out")
+    if args.ray is not None:
+        from drake_catch.experiments.engine import connect_ray
+        connect_ray(args.ray)
+    manifest = compare_manifest(entries, args.throws, args.first_seed, args.verify, args.reuse)
+    manifest["command"] = " ".join(shlex.quote(a) for a in ["experiment", *sys.argv[2:]])
+    claim_folder(args.out, manifest)
+    if block_name(args.first_seed) != "held-out":
+        print(f"drake-catch: note: seeds from {args.first_seed} are in the "
+              f"{block_name(args.first_seed)} block, not the held-out block (>= "
+              f"{HELD_OUT_START}); do not publish these numbers", file=sys.stderr)
+    from drake_catch.cell import build_cell
+    for entry in entries:  # weights or scenario errors stop the run before any throw
+        build_cell(entry.scenario())
+
+    from drake_catch.experiments.commands import EXIT_THROW_ERRORS, _print_summary
+    from drake_catch.experiments.engine import run_jobs
+    from drake_catch.experiments.report import build_report
+
+    jobs = plan_jobs(manifest)
+    journal = Journal(args.out / RECORDS)
+    try:
+        if args.reuse:
+            _verify_and_reuse(args, jobs, entries, manifest, journal)
+        records = run_jobs(jobs, journal, workers=args.workers, ray_address=args.ray,
+                           description="compare")
+    except JournalError as error:
+        raise UsageError(str(error)) from None
+    summary = build_report(args.out)
+    _print_summary("catch-rate", summary)
+    print(f"report: {args.out / 'report.md'}")
+    errors = sum(r.get("status") == "error" for r in records)
+    if errors:
+        print(f"drake-catch: {errors} throws could not be simulated; their error records "
+              f"are in {args.out / RECORDS}", file=sys.stderr)
+        return EXIT_THROW_ERRORS
+    return 0

@@ -1,0 +1,154 @@
+"""`drake-catch experiment compare`: entries on the same throws, reused records checked."""
+
+import json
+import shutil
+
+import pytest
+
+from drake_catch.experiments.compare import same_throw
+from drake_catch.experiments.journal import Journal
+from drake_catch.experiments.plans import plan_jobs
+from drake_catch.experiments.statistics import paired_comparisons, sign_test
+
+from cli_runner import run_cli
+
+SAFETY_OFF = "judge:\n  robot_safety: false\n"
+
+
+def assert_one_line_error(result, fragment):
+    assert result.returncode == 2, result.stderr
+    assert fragment in result.stderr, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+
+
+@pytest.fixture(scope="module")
+def earlier_run(tmp_path_factory):
+    """An earlier catch-rate run: the oracle on seeds 1000-1001, the default scenario."""
+    out = tmp_path_factory.mktemp("earlier")
+    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws", "1",
+                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "2",
+                     "--playbacks", "0")
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def compare(out, reuse, scenario_dir, *extra):
+    safety_off = scenario_dir / "safety_off.yaml"
+    safety_off.write_text(SAFETY_OFF)
+    return run_cli("experiment", "compare", "--out", str(out), "--throws", "1",
+                   "--first-seed", "1000", "--workers", "2",
+                   "--entry", "oracle", "oracle", "default",
+                   "--entry", "oracle, safety off", "oracle", str(safety_off),
+                   "--reuse", str(reuse), "--verify", "1", *extra)
+
+
+def test_compare_reuses_reproduced_records_and_simulates_the_rest(earlier_run, tmp_path):
+    out = tmp_path / "compare"
+    result = compare(out, earlier_run, tmp_path)
+    assert result.returncode == 0, result.stderr
+    stored = {(r["seed"]): r for r in Journal(earlier_run / "records.jsonl").load()}
+    records = Journal(out / "records.jsonl").load()
+    assert sorted(r["job"] for r in records) == [
+        "oracle, safety off|5.120|1000", "oracle, safety off|6.700|1001",
+        "oracle|5.120|1000", "oracle|6.700|1001"]
+    for record in records:
+        if record["entry"] == "oracle":  # the same scenario: taken from the earlier run
+            assert record["reused_from"].startswith(earlier_run.name)
+            original = stored[record["seed"]]
+            assert {k: v for k, v in record.items() if k not in ("job", "entry", "reused_from")
+                    } == {k: v for k, v in original.items() if k != "job"}
+        else:  # another scenario (the safety layer off): simulated here
+            assert "reused_from" not in record and record["pipeline"] == "oracle"
+    checked = Journal(out / "verification.jsonl").load()
+    assert [r["job"] for r in checked] == ["oracle|5.120|1000"]  # --verify 1: one throw
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["kind"] == "compare" and set(summary["pipelines"]) == {
+        "oracle", "oracle, safety off"}
+    assert summary["verification"] == {"oracle": {"identical": 1, "checked": 1}}
+    [pair] = summary["sign_tests"]
+    assert pair["first"] == "oracle" and pair["throws"] == 2
+    report = (out / "report.md").read_text()
+    assert "| oracle, safety off | both |" in report and "### The entries" in report
+    assert "judge.robot_safety per entry: oracle on; oracle, safety off off" in report
+    assert "<summary>oracle, safety off:" in report
+    # A re-run finds everything done and simulates nothing.
+    before = (out / "records.jsonl").read_bytes()
+    again = compare(out, earlier_run, tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert (out / "records.jsonl").read_bytes() == before
+
+
+def test_records_that_todays_code_does_not_reproduce_are_not_reused(earlier_run, tmp_path):
+    tampered = tmp_path / "tampered"
+    shutil.copytree(earlier_run, tampered)
+    records = Journal(tampered / "records.jsonl").load()
+    first = next(r for r in records if r["seed"] == 1000)  # the throw --verify 1 re-simulates
+    first["miss_distance_m"] += 0.01
+    (tampered / "records.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    out = tmp_path / "compare"
+    result = compare(out, tampered, tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "oracle: 1 of 1 re-simulated throws differ from the stored records" in result.stderr
+    assert "miss_distance_m" in result.stderr
+    assert all("reused_from" not in r for r in Journal(out / "records.jsonl").load())
+
+
+def test_plan_keys_entries_apart_even_with_one_pipeline():
+    entry = {"pipeline": "oracle", "scenario_yaml": ""}
+    manifest = {"kind": "compare", "scenario_yaml": "", "settings": {
+        "first_seed": 7, "throws": 2,
+        "entries": [{**entry, "label": "a"}, {**entry, "label": "b"}]}}
+    jobs = plan_jobs(manifest)
+    assert len({job.key for job in jobs}) == len(jobs) == 8
+    assert [job.seed for job in jobs[:4]] == [7, 8, 9, 10]
+    assert {job.label for job in jobs} == {"a", "b"}
+
+
+def test_sign_test_is_the_exact_binomial():
+    assert sign_test(0, 0) == 1.0
+    assert sign_test(5, 0) == pytest.approx(2 / 2 ** 5)  # all five discordant one way
+    assert sign_test(3, 1) == pytest.approx(2 * (1 + 4) / 16)  # P(<= 1 of 4) twice
+    assert sign_test(2, 2) == pytest.approx(1.0)
+
+
+def test_paired_comparisons_pair_throws_by_distance_and_seed():
+    def record(entry, seed, caught):
+        return {"entry": entry, "seed": seed, "distance_m": 5.12, "caught": caught}
+    records = [record("a", 1, True), record("a", 2, True), record("a", 3, False),
+               record("b", 1, False), record("b", 2, True), record("b", 3, True),
+               record("b", 4, True)]  # seed 4: only b ran it, so it does not count
+    pairs = paired_comparisons(records, ["a", "b"])
+    assert pairs[("a", "b")] == {"throws": 3, "only_first": 1, "only_second": 1,
+                                 "p_value": 1.0}
+    assert pairs[("b", "a")]["only_first"] == 1
+
+
+def test_same_throw_compares_what_happened_not_what_names_the_record():
+    a = {"job": "x", "version": "0.1", "caught": True, "miss_distance_m": 0.02,
+         "crossing_xy_m": [0.1, 0.3], "time_to_goal_s": None}
+    b = {**a, "job": "y", "version": "0.2", "miss_distance_m": 0.02 * (1 + 1e-12)}
+    assert same_throw(a, b) == []
+    assert same_throw(a, {**b, "crossing_xy_m": [0.1, 0.31]}) == ["crossing_xy_m"]
+    assert same_throw(a, {**b, "time_to_goal_s": 0.5, "caught": False}) == [
+        "caught", "time_to_goal_s"]
+
+
+@pytest.mark.parametrize("entries, extra, fragment", [
+    ([["a", "oracle", "default"], ["a", "colour+ekf", "default"]], [],
+     "--entry a: the label is given twice"),
+    ([["a|b", "oracle", "default"]], [], "a label must be non-empty and without '|'"),
+    ([["a", "colour+kalman", "default"]], [], "--entry a: unknown pipeline 'colour+kalman'"),
+    ([["a", "oracle", "missing.yaml"]], [], "--entry a: missing.yaml: no such scenario file"),
+    ([["a", "oracle", "default"], ["b", "oracle", "{dir}/far.yaml"]], [],
+     "--entry b: its scenario's throw differs from that of --entry a"),
+    ([["a", "oracle", "default"]], ["--reuse", "{dir}"], "no records.jsonl; not an experiment"),
+    ([["a", "oracle", "default"]], ["--verify", "0"], "--verify: expected a positive whole"),
+])
+def test_bad_input_gets_one_line_and_exit_2(tmp_path, entries, extra, fragment):
+    (tmp_path / "far.yaml").write_text("throw:\n  distances_m: [4.0, 7.0]\n")
+    args = ["experiment", "compare", "--out", str(tmp_path / "out")]
+    for entry in entries:
+        args += ["--entry", *[e.format(dir=tmp_path) for e in entry]]
+    result = run_cli(*args, *[e.format(dir=tmp_path) for e in extra])
+    assert_one_line_error(result, fragment)
+    assert not (tmp_path / "out").exists()
