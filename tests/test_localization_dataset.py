@@ -125,3 +125,36 @@ def test_resume_with_other_settings_is_refused(small_dataset, capsys):
     error = capsys.readouterr().err.strip()
     assert code == 2 and len(error.splitlines()) == 1
     assert "manifest.json: holds a dataset with another config" in error
+
+
+def test_localizer_augmentation_mirrors_the_label_with_the_frame(small_dataset):
+    import torch
+
+    from drake_catch.learning.training import LocalizerTask
+    task = LocalizerTask(small_dataset, augment=True)
+    split = task.splits["train"]
+    index = torch.arange(len(split.inputs))
+    inputs, targets = task.training_batch(split, index, np.random.default_rng(3))
+    camera = task.config["camera"]
+    f, cx, width = camera["focal_px"], camera["cx_px"], camera["width"]
+    std, mean = task.target_std, task.target_mean
+    mirrored = 0
+    for i in range(len(index)):
+        original, depth = split.inputs[i], inputs[i, 3]
+        flipped = torch.equal(depth, original[3].flip(-1))
+        assert flipped or torch.equal(depth, original[3])  # depth is never re-lit
+        assert 0.0 <= float(inputs[i, :3].min()) and float(inputs[i, :3].max()) <= 1.0
+        before = split.targets[i].numpy().astype(np.float64)
+        after = targets[i].numpy().astype(np.float64)
+        np.testing.assert_array_equal(after[1:], before[1:])  # y, z and presence kept
+        if before[3] < 0.5:
+            continue
+        x, _, z = before[:3] * std + mean
+        x_after = after[0] * std[0] + mean[0]
+        if flipped and not torch.equal(original[3], original[3].flip(-1)):
+            mirrored += 1
+            u = f * x / z + cx  # the pixel column Piglet's centre projects to
+            assert f * x_after / z + cx == pytest.approx(width - 1 - u, abs=1e-3)
+        else:
+            assert x_after == pytest.approx(x, abs=1e-6)
+    assert mirrored >= 3  # about half of the frames with Piglet

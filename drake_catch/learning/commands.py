@@ -114,6 +114,9 @@ def add_commands(commands) -> None:
     train.add_argument("--normalise-inputs", action="store_true", help=(
         "predictor: standardise each input feature (ours; the paper's network sees raw "
         "metres and seconds)"))
+    train.add_argument("--augment", action="store_true", help=(
+        "localiser: mirror half the training frames left-right (the label moved with them) "
+        "and scale their colour channels at random (ours; off: the paper's recipe)"))
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
     train.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -217,7 +220,8 @@ def run_train(args) -> int:
                               threads=args.threads, show_progress=not args.quiet,
                               camera_noise_from=args.camera_noise_from,
                               init_from=args.init_from, window=args.window,
-                              normalise_inputs=args.normalise_inputs)
+                              normalise_inputs=args.normalise_inputs,
+                              augment=args.augment)
     try:
         report = train_network(args.network, args.data, args.out, options)
     except DatasetError as error:

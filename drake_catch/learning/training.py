@@ -36,7 +36,7 @@ from drake_catch.learning.evaluation import (
     localizer_outputs,
     predictor_metrics,
 )
-from drake_catch.learning.segmentation import SegmenterTask
+from drake_catch.learning.segmentation import COLOUR_GAIN, SegmenterTask
 from drake_catch.learning.shards import load_splits, read_manifest
 from drake_catch.learning.trajectory_data import (
     add_camera_noise,
@@ -76,6 +76,8 @@ class TrainingOptions:
     # standardise its features (ours; the paper's network sees raw metres and seconds).
     window: int = WINDOW
     normalise_inputs: bool = False
+    # Localiser: mirror frames left-right and re-light them at random (ours).
+    augment: bool = False
 
 
 @dataclass
@@ -99,9 +101,10 @@ class LocalizerTask(WholeSampleBatches):
     network = "localizer"
     default_batch = 32
 
-    def __init__(self, data: Path):
+    def __init__(self, data: Path, augment: bool = False):
         manifest = read_manifest(data)
         self.config = manifest["config"]
+        self.augment = augment
         splits = load_splits(data, localization_data.KIND)
         self.test_arrays = splits["test"]
         self.validation_arrays = splits["validation"]
@@ -122,6 +125,34 @@ class LocalizerTask(WholeSampleBatches):
         position = np.nan_to_num((arrays["label_C"] - self.target_mean) / self.target_std)
         return Split(inputs, torch.from_numpy(
             np.column_stack([position, present]).astype(np.float32)))
+
+    def training_batch(self, split: Split, index: torch.Tensor, generator: np.random.Generator
+                       ) -> tuple[torch.Tensor, torch.Tensor]:
+        """The frames `index`; with augment, half mirrored left-right and all re-lit.
+
+        A mirrored frame shows Piglet at u' = W - 1 - u, so its camera-frame position is
+        x' = -x + z (W - 1 - 2 cx) / f (exact for a pinhole; area resizing commutes with
+        the mirror), and y, z and presence are unchanged.
+        """
+        inputs, targets = split.inputs[index], split.targets[index]
+        if not self.augment:
+            return inputs, targets
+        inputs, targets = inputs.clone(), targets.clone()
+        count = len(index)
+        gain = torch.from_numpy(generator.uniform(1 - COLOUR_GAIN, 1 + COLOUR_GAIN, (count, 3))
+                                .astype(np.float32))
+        inputs[:, :3] = (inputs[:, :3] * gain[:, :, None, None]).clamp(0.0, 1.0)
+        mirror = torch.from_numpy(generator.uniform(size=count) < 0.5)
+        if mirror.any():
+            camera = self.config["camera"]
+            offset = (camera["width"] - 1 - 2 * camera["cx_px"]) / camera["focal_px"]
+            mean, std = (torch.tensor(v, dtype=torch.float32)
+                         for v in (self.target_mean, self.target_std))
+            x = targets[mirror, 0] * std[0] + mean[0]
+            z = targets[mirror, 2] * std[2] + mean[2]
+            targets[mirror, 0] = (-x + z * offset - mean[0]) / std[0]
+            inputs[mirror] = inputs[mirror].flip(-1)
+        return inputs, targets
 
     def constant_output(self, split: Split) -> torch.Tensor:
         """The training mean position, and presence at the training rate."""
@@ -264,7 +295,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     torch.set_num_threads(options.threads or os.cpu_count() or 1)
     torch.manual_seed(options.seed)
     if network == "localizer":
-        task = LocalizerTask(data)
+        task = LocalizerTask(data, options.augment)
     elif network == "segmenter":
         task = SegmenterTask(data)
     else:
@@ -280,7 +311,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
                 "learning_rate": options.learning_rate, "seed": options.seed,
                 "camera_noise_from": str(options.camera_noise_from or ""),
                 "init_from": str(options.init_from or ""), "window": options.window,
-                "normalise_inputs": options.normalise_inputs}
+                "normalise_inputs": options.normalise_inputs, "augment": options.augment}
     if options.init_from is not None:
         initial, _ = load_weights(options.init_from, network, task.input_shape)
         model.load_state_dict(initial.state_dict())
