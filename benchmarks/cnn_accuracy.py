@@ -65,6 +65,9 @@ def main() -> None:
             model, metadata, frames,
             RigidTransform(np.array(manifest["config"]["X_PC_believed"])),
             np.asarray(metadata["target_mean"]))
+        config = manifest["config"]
+        report["localizer"]["data"] = {key: config[key] for key in (
+            "seed", "environments", "plain_cell_fraction")}
     if args.throws:
         tracks, _ = _dataset("trajectories", root / "trajectories",
                              TrajectoryDataConfig(seed=args.seed), args.throws, args.workers)

@@ -14,7 +14,8 @@ from drake_catch.experiments.journal import Journal
 
 from cli_runner import run_cli
 
-EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256"}
+EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256",
+              "weights_sha256"}
 
 
 def assert_one_line_error(result, fragment):

@@ -1,9 +1,9 @@
 """`drake-catch experiment compare`: entries on the same throws, reused records checked."""
 
 import json
-import shutil
 
 import pytest
+import yaml
 
 from drake_catch.experiments.compare import same_throw
 from drake_catch.experiments.journal import Journal
@@ -78,18 +78,27 @@ def test_compare_reuses_reproduced_records_and_simulates_the_rest(earlier_run, t
     assert (out / "records.jsonl").read_bytes() == before
 
 
-def test_records_that_todays_code_does_not_reproduce_are_not_reused(earlier_run, tmp_path):
-    tampered = tmp_path / "tampered"
-    shutil.copytree(earlier_run, tampered)
-    records = Journal(tampered / "records.jsonl").load()
-    first = next(r for r in records if r["seed"] == 1000)  # the throw --verify 1 re-simulates
-    first["miss_distance_m"] += 0.01
-    (tampered / "records.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
-    out = tmp_path / "compare"
-    result = compare(out, tampered, tmp_path)
+def test_records_of_a_default_that_changed_since_are_not_reused(tmp_path):
+    """A run made with the rigid cup, whose stored scenario predates the basket_mount key
+    (as 0.7.0's did): today's default (the sprung basket) fills it in, the scenario hashes
+    match, and only the re-simulated sample shows that these are not today's throws."""
+    rigid = tmp_path / "rigid.yaml"
+    rigid.write_text("robot:\n  basket_mount:\n    kind: rigid\n")
+    old = tmp_path / "old"
+    result = run_cli("experiment", "catch-rate", "--out", str(old), "--throws", "1",
+                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "2",
+                     "--playbacks", "0", "--scenario", str(rigid))
     assert result.returncode == 0, result.stderr
+    manifest = json.loads((old / "experiment.json").read_text())
+    stored = yaml.safe_load(manifest["scenario_yaml"])
+    del stored["robot"]["basket_mount"]
+    manifest["scenario_yaml"] = yaml.safe_dump(stored, sort_keys=False)
+    (old / "experiment.json").write_text(json.dumps(manifest))
+    out = tmp_path / "compare"
+    result = compare(out, old, tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "predates" in result.stderr and "robot.basket_mount.kind" in result.stderr
     assert "oracle: 1 of 1 re-simulated throws differ from the stored records" in result.stderr
-    assert "miss_distance_m" in result.stderr
     assert all("reused_from" not in r for r in Journal(out / "records.jsonl").load())
 
 
@@ -123,14 +132,21 @@ def test_paired_comparisons_pair_throws_by_distance_and_seed():
     assert pairs[("b", "a")]["only_first"] == 1
 
 
-def test_same_throw_compares_what_happened_not_what_names_the_record():
-    a = {"job": "x", "version": "0.1", "caught": True, "miss_distance_m": 0.02,
-         "crossing_xy_m": [0.1, 0.3], "time_to_goal_s": None}
-    b = {**a, "job": "y", "version": "0.2", "miss_distance_m": 0.02 * (1 + 1e-12)}
+def test_same_throw_allows_another_cpus_rounding_but_not_another_model():
+    a = {"job": "x", "version": "0.1", "caught": True, "outcome": "caught",
+         "miss_distance_m": 0.020, "peak_external_torque_nm": [13.4, 6.5, 8.4],
+         "time_to_goal_s": None, "safety_violation": "joint 4 external torque 33.85 N m"}
+    # Another CPU: the flight to 1e-8, contact peaks and times within a few per cent.
+    b = {**a, "job": "y", "version": "0.2", "miss_distance_m": 0.0201,
+         "peak_external_torque_nm": [13.5, 6.4, 8.4],
+         "safety_violation": "joint 4 external torque 33.98 N m"}
     assert same_throw(a, b) == []
-    assert same_throw(a, {**b, "crossing_xy_m": [0.1, 0.31]}) == ["crossing_xy_m"]
-    assert same_throw(a, {**b, "time_to_goal_s": 0.5, "caught": False}) == [
-        "caught", "time_to_goal_s"]
+    # A rigid cup: the peak torques several-fold; or another outcome.
+    assert same_throw(a, {**b, "peak_external_torque_nm": [38.0, 9.0, 12.0]}) == [
+        "peak_external_torque_nm"]
+    assert same_throw(a, {**b, "caught": False, "outcome": "floor"}) == ["caught", "outcome"]
+    assert same_throw(a, {**b, "time_to_goal_s": 0.5}) == ["time_to_goal_s"]
+    assert same_throw(a, {**b, "miss_distance_m": 0.030}) == ["miss_distance_m"]
 
 
 @pytest.mark.parametrize("entries, extra, fragment", [
@@ -152,3 +168,36 @@ def test_bad_input_gets_one_line_and_exit_2(tmp_path, entries, extra, fragment):
     result = run_cli(*args, *[e.format(dir=tmp_path) for e in extra])
     assert_one_line_error(result, fragment)
     assert not (tmp_path / "out").exists()
+
+
+def test_records_name_the_weights_and_other_weights_are_not_reused(tmp_path):
+    import hashlib
+
+    from drake_catch.experiments.compare import reusable_records
+    from drake_catch.experiments.manifest import new_manifest
+    from drake_catch.experiments.pipelines import apply_pipeline
+    from drake_catch.experiments.records import scenario_sha256, weights_sha256
+    from drake_catch.networks.weights import DEFAULT_WEIGHTS
+    from drake_catch.scenario import Scenario, dump_scenario
+
+    scenario = apply_pipeline(Scenario(), "colour+cnn")
+    shipped = hashlib.sha256(DEFAULT_WEIGHTS["predictor"].read_bytes()).hexdigest()
+    assert weights_sha256(scenario) == {"predictor": shipped}
+    assert weights_sha256(apply_pipeline(Scenario(), "cnn_mask+ekf")) == {
+        "segmenter": hashlib.sha256(DEFAULT_WEIGHTS["segmenter"].read_bytes()).hexdigest()}
+    assert weights_sha256(apply_pipeline(Scenario(), "oracle")) == {}
+    manifest = new_manifest("catch-rate", dump_scenario(Scenario()), "", pipelines=[
+        "colour+cnn"], throws=1, first_seed=1000, values=None)
+    (tmp_path / "experiment.json").write_text(json.dumps(manifest))
+
+    def records(weights):
+        return "".join(json.dumps({
+            "job": f"colour+cnn|{d:.3f}|{seed}", "status": "ok", "pipeline": "colour+cnn",
+            "seed": seed, "distance_m": d, "caught": True, "weights_sha256": weights}) + "\n"
+            for d, seed in ((5.12, 1000), (6.7, 1001)))
+    (tmp_path / "records.jsonl").write_text(records({"predictor": "0" * 64}))
+    found, reason = reusable_records(tmp_path, "colour+cnn", scenario_sha256(scenario))
+    assert found == {} and reason == "other networks' weights"
+    (tmp_path / "records.jsonl").write_text(records({"predictor": shipped}))
+    found, reason = reusable_records(tmp_path, "colour+cnn", scenario_sha256(scenario))
+    assert sorted(found) == [(5.12, 1000), (6.7, 1001)] and reason.startswith("2 records")

@@ -4,8 +4,9 @@ Pipelines that need different scenarios (the identified flight model, another pr
 weights) can only be compared throw by throw if they run on the same seeds; an entry
 names its label, pipeline and scenario. Earlier runs' records are reused where they were
 simulated for exactly the entry's scenario and pipeline (today's schema and defaults
-over the run's stored scenario), and only after today's code reproduces a sample of them:
-an entry whose sample differs is simulated afresh.
+over the run's stored scenario), and only after today's code reproduces a sample of them
+(the same outcomes; numbers within the spread another CPU gives): an entry whose sample
+differs is simulated afresh.
 """
 
 from __future__ import annotations
@@ -18,27 +19,30 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from drake_catch.arguments import UsageError, check_writable_folder
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, claim_folder, new_manifest
 from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
-from drake_catch.experiments.records import scenario_sha256
+from drake_catch.experiments.records import scenario_sha256, weights_sha256
 from drake_catch.experiments.seeds import HELD_OUT_START, block_name
 from drake_catch.scenario import (
     Scenario,
     ScenarioError,
     dump_scenario,
     load_scenario,
-    resolve_localizer,
 )
 
 VERIFICATION = "verification.jsonl"
 DEFAULT_SCENARIO = "default"
 # Record keys that name a record rather than say what happened in its throw.
-_NAMING_KEYS = frozenset({"job", "version", "scenario_sha256", "pipeline", "entry", "param",
-                          "value", "reused_from", "status", "traceback"})
+# (safety_violation is its kind's text with the measured numbers: the kind is compared.)
+_NAMING_KEYS = frozenset({"job", "version", "scenario_sha256", "weights_sha256", "pipeline",
+                          "entry", "param", "value", "reused_from", "status", "traceback",
+                          "safety_violation"})
 # Scenario sections that decide the throw itself: entries must agree on them.
 _THROW_SECTIONS = ("seed", "throw", "aerodynamics")
 
@@ -71,24 +75,6 @@ def parse_entry(values: list[str]) -> Entry:
     return Entry(label, pipeline, scenario_file, dump_scenario(scenario))
 
 
-def _file_sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest() if Path(path).is_file() else ""
-
-
-def entry_weights(scenario: Scenario) -> dict[str, str]:
-    """The sha256 of each weights file the entry's networks load (none for the others)."""
-    from drake_catch.networks.weights import weights_path
-    files = {}
-    localizer = resolve_localizer(scenario)
-    if localizer == "cnn":
-        files["localizer"] = weights_path(scenario.perception.cnn_weights, "localizer")
-    elif localizer == "cnn_mask":
-        files["segmenter"] = weights_path(scenario.perception.cnn_mask_weights, "segmenter")
-    if scenario.predictor.name == "cnn":
-        files["predictor"] = weights_path(scenario.predictor.cnn_weights, "predictor")
-    return {network: _file_sha256(path) for network, path in files.items()}
-
-
 def _check_same_throws(entries: list[Entry]) -> None:
     """Entries must throw the same toys the same way, or their records do not pair up."""
     first = load_scenario(yaml_text=entries[0].scenario_yaml)
@@ -116,7 +102,7 @@ def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify:
         described.append({"label": entry.label, "pipeline": entry.pipeline,
                           "scenario_file": entry.scenario_file,
                           "scenario_sha256": scenario_sha256(scenario),
-                          "weights_sha256": entry_weights(scenario),
+                          "weights_sha256": weights_sha256(scenario),
                           "scenario_yaml": entry.scenario_yaml})
     identity = [{k: e[k] for k in ("label", "pipeline", "scenario_sha256", "weights_sha256")}
                 for e in described]
@@ -130,7 +116,9 @@ def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify:
 def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict, str]:
     """An earlier run's records of `pipeline` by (distance, seed), and why (or why not).
 
-    Records are returned only if the run simulated exactly the entry's scenario.
+    Records are returned only if the run simulated exactly the entry's scenario, with
+    the same networks' weights where its records name them (those before 0.11.0 do not:
+    the re-simulated sample checks those).
     """
     from drake_catch.experiments.report import ReportError, load_results
     try:
@@ -147,13 +135,37 @@ def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict
         return {}, f"its scenario no longer loads ({error})"
     if scenario_sha256(scenario) != entry_hash:
         return {}, "another scenario"
+    weights = weights_sha256(scenario)
     found = {(round(r["distance_m"], 3), r["seed"]): r for r in records
-             if r["pipeline"] == pipeline and r.get("status") == "ok"}
-    return found, f"{len(found)} records (drake-catch {manifest['version']})"
+             if r["pipeline"] == pipeline and r.get("status") == "ok"
+             and r.get("weights_sha256", weights) == weights}
+    if not found:
+        return {}, "other networks' weights"
+    missing = _key_paths(yaml.safe_load(dump_scenario(scenario))) - _key_paths(
+        yaml.safe_load(manifest["scenario_yaml"]) or {})
+    names = ", ".join(sorted(m.rstrip(".") for m in missing)[:3])
+    later = (f"; its stored scenario predates {len(missing)} keys ({names}"
+             f"{', ...' if len(missing) > 3 else ''}), which take today's defaults (the "
+             "re-simulated sample checks them)") if missing else ""
+    return found, f"{len(found)} records (drake-catch {manifest['version']}){later}"
+
+
+def _key_paths(tree, prefix: str = "") -> set[str]:
+    """The dotted paths of a YAML mapping's leaves."""
+    if not isinstance(tree, dict):
+        return {prefix}
+    return set().union(*(_key_paths(v, f"{prefix}{k}.") for k, v in tree.items())) or {prefix}
 
 
 def same_throw(stored: dict, simulated: dict) -> list[str]:
-    """The record keys on which two records of one throw disagree (floats to 1e-9)."""
+    """The record keys on which two records of one throw disagree.
+
+    Outcomes (caught, outcome, safety violation kind, ...) must be equal. Numbers and
+    vectors may differ by REPRODUCTION_REL_TOL of their size plus REPRODUCTION_ABS_TOL:
+    the same code on another CPU gives the flight to 1e-8 but contact and the decision
+    time to about 2 %, while a changed model (a rigid cup for the sprung basket) moves the
+    peak torques several-fold.
+    """
     differing = []
     for key in sorted((set(stored) & set(simulated)) - _NAMING_KEYS):
         if not _close(stored[key], simulated[key]):
@@ -161,14 +173,22 @@ def same_throw(stored: dict, simulated: dict) -> list[str]:
     return differing
 
 
+REPRODUCTION_REL_TOL = 0.05
+REPRODUCTION_ABS_TOL = 0.005  # [m, s, N m, N]: the record's units
+
+
 def _close(a, b) -> bool:
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        return len(a) == len(b) and all(_close(x, y) for x, y in zip(a, b))
     if isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
         return a == b
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
-    return a == b
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        if len(a) != len(b) or not all(isinstance(v, (int, float)) for v in [*a, *b]):
+            return a == b
+        size, gap = math.hypot(*a), math.dist(a, b)
+    elif isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        size, gap = abs(a), abs(a - b)
+    else:
+        return a == b
+    return gap <= REPRODUCTION_REL_TOL * size + REPRODUCTION_ABS_TOL
 
 
 def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,

@@ -285,8 +285,9 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
         lines += ["", "Reused records are taken from a run only where it simulated the "
                   "entry's pipeline in the same scenario (today's defaults over its stored "
                   "one), and only after today's code re-simulated the first "
-                  f"{manifest['settings']['verify']} of them per entry and matched every "
-                  "recorded value (to 1e-9): " + "; ".join(
+                  f"{manifest['settings']['verify']} of them per entry and reproduced them "
+                  "(the same outcomes; every number within 5 % + 0.005 of the stored one). "
+                  "Reproduced / re-simulated: " + "; ".join(
                       f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
     pairs = paired_comparisons(records, [e["label"] for e in entries])
     labels = [e["label"] for e in entries]

@@ -55,45 +55,46 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         "",
         "## Data",
         "",
-        "Two stages, both with ground-truth labels, each frame a seeded throw from 4-7 m seen"
-        " at a random time of its drag flight, through the scenario's D435 model (depth noise"
-        " and dropouts, colour noise, motion blur) on 640x480 renders, stored at 120x160;"
-        " about 80 % show Piglet:",
-        "",
-        "1. `drake-catch dataset localization --out DIR --seed 1 --environments 8"
-        " --plain-fraction 0` (the first version's data): 5437 / 376 / 483 frames (the"
-        " paper's split) in 8 random lab conditions (lamp colour and strength, backdrop"
-        " panels).",
-        "2. `drake-catch dataset localization --out DIR --samples 3000 --seed 3` (today's"
-        " defaults): 2591 / 179 / 230 frames, a quarter in the plain cell as the closed loop"
-        " renders it, the rest in 64 random lab conditions.",
+        "`drake-catch dataset localization --out DIR --samples 10000 --seed 13` (the"
+        " defaults: ground-truth labels, each frame a seeded throw from 4-7 m seen at a random"
+        " time of its drag flight, through the scenario's D435 model (depth noise and"
+        " dropouts, colour noise, motion blur) on 640x480 renders stored at 120x160; a"
+        " quarter in the plain cell as the closed loop renders it, the rest in 64 random lab"
+        " conditions (lamp colour and strength, backdrop panels); about 80 % show Piglet):"
+        f" {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames, about 12"
+        " minutes on 2 cores.",
         "",
         "Input resolution 120x160, not the paper's 480x640: one training step at 480x640"
         " costs about 0.36 s per sample on this machine's CPU, so 200 epochs over 5437"
-        " frames would take about 110 hours; at 120x160 an epoch costs about 50 s. Piglet at"
-        " 7 m still covers about 4x2 pixels.",
+        " frames would take about 110 hours. Piglet at 7 m still covers about 4x2 pixels.",
         "",
         "## Training",
         "",
-        "1. `drake-catch train localizer --data DIR1 --out stage1.pt --threads 1"
-        " --time-limit-min 80`: 95 epochs in 80 min (time limit), best validation loss at"
-        " epoch 93.",
-        "2. `drake-catch train localizer --data DIR2 --out models/cnn_localizer.pt"
-        " --init-from stage1.pt --threads 2 --time-limit-min 16` (below: this stage).",
+        "`drake-catch train localizer --data DIR --out models/cnn_localizer.pt --augment"
+        f" --threads 2 --time-limit-min {s['time_limit_min']:g} --patience {s['patience']}`"
+        " (one command, resumable: a re-run continues from its checkpoint)",
         "",
         *_training_lines(s),
+        "- Augmentation (`--augment`, ours): each training frame is mirrored left-right with"
+        " probability 1/2, its label moved with it (x' = -x + z (W - 1 - 2 cx) / f, exact for"
+        " the pinhole), and each colour channel scaled by a random gain of +-15 %.",
         "- Loss: MSE on the normalised position of frames that show Piglet, plus binary"
         " cross-entropy on presence.",
         "- The learning curve: `cnn_localizer.png`; everything measured: `cnn_localizer.json`.",
+        "- Earlier weights (drake-catch 0.2.0-0.10.0) came from two stages of 80 + 16 min"
+        " (5437 frames in 8 lab conditions, then 2591 in 64), beyond the 60 minutes a shipped"
+        " network may take here; their test error was 12.5 cm (15.4 cm in new conditions).",
         "",
-        "## Test metrics (stage 2's test split: unseen throws, the training's lab conditions)",
+        "## Test metrics (its test split: unseen throws, the training's lab conditions)",
         "",
         *_localizer_table(t),
     ]
     if fresh:
-        lines += ["", "## On fresh data (dataset seed 2, `--environments 8 --plain-fraction 0`:"
-                  " new throws in 8 lab conditions not seen in training;"
-                  " `cnn_accuracy_seed2.json`)", "", *_localizer_table(fresh)]
+        lines += ["", f"## On fresh data ({fresh['frames']} frames of dataset seed"
+                  f" {fresh['data']['seed']}, the defaults: new throws, and"
+                  f" {fresh['data']['environments']} lab conditions not seen in training;"
+                  " `benchmarks/cnn_accuracy.py`, `cnn_accuracy_seed2.json`)", "",
+                  *_localizer_table(fresh)]
     lines += [
         "",
         "Errors are 3D distances in the paper frame to Piglet's true centre, both localisers"
@@ -113,9 +114,10 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
             f" {cm(t['cnn_median_error_m'])} on its test split, "
             f"{cm(fresh['cnn_median_error_m'])} in 8 new conditions (the colour filter: "
             f"{cm(t['colour_filter_median_error_m'])} and "
-            f"{cm(fresh['colour_filter_median_error_m'])}). Stage 1 alone (8 conditions) had"
-            " 11.6 cm and 40.6 cm: more conditions, and the loop's own scene, were what"
-            " helped; more of both and a longer training are the next step.")
+            f"{cm(fresh['colour_filter_median_error_m'])}).")
+        lines.append(
+            "- Most of the error is depth, regressed from a 120x160 image; our `cnn_mask`"
+            " localiser (`cnn_mask_localizer.md`) reads depth from the depth image instead.")
     lines.append("")
     return "\n".join(lines)
 
