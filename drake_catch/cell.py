@@ -3,7 +3,7 @@
     MultibodyPlant + SceneGraph  (Panda + basket, Piglet, floor, walls)  <- ThrowerFigure
       | body poses, velocities, contacts     ^ applied forces     ^ Panda actuation
       v                                      |                    |
-    RgbdSensor -> CameraModel -> ColourFilterLocalizer | CnnLocalizer --+   |
+    RgbdSensor -> CameraModel -> colour | cnn | cnn_mask localiser -----+   |
     side RgbdSensor -> CameraModel -> ColourFilterLocalizer (optional) --+   |
     RadarModel <- thrower reflectors -> RadarFilter --------------------+-> TrackCollector
                                                                            | track
@@ -54,10 +54,9 @@ from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solv
 from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge
-from drake_catch.perception.cnn_localizer import CnnLocalizer
-from drake_catch.perception.cnn_mask_localizer import CnnMaskLocalizer
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.perception.frame_writer import FrameWriter
+from drake_catch.perception.localizers import CAMERA_LOCALIZER_KINDS, make_camera_localizer
 from drake_catch.perception.radar_filter import RadarFilter
 from drake_catch.perception.track import TrackCollector
 from drake_catch.playback import PlaybackMarkers, add_detections, clear_markers, set_up_scene
@@ -316,23 +315,17 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     detection_ports = []
     camera_model = None
     if render is not None:
-        # The colour filter learns nothing from a frame without Piglet in view; the CNNs
-        # (which must tell that Piglet is absent) and the frame writer see every frame.
+        # A learned localiser (which must tell that Piglet is absent) and the frame writer
+        # see every frame; the colour filter only those that may show Piglet.
+        kind = CAMERA_LOCALIZER_KINDS[localizer]
         camera_model = _add_camera(builder, render, plant, piglet, scenario.camera, "",
                                    render_every_frame=(scenario.camera.render_every_frame
-                                                       or localizer in ("cnn", "cnn_mask")
+                                                       or kind.sees_every_frame
                                                        or frames_dir is not None))
         X_PC_believed = believed_pose(camera_mount(scenario.camera),
                                       scenario.camera.calibration_error)
-        if localizer == "colour":
-            camera_localizer = builder.AddNamedSystem("colour_filter", ColourFilterLocalizer(
-                scenario.perception, scenario.camera, X_PC_believed))
-        elif localizer == "cnn_mask":
-            camera_localizer = builder.AddNamedSystem("cnn_mask_localizer", CnnMaskLocalizer(
-                scenario.perception, scenario.camera, X_PC_believed))
-        else:
-            camera_localizer = builder.AddNamedSystem("cnn_localizer", CnnLocalizer(
-                scenario.perception, scenario.camera, X_PC_believed))
+        camera_localizer = builder.AddNamedSystem(kind.system_name, make_camera_localizer(
+            localizer, scenario.perception, scenario.camera, X_PC_believed))
         builder.Connect(camera_model.GetOutputPort("frame"),
                         camera_localizer.GetInputPort("frame"))
         detection_ports.append((Sensor.CAMERA, camera_localizer.GetOutputPort("detection")))

@@ -131,3 +131,11 @@ def test_cnn_predictor_with_bad_weights_names_the_file(tmp_path):
     bad.write_bytes(b"not a torch file")
     with pytest.raises(WeightsError, match=r"pred\.pt: not a readable weights file"):
         make_cnn_predictor(PredictorConfig(name="cnn", cnn_weights=str(bad)))
+
+
+def test_every_camera_localiser_name_has_a_kind_and_learned_ones_see_every_frame():
+    from drake_catch.perception.localizers import CAMERA_LOCALIZER_KINDS
+    from drake_catch.scenario import CAMERA_LOCALIZERS
+    assert set(CAMERA_LOCALIZER_KINDS) == set(CAMERA_LOCALIZERS)
+    assert {name for name, kind in CAMERA_LOCALIZER_KINDS.items() if kind.sees_every_frame
+            } == {"cnn", "cnn_mask"}

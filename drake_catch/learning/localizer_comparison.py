@@ -26,9 +26,7 @@ from tqdm import tqdm
 
 from drake_catch.contracts import Detection
 from drake_catch.learning.localization_data import LocalizationDataConfig, LocalizationSampler
-from drake_catch.perception.cnn_localizer import CnnLocalizer
-from drake_catch.perception.cnn_mask_localizer import CnnMaskLocalizer
-from drake_catch.perception.colour_filter import ColourFilterLocalizer
+from drake_catch.perception.localizers import make_camera_localizer
 from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario
 from drake_catch.sensors.camera_model import CameraFrame
 from drake_catch.sensors.mounting import surface_to_centre
@@ -48,10 +46,8 @@ class ComparisonConfig:
 
 
 def make_localizer(name: str, scenario: Scenario, sampler: LocalizationSampler):
-    camera, perception = scenario.camera, scenario.perception
-    kind = {"colour": ColourFilterLocalizer, "cnn": CnnLocalizer,
-            "cnn_mask": CnnMaskLocalizer}[name]
-    return kind(perception, camera, sampler.X_PC_believed)
+    return make_camera_localizer(name, scenario.perception, scenario.camera,
+                                 sampler.X_PC_believed)
 
 
 def blur_px(sampler: LocalizationSampler, p_P: np.ndarray, v_P: np.ndarray,

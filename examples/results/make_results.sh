@@ -142,3 +142,21 @@ $DC experiment catch-rate --out cnn_mask_long_predictor_0.10 \
 $DC experiment catch-rate --out long_predictor_colour_0.10 \
     --scenario cnn_mask_long_predictor_safety_off.yaml --throws 200 --pipelines colour+cnn \
     --playbacks 0
+# drake-catch 0.11.0 (issue 10): every pipeline on the same 400 held-out throws in one
+# report, safety layer off. The paper's cnn localiser was retrained in one 55-minute
+# command (models/cnn_localizer.md), so cnn+cnn is simulated here; the other entries'
+# records are taken from the runs above, each after today's code re-simulated 3 of them
+# and reproduced them (outcomes equal, numbers within 5 % + 0.005: another CPU rounds
+# differently).
+$DC experiment compare --out all_pipelines_0.11 --throws 200 \
+    --entry oracle oracle robot_safety_off.yaml \
+    --entry colour+ballistic colour+ballistic robot_safety_off.yaml \
+    --entry colour+cnn colour+cnn robot_safety_off.yaml \
+    --entry cnn+cnn cnn+cnn robot_safety_off.yaml \
+    --entry colour+ekf colour+ekf robot_safety_off.yaml \
+    --entry "colour+ekf identified" colour+ekf identified_flight_safety_off.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn robot_safety_off.yaml \
+    --entry "colour+cnn long" colour+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --reuse sprung_basket_0.8 ballistic_0.9 cnn_sprung_basket_0.8 identified_flight_0.9 \
+        cnn_mask_0.10 long_predictor_colour_0.10 cnn_mask_long_predictor_0.10 --verify 3
