@@ -81,7 +81,8 @@ def test_compare_reuses_reproduced_records_and_simulates_the_rest(earlier_run, t
 def test_records_of_a_default_that_changed_since_are_not_reused(tmp_path):
     """A run made with the rigid cup, whose stored scenario predates the basket_mount key
     (as 0.7.0's did): today's default (the sprung basket) fills it in, the scenario hashes
-    match, and only the re-simulated sample shows that these are not today's throws."""
+    match, and only the re-simulated sample shows that these are not today's throws (the
+    safety layer on: the rigid cup's catch was a reflex, the sprung basket's a catch)."""
     rigid = tmp_path / "rigid.yaml"
     rigid.write_text("robot:\n  basket_mount:\n    kind: rigid\n")
     old = tmp_path / "old"
@@ -132,21 +133,24 @@ def test_paired_comparisons_pair_throws_by_distance_and_seed():
     assert pairs[("b", "a")]["only_first"] == 1
 
 
-def test_same_throw_allows_another_cpus_rounding_but_not_another_model():
-    a = {"job": "x", "version": "0.1", "caught": True, "outcome": "caught",
-         "miss_distance_m": 0.020, "peak_external_torque_nm": [13.4, 6.5, 8.4],
-         "time_to_goal_s": None, "safety_violation": "joint 4 external torque 33.85 N m"}
-    # Another CPU: the flight to 1e-8, contact peaks and times within a few per cent.
-    b = {**a, "job": "y", "version": "0.2", "miss_distance_m": 0.0201,
-         "peak_external_torque_nm": [13.5, 6.4, 8.4],
-         "safety_violation": "joint 4 external torque 33.98 N m"}
+def test_same_throw_allows_another_cpus_rounding_but_not_another_pipeline():
+    a = {"job": "x", "version": "0.1", "caught": False, "outcome": "left_basket",
+         "final_intercept_xy_m": [-0.132, 0.133], "detections_camera": 20,
+         "time_to_goal_s": None, "peak_external_torque_nm": [5.9, 11.7, 8.9]}
+    # Another CPU: the estimate to 1e-8, one camera detection more at the edge of view,
+    # and after the toy hit the rim another kind of miss and other peaks (a real pair).
+    b = {**a, "job": "y", "version": "0.2", "outcome": "floor",
+         "final_intercept_xy_m": [-0.13200001, 0.133], "detections_camera": 21,
+         "peak_external_torque_nm": [7.3, 6.6, 10.9]}
     assert same_throw(a, b) == []
-    # A rigid cup: the peak torques several-fold; or another outcome.
-    assert same_throw(a, {**b, "peak_external_torque_nm": [38.0, 9.0, 12.0]}) == [
-        "peak_external_torque_nm"]
-    assert same_throw(a, {**b, "caught": False, "outcome": "floor"}) == ["caught", "outcome"]
+    # Another localiser or predictor, another catch, or a goal reached where it was not.
+    assert same_throw(a, {**b, "final_intercept_xy_m": [-0.10, 0.15]}) == [
+        "final_intercept_xy_m"]
+    assert same_throw(a, {**b, "caught": True}) == ["caught"]
     assert same_throw(a, {**b, "time_to_goal_s": 0.5}) == ["time_to_goal_s"]
-    assert same_throw(a, {**b, "miss_distance_m": 0.030}) == ["miss_distance_m"]
+    assert same_throw(a, {**b, "detections_camera": 15}) == ["detections_camera"]
+    assert same_throw(a, {k: v for k, v in b.items() if k != "detections_camera"}) == [
+        "detections_camera"]
 
 
 @pytest.mark.parametrize("entries, extra, fragment", [

@@ -5,8 +5,8 @@ weights) can only be compared throw by throw if they run on the same seeds; an e
 names its label, pipeline and scenario. Earlier runs' records are reused where they were
 simulated for exactly the entry's scenario and pipeline (today's schema and defaults
 over the run's stored scenario), and only after today's code reproduces a sample of them
-(the same outcomes; numbers within the spread another CPU gives): an entry whose sample
-differs is simulated afresh.
+(caught or not, and what precedes the first contact, within the spread another CPU
+gives): an entry whose sample differs is simulated afresh.
 """
 
 from __future__ import annotations
@@ -38,11 +38,6 @@ from drake_catch.scenario import (
 
 VERIFICATION = "verification.jsonl"
 DEFAULT_SCENARIO = "default"
-# Record keys that name a record rather than say what happened in its throw.
-# (safety_violation is its kind's text with the measured numbers: the kind is compared.)
-_NAMING_KEYS = frozenset({"job", "version", "scenario_sha256", "weights_sha256", "pipeline",
-                          "entry", "param", "value", "reused_from", "status", "traceback",
-                          "safety_violation"})
 # Scenario sections that decide the throw itself: entries must agree on them.
 _THROW_SECTIONS = ("seed", "throw", "aerodynamics")
 
@@ -160,21 +155,27 @@ def _key_paths(tree, prefix: str = "") -> set[str]:
 def same_throw(stored: dict, simulated: dict) -> list[str]:
     """The record keys on which two records of one throw disagree.
 
-    Outcomes (caught, outcome, safety violation kind, ...) must be equal. Numbers and
-    vectors may differ by REPRODUCTION_REL_TOL of their size plus REPRODUCTION_ABS_TOL:
-    the same code on another CPU gives the flight to 1e-8 but contact and the decision
-    time to about 2 %, while a changed model (a rigid cup for the sprung basket) moves the
-    peak torques several-fold.
+    Compared: whether it was caught, and everything decided before the toy first touches
+    the basket (the throw, the flight, what the sensors saw and the pipeline estimated,
+    when the arm reached its goal), numbers within REPRODUCTION_REL_TOL of their size
+    plus REPRODUCTION_ABS_TOL. The same code on another CPU gives these to 1e-8 (the
+    flight) to about 2 % (the arm's timing). What happens after contact (peaks, where a
+    bouncing toy ends up, the kind of miss) is chaotic: another CPU's rounding changed
+    the peak torques of a throw that hit the rim by up to 2x, so it is not compared.
     """
-    differing = []
-    for key in sorted((set(stored) & set(simulated)) - _NAMING_KEYS):
-        if not _close(stored[key], simulated[key]):
-            differing.append(key)
-    return differing
+    return [key for key in COMPARED_KEYS
+            if (key in stored) != (key in simulated)
+            or (key in stored and not _close(stored[key], simulated[key]))]
 
 
+# The keys same_throw compares: the outcome, and what precedes the first contact.
+COMPARED_KEYS = ("caught", "crossed_plane", "release_position_m", "release_speed_m_s",
+                 "release_angle_deg", "spin_rad_s", "aim_xy_m", "intended_flight_time_s",
+                 "time_of_flight_s", "crossing_xy_m", "detections_camera", "detections_radar",
+                 "detections_side_camera", "final_estimate_time_s", "final_intercept_xy_m",
+                 "final_intercept_error_m", "time_to_goal_s")
 REPRODUCTION_REL_TOL = 0.05
-REPRODUCTION_ABS_TOL = 0.005  # [m, s, N m, N]: the record's units
+REPRODUCTION_ABS_TOL = 0.005  # [m, s]: the record's units
 
 
 def _close(a, b) -> bool:

@@ -286,7 +286,9 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "entry's pipeline in the same scenario (today's defaults over its stored "
                   "one), and only after today's code re-simulated the first "
                   f"{manifest['settings']['verify']} of them per entry and reproduced them "
-                  "(the same outcomes; every number within 5 % + 0.005 of the stored one). "
+                  "(caught or not, and the throw, flight, sensor counts, final estimate "
+                  "and goal time within 5 % + 0.005 of the stored ones; what follows the "
+                  "first contact is chaotic and not compared). "
                   "Reproduced / re-simulated: " + "; ".join(
                       f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
     pairs = paired_comparisons(records, [e["label"] for e in entries])
