@@ -22,7 +22,9 @@ CNN_SEEDS = range(10)
 # the CLI test below and the held-out reports: with one catch only its error bound could
 # fail here, for a minute of the suite.
 # cnn_mask+cnn (our segmenting localiser, drake-catch 0.10.0): 9 catches, 0.0654 m.
-MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (6, 0.0927), "cnn_mask+cnn": (9, 0.0654)}
+# cnn+cnn with the paper's localiser as retrained in 0.11.0: 8 catches, 0.0797 m (the
+# earlier weights: 6, 0.0927 m).
+MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (8, 0.0797), "cnn_mask+cnn": (9, 0.0654)}
 
 
 # Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.

@@ -64,7 +64,7 @@ def test_compare_reuses_reproduced_records_and_simulates_the_rest(earlier_run, t
     summary = json.loads((out / "summary.json").read_text())
     assert summary["kind"] == "compare" and set(summary["pipelines"]) == {
         "oracle", "oracle, safety off"}
-    assert summary["verification"] == {"oracle": {"identical": 1, "checked": 1}}
+    assert summary["verification"] == {"oracle": {"reproduced": 1, "checked": 1}}
     [pair] = summary["sign_tests"]
     assert pair["first"] == "oracle" and pair["throws"] == 2
     report = (out / "report.md").read_text()

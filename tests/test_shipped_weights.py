@@ -43,7 +43,9 @@ def test_cnn_localiser_next_to_the_colour_filter(fresh_frames, record_property):
         record_property(key, value)
     print("\nCNN localiser on fresh frames:", metrics)
     assert metrics["frames_with_piglet"] >= 40
-    assert metrics["cnn_median_error_m"] < 0.5 * metrics["trivial_median_error_m"]
+    # Measured with 0.11.0's weights on these 80 frames: 11.6 cm (the colour filter 7.2 cm,
+    # the training mean 102 cm); a quarter more fails.
+    assert metrics["cnn_median_error_m"] <= 1.25 * 0.116
     assert metrics["presence_accuracy"] > 0.85
     assert metrics["colour_filter_median_error_m"] is not None
 

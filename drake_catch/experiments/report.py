@@ -311,7 +311,7 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "```yaml", e["scenario_yaml"].rstrip(), "```", "", "</details>", ""]
     summary["sign_tests"] = [{"first": a, "second": b, **p} for (a, b), p in pairs.items()
                              if labels.index(a) < labels.index(b)]
-    summary["verification"] = {k: {"identical": v[0], "checked": v[1]}
+    summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
                                for k, v in verification.items()}
     return summary, lines, figures
 
@@ -321,7 +321,7 @@ def _p_text(p: float) -> str:
 
 
 def _verification(manifest, records) -> dict[str, tuple[int, int]]:
-    """Per entry with reused records: re-simulated throws identical to them / checked."""
+    """Per entry with reused records: re-simulated throws that reproduced them / checked."""
     from drake_catch.experiments.compare import VERIFICATION, same_throw
     path = Path(manifest.get("folder", "")) / VERIFICATION
     if not path.is_file():
