@@ -61,7 +61,7 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         " dropouts, colour noise, motion blur) on 640x480 renders stored at 120x160; a"
         " quarter in the plain cell as the closed loop renders it, the rest in 64 random lab"
         " conditions (lamp colour and strength, backdrop panels); about 80 % show Piglet):"
-        f" {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames, about 12"
+        f" {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames, about 16"
         " minutes on 2 cores.",
         "",
         "Input resolution 120x160, not the paper's 480x640: one training step at 480x640"
@@ -71,7 +71,8 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         "## Training",
         "",
         "`drake-catch train localizer --data DIR --out models/cnn_localizer.pt --augment"
-        f" --threads 2 --time-limit-min {s['time_limit_min']:g} --patience {s['patience']}`"
+        f" --learning-rate {s['learning_rate']:g} --threads 2 --time-limit-min"
+        f" {s['time_limit_min']:g} --patience {s['patience']}`"
         " (one command, resumable: a re-run continues from its checkpoint)",
         "",
         *_training_lines(s),
@@ -112,7 +113,7 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         lines.append(
             f"- Lab conditions it has not seen cost accuracy: median error"
             f" {cm(t['cnn_median_error_m'])} on its test split, "
-            f"{cm(fresh['cnn_median_error_m'])} in 8 new conditions (the colour filter: "
+            f"{cm(fresh['cnn_median_error_m'])} in new conditions (the colour filter: "
             f"{cm(t['colour_filter_median_error_m'])} and "
             f"{cm(fresh['colour_filter_median_error_m'])}).")
         lines.append(
