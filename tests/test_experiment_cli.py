@@ -12,16 +12,10 @@ import pytest
 from drake_catch import __version__
 from drake_catch.experiments.journal import Journal
 
-from cli_runner import run_cli
+from cli_runner import assert_one_line_error, run_cli
 
 EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256",
               "weights_sha256"}
-
-
-def assert_one_line_error(result, fragment):
-    assert result.returncode == 2, result.stderr
-    assert fragment in result.stderr, result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
 
 
 @pytest.fixture(scope="module")

@@ -10,15 +10,9 @@ from drake_catch.experiments.journal import Journal
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.statistics import paired_comparisons, sign_test
 
-from cli_runner import run_cli
+from cli_runner import assert_one_line_error, run_cli
 
 SAFETY_OFF = "judge:\n  robot_safety: false\n"
-
-
-def assert_one_line_error(result, fragment):
-    assert result.returncode == 2, result.stderr
-    assert fragment in result.stderr, result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
 
 
 @pytest.fixture(scope="module")

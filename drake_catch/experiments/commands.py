@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import shlex
 import sys
 from pathlib import Path
 
 from drake_catch.arguments import UsageError, check_writable_folder, whole_number
-from drake_catch.experiments.manifest import RECORDS, claim_folder, new_manifest
+from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, new_manifest
 from drake_catch.experiments.overrides import (
     NAMED_PARAMETERS,
     check_parameter_name,
@@ -22,7 +21,7 @@ from drake_catch.experiments.overrides import (
 )
 from drake_catch.experiments.pipelines import PIPELINES, apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
-from drake_catch.experiments.seeds import HELD_OUT_START, block_name
+from drake_catch.experiments.seeds import HELD_OUT_START
 from drake_catch.files import write_text_atomically
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
@@ -142,12 +141,7 @@ def run_experiment(args) -> int:
     manifest = new_manifest(
         kind, scenario_yaml, scenario_sha256(scenario), param=param, pipelines=pipelines,
         throws=args.throws, first_seed=args.first_seed, values=values)
-    manifest["command"] = " ".join(shlex.quote(a) for a in ["experiment", *sys.argv[2:]])
-    claim_folder(args.out, manifest)
-    if block_name(args.first_seed) != "held-out":
-        print(f"drake-catch: note: seeds from {args.first_seed} are in the "
-              f"{block_name(args.first_seed)} block, not the held-out block (>= "
-              f"{HELD_OUT_START}); do not publish these numbers", file=sys.stderr)
+    claim_for_this_command(args.out, manifest, args.first_seed)
     _validate_cells(scenario_yaml, pipelines, param, values)
     if kind == "latency":
         return _run_latency(args, manifest)

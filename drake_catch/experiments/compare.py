@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,11 +23,10 @@ import yaml
 from drake_catch.arguments import UsageError, check_writable_folder
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal, JournalError
-from drake_catch.experiments.manifest import RECORDS, claim_folder, new_manifest
+from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, new_manifest
 from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
-from drake_catch.experiments.seeds import HELD_OUT_START, block_name
 from drake_catch.scenario import (
     Scenario,
     ScenarioError,
@@ -266,12 +264,7 @@ def run_compare(args) -> int:
         from drake_catch.experiments.engine import connect_ray
         connect_ray(args.ray)
     manifest = compare_manifest(entries, args.throws, args.first_seed, args.verify, args.reuse)
-    manifest["command"] = " ".join(shlex.quote(a) for a in ["experiment", *sys.argv[2:]])
-    claim_folder(args.out, manifest)
-    if block_name(args.first_seed) != "held-out":
-        print(f"drake-catch: note: seeds from {args.first_seed} are in the "
-              f"{block_name(args.first_seed)} block, not the held-out block (>= "
-              f"{HELD_OUT_START}); do not publish these numbers", file=sys.stderr)
+    claim_for_this_command(args.out, manifest, args.first_seed)
     from drake_catch.cell import build_cell
     for entry in entries:  # weights or scenario errors stop the run before any throw
         build_cell(entry.scenario())

@@ -7,10 +7,13 @@ version. A run that would mix in other results is refused, and nothing there is 
 from __future__ import annotations
 
 import json
+import shlex
+import sys
 from pathlib import Path
 
 from drake_catch import __version__
 from drake_catch.arguments import UsageError
+from drake_catch.experiments.seeds import HELD_OUT_START, block_name
 from drake_catch.files import write_text_atomically
 
 MANIFEST = "experiment.json"
@@ -50,3 +53,16 @@ def new_manifest(kind: str, scenario_yaml: str, scenario_hash: str, **settings) 
     return {"kind": kind, "version": __version__, "scenario_sha256": scenario_hash,
             "param": settings.pop("param", None), "settings": settings,
             "scenario_yaml": scenario_yaml}
+
+
+def claim_for_this_command(folder: Path, manifest: dict, first_seed: int) -> None:
+    """Claims the folder for the running `experiment` command, named in the manifest.
+
+    Seeds outside the held-out block get a note on stderr: not for publishing.
+    """
+    manifest["command"] = " ".join(shlex.quote(a) for a in ["experiment", *sys.argv[2:]])
+    claim_folder(folder, manifest)
+    if block_name(first_seed) != "held-out":
+        print(f"drake-catch: note: seeds from {first_seed} are in the "
+              f"{block_name(first_seed)} block, not the held-out block (>= "
+              f"{HELD_OUT_START}); do not publish these numbers", file=sys.stderr)
