@@ -16,7 +16,7 @@ KINDS = ("catch-rate", "tof", "sweep", "latency", "compare")
 def plan_jobs(manifest: dict) -> list[ThrowJob]:
     """Every throw of the experiment, pipeline by pipeline (and value by value)."""
     settings = manifest["settings"]
-    if manifest["kind"] == "compare":  # entry by entry, each in its own scenario
+    if manifest.get("kind") == "compare":  # entry by entry, each in its own scenario
         distances = load_scenario(yaml_text=manifest["scenario_yaml"]).throw.distances_m
         pairs = seeds_per_distance(settings["first_seed"], settings["throws"], distances)
         return [ThrowJob(entry["scenario_yaml"], entry["pipeline"], distance, seed,
