@@ -27,12 +27,7 @@ from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, ne
 from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
-from drake_catch.scenario import (
-    Scenario,
-    ScenarioError,
-    dump_scenario,
-    load_scenario,
-)
+from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
 VERIFICATION = "verification.jsonl"
 DEFAULT_SCENARIO = "default"
@@ -74,17 +69,10 @@ def _check_same_throws(entries: list[Entry]) -> None:
     for entry in entries[1:]:
         other = load_scenario(yaml_text=entry.scenario_yaml)
         for section in _THROW_SECTIONS:
-            if dump_scenario(_only(first, section)) != dump_scenario(_only(other, section)):
+            if getattr(first, section) != getattr(other, section):  # dataclasses compare
                 raise UsageError(
                     f"--entry {entry.label}: its scenario's {section} differs from that of "
                     f"--entry {entries[0].label}; compared entries must make the same throws")
-
-
-def _only(scenario: Scenario, section: str) -> Scenario:
-    """A default scenario holding only `section` of `scenario` (to compare one section)."""
-    only = Scenario()
-    setattr(only, section, getattr(scenario, section))
-    return only
 
 
 def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify: int,
@@ -113,11 +101,22 @@ def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict
     the same networks' weights where its records name them (those before 0.11.0 do not:
     the re-simulated sample checks those).
     """
+    return _reusable(_load_run(folder), pipeline, entry_hash)
+
+
+def _load_run(folder: Path) -> tuple[dict, list[dict]]:
+    """An earlier run's manifest and records; UsageError if it is not one."""
     from drake_catch.experiments.report import ReportError, load_results
     try:
         manifest, records, _ = load_results(folder)
     except ReportError as error:
         raise UsageError(f"--reuse {error}") from None
+    return manifest, records
+
+
+def _reusable(run: tuple[dict, list[dict]], pipeline: str, entry_hash: str
+              ) -> tuple[dict, str]:
+    manifest, records = run
     if manifest["kind"] not in ("catch-rate", "tof") or manifest.get("param") is not None:
         return {}, f"a {manifest['kind']} experiment (only catch-rate and tof are reused)"
     if pipeline not in manifest["settings"]["pipelines"]:
@@ -194,11 +193,12 @@ def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
                 reuse: list[Path], done: set[str]) -> dict[str, list[tuple[ThrowJob, dict]]]:
     """Per entry: (job, stored record, source) for the throws an earlier run holds."""
     hashes = {e["label"]: e["scenario_sha256"] for e in manifest["settings"]["entries"]}
+    runs = {folder: _load_run(folder) for folder in reuse}  # each read once
     found: dict[str, list] = {entry.label: [] for entry in entries}
     for entry in entries:
         sources = []
         for folder in reuse:
-            records, reason = reusable_records(folder, entry.pipeline, hashes[entry.label])
+            records, reason = _reusable(runs[folder], entry.pipeline, hashes[entry.label])
             if records:
                 print(f"{entry.label}: {folder}: {reason}, simulated for this scenario",
                       file=sys.stderr)

@@ -291,8 +291,8 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "first contact is chaotic and not compared). "
                   "Reproduced / re-simulated: " + "; ".join(
                       f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
-    pairs = paired_comparisons(records, [e["label"] for e in entries])
     labels = [e["label"] for e in entries]
+    pairs = paired_comparisons(records, labels)
     lines += ["", "### Throw by throw (sign tests)", "",
               "Row against column on the same throws: throws the row caught and the column "
               "missed / the other way round, and the exact two-sided sign test's p on those "

@@ -134,10 +134,9 @@ class LocalizerTask(WholeSampleBatches):
         x' = -x + z (W - 1 - 2 cx) / f (exact for a pinhole; area resizing commutes with
         the mirror), and y, z and presence are unchanged.
         """
-        inputs, targets = split.inputs[index], split.targets[index]
+        inputs, targets = split.inputs[index], split.targets[index]  # copies: safe to edit
         if not self.augment:
             return inputs, targets
-        inputs, targets = inputs.clone(), targets.clone()
         count = len(index)
         gain = torch.from_numpy(generator.uniform(1 - COLOUR_GAIN, 1 + COLOUR_GAIN, (count, 3))
                                 .astype(np.float32))
