@@ -16,19 +16,18 @@ from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propa
 from drake_catch.world.thrower import sample_throw
 
 
-@pytest.fixture(scope="module")
-def session_tracks(tmp_path_factory):
-    """Tracks of 120 seeded throws: the drag flight sampled as the two sensors would.
+def _write_tracks(folder, seeds, camera_noise_m: float, source: str):
+    """Tracks of seeded throws: the drag flight sampled as the two sensors would.
 
-    Camera points at 30 Hz with 2 cm noise, radar points at 30 Hz, offset by half a
-    frame, with 6 cm noise; both from 0.15 s after release to just past the crossing.
-    (Rendering and simulating 120 throws would take minutes; the network's input is
-    the same.)
+    Camera points at 30 Hz with `camera_noise_m` noise, radar points at 30 Hz, offset by
+    half a frame, with 6 cm noise; both from 0.15 s after release to just past the
+    crossing. (Rendering and simulating the throws would take minutes; the network's
+    input is the same.)
     """
     scenario = Scenario()
     k = drag_constant_per_m(scenario.aerodynamics, 0.15)
     rows = []
-    for seed in range(120):
+    for seed in seeds:
         rng = np.random.default_rng(seed)
         throw = sample_throw(scenario.throw, float(rng.uniform(4.5, 7.0)),
                              np.asarray(scenario.robot.home_xy_m), k, 10_000 + seed)
@@ -36,7 +35,7 @@ def session_tracks(tmp_path_factory):
                                       INTERCEPTION_PLANE_Z_M)
         end = crossing.time_to_cross_s + 0.05
         track = []
-        for t0, flag, noise in ((0.15, 1.0, 0.02), (0.15 + 1 / 60, 0.0, 0.06)):
+        for t0, flag, noise in ((0.15, 1.0, camera_noise_m), (0.15 + 1 / 60, 0.0, 0.06)):
             for t in np.arange(t0, end, 1 / 30):
                 p, _ = propagate(throw.position_m, throw.velocity_m_s, k, float(t))
                 track.append((t, *(p + rng.normal(0, noise, 3)), flag))
@@ -51,10 +50,24 @@ def session_tracks(tmp_path_factory):
         chosen = rows[plan.first_index:plan.first_index + plan.count]
         return {key: np.stack([row[key] for row in chosen]) for key in chosen[0]}
 
-    folder = tmp_path_factory.mktemp("session_tracks")
-    generate(folder, KIND, {"source": "test: sampled drag flights"},
-             {"train": 90, "validation": 15, "test": 15}, 30, make_shard)
+    sizes = {"train": len(rows) * 3 // 4, "validation": len(rows) // 8}
+    sizes["test"] = len(rows) - sum(sizes.values())
+    generate(folder, KIND, {"source": source}, sizes, 30, make_shard)
     return folder
+
+
+@pytest.fixture(scope="module")
+def session_tracks(tmp_path_factory):
+    """Tracks of 120 seeded throws with a 2 cm camera (90 / 15 / 15)."""
+    return _write_tracks(tmp_path_factory.mktemp("session_tracks"), range(120), 0.02,
+                         "test: sampled drag flights")
+
+
+@pytest.fixture(scope="module")
+def noisy_tracks(tmp_path_factory):
+    """Tracks of 40 other throws with a 10 cm camera, as a worse localiser gives (30 / 5 / 5)."""
+    return _write_tracks(tmp_path_factory.mktemp("noisy_tracks"), range(200, 240), 0.10,
+                         "test: sampled drag flights, noisy camera")
 
 
 def _options(**changes):
@@ -143,3 +156,31 @@ def test_a_longer_window_with_standardised_inputs_trains_and_runs_in_the_loop(
     assert np.hypot(x - test["intercept_xy_m"][0][0], y - test["intercept_xy_m"][0][1]) < 0.3
     with pytest.raises(WeightsError, match="trained for input 20x5; expected input 10x5"):
         CnnEstimator(PredictorConfig(name="cnn", cnn_weights=str(out)))
+
+
+def test_the_predictor_trains_on_several_datasets_together(session_tracks, noisy_tracks,
+                                                           tmp_path, capsys):
+    alone = {name: train_network("predictor", folder, tmp_path / f"{name}.pt",
+                                 _options(epochs=1))["summary"]
+             for name, folder in (("clean", session_tracks), ("noisy", noisy_tracks))}
+    out = tmp_path / "mix.pt"
+    both = train_network("predictor", [session_tracks, noisy_tracks], out, _options(epochs=1))
+    summary = both["summary"]
+    for key in ("train_samples", "validation_samples", "augmented_train_tracks"):
+        assert summary[key] == alone["clean"][key] + alone["noisy"][key]
+    _, metadata = load_weights(out, "predictor", [10, 5])
+    assert [d["splits"]["train"] for d in metadata["datasets"]] == [90, 30]
+    assert metadata["datasets"][1]["folder"] == str(noisy_tracks)
+    # The pair resumes from its checkpoint (its identity hashes both manifests).
+    again = train_network("predictor", [session_tracks, noisy_tracks], out, _options(epochs=2))
+    assert again["history"]["validation_loss"][:1] == both["history"]["validation_loss"]
+    code = main(["train", "predictor", "--data", str(session_tracks), str(session_tracks),
+                 "--out", str(tmp_path / "twice.pt"), "--epochs", "1", "--quiet"])
+    error = capsys.readouterr().err.strip()
+    assert code == 2 and len(error.splitlines()) == 1 and "is given twice" in error
+    code = main(["train", "localizer", "--data", str(session_tracks), str(noisy_tracks),
+                 "--out", str(tmp_path / "l.pt"), "--quiet"])
+    error = capsys.readouterr().err.strip()
+    assert code == 2 and len(error.splitlines()) == 1
+    assert "the localizer trains on one dataset folder, got 2" in error
+    assert not (tmp_path / "twice.pt").exists() and not (tmp_path / "l.pt").exists()

@@ -87,7 +87,9 @@ def add_commands(commands) -> None:
     train.add_argument("network", choices=("localizer", "segmenter", "predictor"), help=(
         "localizer: the paper's CNN localiser; segmenter: the network of the cnn_mask "
         "localiser (ours); predictor: the paper's CNN predictor"))
-    train.add_argument("--data", type=Path, required=True, help="dataset folder")
+    train.add_argument("--data", type=Path, nargs="+", required=True, help=(
+        "dataset folder; the predictor takes several trajectory datasets and trains on "
+        "their splits together (tracks of different localisers, say)"))
     train.add_argument("--out", type=Path, required=True, help=(
         "weights file to write; <out>.json (test metrics), <out>.png (learning curve) "
         "and <out>.checkpoint.pt (for resuming) go beside it"))

@@ -194,11 +194,13 @@ class PredictorTask(WholeSampleBatches):
     network = "predictor"
     default_batch = 256
 
-    def __init__(self, data: Path, seed: int, camera_noise_from: Path | None = None,
+    def __init__(self, data: list[Path], seed: int, camera_noise_from: Path | None = None,
                  window: int = WINDOW, normalise_inputs: bool = False):
         self.min_points = PredictorConfig().min_points
         self.window = window
-        arrays = load_splits(data, trajectory_data.KIND)
+        arrays = trajectory_data.load_combined_splits(data)
+        self.datasets = [_dataset_summary(folder) for folder in data]
+        data = ", ".join(str(folder) for folder in data)
         train = arrays["train"]
         augmented = augment_with_shifts(train["points"], train["length"],
                                         train["intercept_xy_m"], train["arrival_time_s"],
@@ -244,7 +246,7 @@ class PredictorTask(WholeSampleBatches):
     def metadata(self) -> dict:
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
                 "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
-                "window": self.window, **self.input_normalisation,
+                "window": self.window, **self.input_normalisation, "datasets": self.datasets,
                 "camera_noise_from": self.camera_noise_from or ""}
 
     def fitted_metadata(self, model, metadata) -> dict:
@@ -253,6 +255,14 @@ class PredictorTask(WholeSampleBatches):
     def test_metrics(self, model, metadata) -> dict:
         return predictor_metrics(model, metadata, self.test_points, self.test_samples,
                                  self.target_mean)
+
+
+def _dataset_summary(folder: Path) -> dict:
+    """Which tracks a trajectory dataset holds: its seed, localiser and split sizes."""
+    manifest = read_manifest(folder)
+    config = manifest["config"]
+    return {"folder": str(folder), "seed": config.get("seed"),
+            "localizer": config.get("localizer", "colour"), "splits": manifest["splits"]}
 
 
 def localizer_covariance_P(weights: Path) -> np.ndarray:
@@ -265,11 +275,14 @@ def localizer_covariance_P(weights: Path) -> np.ndarray:
     return R @ np.asarray(metadata["residual_covariance_C"]) @ R.T
 
 
-def _data_fingerprint(data: Path) -> str:
-    manifest = read_manifest(data)
-    text = json.dumps({k: manifest[k] for k in ("kind", "config", "splits", "shards")},
-                      sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()
+def _data_fingerprint(data: list[Path]) -> str:
+    """One hash of the datasets' manifests (one folder: as before several could be given)."""
+    texts = []
+    for folder in data:
+        manifest = read_manifest(folder)
+        texts.append(json.dumps({k: manifest[k] for k in ("kind", "config", "splits", "shards")},
+                                sort_keys=True))
+    return hashlib.sha256("\n".join(texts).encode()).hexdigest()
 
 
 @torch.no_grad()
@@ -288,15 +301,26 @@ def _save_atomically(payload, path: Path) -> None:
     os.replace(temporary, path)
 
 
-def train_network(network: str, data: Path, out: Path, options: TrainingOptions) -> dict:
-    """Trains (or resumes), writes weights, curve and metrics; returns the report."""
+def train_network(network: str, data: Path | list[Path], out: Path,
+                  options: TrainingOptions) -> dict:
+    """Trains (or resumes), writes weights, curve and metrics; returns the report.
+
+    `data` is one dataset folder, or for the predictor several trajectory datasets whose
+    splits are trained on together (tracks of different localisers, for example).
+    """
+    data = [Path(data)] if isinstance(data, (str, Path)) else [Path(d) for d in data]
+    if len(set(data)) != len(data):
+        raise DatasetError(f"{', '.join(map(str, data))}: a dataset folder is given twice")
+    if network != "predictor" and len(data) != 1:
+        raise DatasetError(f"{', '.join(map(str, data))}: the {network} trains on one dataset "
+                           f"folder, got {len(data)}")
     started = time.monotonic()
     torch.set_num_threads(options.threads or os.cpu_count() or 1)
     torch.manual_seed(options.seed)
     if network == "localizer":
-        task = LocalizerTask(data, options.augment)
+        task = LocalizerTask(data[0], options.augment)
     elif network == "segmenter":
-        task = SegmenterTask(data)
+        task = SegmenterTask(data[0])
     else:
         task = PredictorTask(data, options.seed, options.camera_noise_from, options.window,
                              options.normalise_inputs)
@@ -376,7 +400,7 @@ def train_network(network: str, data: Path, out: Path, options: TrainingOptions)
     model.eval()
     baseline = _evaluate_constant(task)
     summary = {
-        "network": network, "data": str(data), "epochs_trained": epoch,
+        "network": network, "data": ", ".join(map(str, data)), "epochs_trained": epoch,
         "epochs_asked": options.epochs, "stopped_by": stop_reason, "best_epoch": best["epoch"],
         "best_validation_loss": best["loss"],
         "validation_loss_of_training_mean": baseline,

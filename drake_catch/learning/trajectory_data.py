@@ -18,11 +18,12 @@ from __future__ import annotations
 
 import copy
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.shards import ShardPlan, sample_seed
+from drake_catch.learning.shards import ShardPlan, load_splits, sample_seed
 from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
@@ -168,3 +169,16 @@ def manifest_config(scenario: Scenario, config: TrajectoryDataConfig) -> dict:
     scenario = tracking_scenario(scenario, config.localizer)
     return {**asdict(config), "camera": asdict(scenario.camera), "radar": asdict(scenario.radar),
             "perception": asdict(scenario.perception)}
+
+
+def load_combined_splits(folders: list[Path]) -> dict[str, dict[str, np.ndarray]]:
+    """The splits of one or more trajectory datasets, each split concatenated in order.
+
+    Every folder is checked as `load_splits` checks one; the arrays have the same shapes
+    in every trajectory dataset (tracks padded to MAX_POINTS), so tracks of different
+    localisers (the colour filter's and the CNN's, say) train one predictor together.
+    """
+    loaded = [load_splits(folder, KIND) for folder in folders]
+    return {split: {key: np.concatenate([splits[split][key] for splits in loaded])
+                    for key in loaded[0][split]}
+            for split in loaded[0]}
