@@ -72,6 +72,34 @@ def test_compare_reuses_reproduced_records_and_simulates_the_rest(earlier_run, t
     assert (out / "records.jsonl").read_bytes() == before
 
 
+def test_a_later_comparison_reuses_an_earlier_comparisons_entries(earlier_run, tmp_path):
+    first = tmp_path / "first"
+    result = compare(first, earlier_run, tmp_path)
+    assert result.returncode == 0, result.stderr
+    # Other labels, the same pipelines and scenarios: every record comes from `first`.
+    safety_off = tmp_path / "safety_off.yaml"
+    later = tmp_path / "later"
+    result = run_cli("experiment", "compare", "--out", str(later), "--throws", "1",
+                     "--first-seed", "1000", "--workers", "2",
+                     "--entry", "plain", "oracle", "default",
+                     "--entry", "no safety", "oracle", str(safety_off),
+                     "--reuse", str(first), "--verify", "1")
+    assert result.returncode == 0, result.stderr
+    assert "no safety: " in result.stderr and "entry oracle, safety off: 2 records" in result.stderr
+    sources = {r["job"]: r["reused_from"] for r in Journal(later / "records.jsonl").load()}
+    assert sources == {
+        "plain|5.120|1000": f"{earlier_run.name} (drake-catch {_version()}) via first",
+        "plain|6.700|1001": f"{earlier_run.name} (drake-catch {_version()}) via first",
+        "no safety|5.120|1000": f"first (drake-catch {_version()})",
+        "no safety|6.700|1001": f"first (drake-catch {_version()})"}
+    assert len(Journal(later / "verification.jsonl").load()) == 2  # one per entry
+
+
+def _version() -> str:
+    from drake_catch import __version__
+    return __version__
+
+
 def test_records_of_a_default_that_changed_since_are_not_reused(tmp_path):
     """A run made with the rigid cup, whose stored scenario predates the basket_mount key
     (as 0.7.0's did): today's default (the sprung basket) fills it in, the scenario hashes

@@ -117,29 +117,55 @@ def _load_run(folder: Path) -> tuple[dict, list[dict]]:
 def _reusable(run: tuple[dict, list[dict]], pipeline: str, entry_hash: str
               ) -> tuple[dict, str]:
     manifest, records = run
+    if manifest["kind"] == "compare":
+        return _reusable_from_compare(manifest, records, pipeline, entry_hash)
     if manifest["kind"] not in ("catch-rate", "tof") or manifest.get("param") is not None:
-        return {}, f"a {manifest['kind']} experiment (only catch-rate and tof are reused)"
+        return {}, (f"a {manifest['kind']} experiment (only catch-rate, tof and compare are "
+                    "reused)")
     if pipeline not in manifest["settings"]["pipelines"]:
         return {}, f"no {pipeline} throws"
+    return _matching_records(manifest["scenario_yaml"], manifest["version"], records,
+                             pipeline, entry_hash, lambda r: r["pipeline"] == pipeline)
+
+
+def _reusable_from_compare(manifest: dict, records: list[dict], pipeline: str,
+                           entry_hash: str) -> tuple[dict, str]:
+    """An earlier comparison's records of the first of its entries that matches."""
+    reasons = []
+    for stored in manifest["settings"]["entries"]:
+        if stored["pipeline"] != pipeline:
+            continue
+        found, reason = _matching_records(
+            stored["scenario_yaml"], manifest["version"], records, pipeline, entry_hash,
+            lambda r, label=stored["label"]: r.get("entry") == label)
+        if found:
+            return found, f"entry {stored['label']}: {reason}"
+        reasons.append(f"entry {stored['label']}: {reason}")
+    return {}, "; ".join(reasons) or f"no {pipeline} entry"
+
+
+def _matching_records(scenario_yaml: str, version: str, records: list[dict], pipeline: str,
+                      entry_hash: str, belongs) -> tuple[dict, str]:
+    """The records `belongs` picks, if they were simulated for the entry's scenario."""
     try:
-        scenario = apply_pipeline(load_scenario(yaml_text=manifest["scenario_yaml"]), pipeline)
+        scenario = apply_pipeline(load_scenario(yaml_text=scenario_yaml), pipeline)
     except ScenarioError as error:
         return {}, f"its scenario no longer loads ({error})"
     if scenario_sha256(scenario) != entry_hash:
         return {}, "another scenario"
     weights = weights_sha256(scenario)
     found = {(round(r["distance_m"], 3), r["seed"]): r for r in records
-             if r["pipeline"] == pipeline and r.get("status") == "ok"
+             if belongs(r) and r.get("status") == "ok"
              and r.get("weights_sha256", weights) == weights}
     if not found:
         return {}, "other networks' weights"
     missing = _key_paths(yaml.safe_load(dump_scenario(scenario))) - _key_paths(
-        yaml.safe_load(manifest["scenario_yaml"]) or {})
+        yaml.safe_load(scenario_yaml) or {})
     names = ", ".join(sorted(m.rstrip(".") for m in missing)[:3])
     later = (f"; its stored scenario predates {len(missing)} keys ({names}"
              f"{', ...' if len(missing) > 3 else ''}), which take today's defaults (the "
              "re-simulated sample checks them)") if missing else ""
-    return found, f"{len(found)} records (drake-catch {manifest['version']}){later}"
+    return found, f"{len(found)} records (drake-catch {version}){later}"
 
 
 def _key_paths(tree, prefix: str = "") -> set[str]:
@@ -243,9 +269,9 @@ def _verify_and_reuse(args, jobs, entries, manifest, journal: Journal) -> None:
                   "its throws are simulated afresh", file=sys.stderr)
             continue
         for job, stored, folder in found:
-            journal.append({**stored, "job": job.key, "entry": label,
-                            "reused_from": f"{folder.name} (drake-catch "
-                                           f"{stored.get('version', '?')})"})
+            source = (f"{stored['reused_from']} via {folder.name}" if stored.get("reused_from")
+                      else f"{folder.name} (drake-catch {stored.get('version', '?')})")
+            journal.append({**stored, "job": job.key, "entry": label, "reused_from": source})
 
 
 def run_compare(args) -> int:
