@@ -412,6 +412,7 @@ def train_network(network: str, data: Path | list[Path], out: Path,
         "batch_size": batch, "threads": torch.get_num_threads(),
         "train_samples": int(len(train.inputs)),
         "augmented_train_tracks": getattr(task, "train_tracks", None),
+        "datasets": getattr(task, "datasets", None),
         "validation_samples": int(len(task.splits["validation"].inputs)),
     }
     metadata = {**task.metadata(), "training": summary}

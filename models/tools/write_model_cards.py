@@ -29,7 +29,7 @@ def pct(value) -> str:
 
 def _training_lines(summary: dict) -> list[str]:
     return [
-        f"- Epochs: {summary['epochs_trained']} of the command's default {summary['epochs_asked']}"
+        f"- Epochs: {summary['epochs_trained']} of the {summary['epochs_asked']} asked"
         f" (stopped by: {summary['stopped_by']}); best validation loss at epoch "
         f"{summary['best_epoch']}: {summary['best_validation_loss']:.4f} (always answering the "
         f"training mean: {summary['validation_loss_of_training_mean']:.4f}).",
@@ -39,6 +39,24 @@ def _training_lines(summary: dict) -> list[str]:
         f"- Training compute: {summary['training_compute_s'] / 60:.1f} min on "
         f"{summary['threads']} CPU thread(s) of a 2-core machine (no GPU).",
     ]
+
+
+def _predictor_command(summary: dict, weights: str, folders: int = 1) -> str:
+    """The `train predictor` command that the summary's options spell (defaults left out)."""
+    data = " ".join(["DIR"] if folders == 1 else [f"DIR{i + 1}" for i in range(folders)])
+    words = ["drake-catch train predictor --data", data, f"--out models/{weights}",
+             f"--threads {summary['threads']}"]
+    if summary.get("window", 10) != 10:
+        words.append(f"--window {summary['window']}")
+    if summary.get("normalise_inputs"):
+        words.append("--normalise-inputs")
+    if summary["learning_rate"] != 1e-4:
+        words.append(f"--learning-rate {summary['learning_rate']:g}")
+    if summary["epochs"] != 200:
+        words.append(f"--epochs {summary['epochs']}")
+    if summary["patience"]:
+        words.append(f"--patience {summary['patience']}")
+    return "`" + " ".join(words) + "`"
 
 
 def localizer_card(report: dict, fresh: dict | None) -> str:
@@ -187,7 +205,7 @@ def predictor_card(report: dict, fresh: dict | None) -> str:
         "",
         "## Training",
         "",
-        "`drake-catch train predictor --data DIR --out models/cnn_predictor.pt --threads 1`",
+        _predictor_command(s, "cnn_predictor.pt"),
         "",
         *_training_lines(s),
         "- The learning curve: `cnn_predictor.png`; everything measured: `cnn_predictor.json`.",
@@ -334,8 +352,7 @@ def long_predictor_card(report: dict) -> str:
         "",
         "## Training",
         "",
-        "`drake-catch train predictor --data DIR --out models/cnn_predictor_long.pt --threads 1"
-        " --window 30 --normalise-inputs --learning-rate 3e-4 --epochs 400 --patience 60`."
+        _predictor_command(s, "cnn_predictor_long.pt") + "."
         " Chosen over the same with learning rate 1e-3 (validation loss 0.1590, best at"
         " epoch 20) by its validation loss.",
         "",

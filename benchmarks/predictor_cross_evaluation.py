@@ -1,0 +1,95 @@
+"""Every predictor on every trajectory dataset's test tracks: does a predictor learn the
+errors of the localiser whose tracks it was trained on?
+
+    python benchmarks/predictor_cross_evaluation.py --data DIR [DIR ...]
+        [--weights F ...] [--out models/predictor_cross_evaluation]
+
+For each dataset (its manifest names the localiser that made the tracks) and each
+predictor's weights, the intercept error on the dataset's test throws, all prefixes and
+300 ms before the crossing and the last prefix, next to the paper's ballistic fit on the
+same prefixes. Writes `<out>.json` and `<out>.md`; asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from drake_catch.learning.evaluation import predictor_metrics
+from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.trajectory_data import KIND, prefix_samples
+from drake_catch.networks.weights import load_weights
+from drake_catch.scenario import PredictorConfig
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+
+
+def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
+    """{"datasets": [...], "predictors": [...], "results": [[metrics per dataset] per weights]}."""
+    min_points = PredictorConfig().min_points
+    described, tests = [], []
+    for folder in datasets:
+        config = read_manifest(folder)["config"]
+        described.append({"folder": str(folder), "localizer": config.get("localizer", "colour"),
+                          "seed": config.get("seed")})
+        tests.append(load_split(folder, "test", KIND))
+    predictors, results = [], []
+    for path in weights:
+        model, metadata = load_weights(path, "predictor")
+        window = int(metadata.get("window", 10))
+        trained_on = [d.get("localizer", "?") for d in metadata.get("datasets", [])]
+        predictors.append({"weights": path.name, "window": window,
+                           "trained_on": "+".join(trained_on) or "colour"})
+        row = []
+        for test in tests:
+            samples = prefix_samples(test["points"], test["length"], test["intercept_xy_m"],
+                                     test["arrival_time_s"], min_points, window)
+            row.append(predictor_metrics(model, metadata, test["points"], samples,
+                                         metadata["target_mean"]))
+        results.append(row)
+    return {"datasets": described, "predictors": predictors, "results": results}
+
+
+def markdown(report: dict) -> str:
+    def cm(value) -> str:
+        return "n/a" if value is None else f"{100 * value:.1f}"
+
+    heads = [f"{d['localizer']} tracks (seed {d['seed']})" for d in report["datasets"]]
+    lines = ["Median intercept error on each dataset's 40 test throws, cm: all prefixes /"
+             " 300 ms before the crossing / last prefix.", "",
+             "| predictor | trained on | " + " | ".join(heads) + " |",
+             "|---|---|" + "---|" * len(heads)]
+    for predictor, row in zip(report["predictors"], report["results"]):
+        cells = [f"{cm(m['cnn_median_error_m'])} / {cm(m['cnn_median_error_300ms_before_m'])}"
+                 f" / {cm(m['cnn_median_error_last_prefix_m'])}" for m in row]
+        lines.append(f"| `{predictor['weights']}` (window {predictor['window']}) | "
+                     f"{predictor['trained_on']} tracks | " + " | ".join(cells) + " |")
+    fits = [f"{cm(m['ballistic_median_error_m'])} / "
+            f"{cm(m['ballistic_median_error_300ms_before_m'])} / "
+            f"{cm(m['ballistic_median_error_last_prefix_m'])}"
+            for m in report["results"][0]]
+    lines.append("| the paper's ballistic fit (the same prefixes) | - | " + " | ".join(fits)
+                 + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", type=Path, nargs="+", required=True,
+                        help="trajectory dataset folders")
+    parser.add_argument("--weights", type=Path, nargs="*",
+                        default=sorted(MODELS.glob("cnn_predictor*.pt")),
+                        help="predictor weights (default: every models/cnn_predictor*.pt)")
+    parser.add_argument("--out", type=Path, default=MODELS / "predictor_cross_evaluation",
+                        help="writes <out>.json and <out>.md")
+    args = parser.parse_args()
+    report = evaluate(args.data, args.weights)
+    args.out.with_suffix(".json").write_text(json.dumps(report, indent=1) + "\n")
+    table = markdown(report)
+    args.out.with_suffix(".md").write_text(table)
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
