@@ -378,6 +378,78 @@ def long_predictor_card(report: dict) -> str:
     return "\n".join(lines)
 
 
+# Predictors trained on other localisers' tracks (issue 10): weights -> (title, why).
+TRACKS_PREDICTORS = {
+    "cnn_predictor_cnn_tracks.pt": (
+        "the paper's predictor trained on the paper's CNN localiser's tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on the tracks that the paper's CNN localiser (`cnn_localizer.pt`) produces in the"
+        " loop instead of the colour filter's, so that it learns that localiser's errors, as"
+        " the paper's hypothesis says it can. Select it with `predictor.cnn_weights:"
+        " models/cnn_predictor_cnn_tracks.pt` (`examples/results/cnn_tracks_predictor.yaml`)."),
+    "cnn_predictor_mix.pt": (
+        "the paper's predictor trained on colour-filter and CNN-localiser tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on the colour filter's tracks and the paper's CNN localiser's together (two"
+        " datasets of different throws), so that one network serves either localiser."
+        " Select it with `predictor.cnn_weights: models/cnn_predictor_mix.pt`"
+        " (`examples/results/mix_tracks_predictor.yaml`)."),
+}
+
+
+def tracks_predictor_card(report: dict, weights: str) -> str:
+    s, t = report["summary"], report["test"]
+    title, intro = TRACKS_PREDICTORS[weights]
+    datasets = s.get("datasets") or []
+    data_lines = []
+    for i, d in enumerate(datasets):
+        splits = d["splits"]
+        folder = "DIR" if len(datasets) == 1 else f"DIR{i + 1}"
+        data_lines.append(
+            f"- `drake-catch dataset trajectories --out {folder} --localizer {d['localizer']}"
+            f" --seed {d['seed']} --workers 2`: {splits['train']} / {splits['validation']} /"
+            f" {splits['test']} throws from 4.5-7 m, each simulated in the full cell with the"
+            f" {d['localizer']} localiser, the radar filter and the track, the arm on the oracle.")
+    lines = [
+        f"# Model card: {title} (`{weights}`)",
+        "",
+        intro,
+        "",
+        "## Data",
+        "",
+        *data_lines,
+        f"- Training tracks augmented five times with random X/Y shifts of whole tracks (std"
+        f" 15 cm): {s['augmented_train_tracks']} tracks.",
+        "",
+        "## Training",
+        "",
+        _predictor_command(s, weights, len(datasets)),
+        "",
+        *_training_lines(s),
+        f"- The learning curve: `{weights[:-3]}.png`; everything measured: `{weights[:-3]}.json`.",
+        "",
+        f"## Test metrics (the test throws of its dataset{'s' if len(datasets) > 1 else ''},"
+        f" {t['tracks']} tracks)",
+        "",
+        *_predictor_table(t),
+    ]
+    cross = MODELS / "predictor_cross_evaluation.md"
+    if cross.is_file():
+        lines += ["", "## Every predictor on every dataset's test throws"
+                  " (`benchmarks/predictor_cross_evaluation.py`, `predictor_cross_evaluation.md`)",
+                  "", *cross.read_text().strip().splitlines()]
+    lines += [
+        "",
+        "## Limits",
+        "",
+        "- Trained on tracks of the default sensors and mounting, the arm on the oracle (the"
+        " loop's camera sees the arm where the oracle puts it); 4.5-7 m throws aimed near the"
+        " basket's home.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
@@ -395,8 +467,15 @@ def main() -> None:
     (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
-    print("wrote models/cnn_localizer.md, cnn_mask_localizer.md, cnn_predictor.md and "
-          "cnn_predictor_long.md")
+    written = ["cnn_localizer.md", "cnn_mask_localizer.md", "cnn_predictor.md",
+               "cnn_predictor_long.md"]
+    for weights in TRACKS_PREDICTORS:
+        report = MODELS / weights.replace(".pt", ".json")
+        if report.is_file():
+            card = MODELS / weights.replace(".pt", ".md")
+            card.write_text(tracks_predictor_card(json.loads(report.read_text()), weights))
+            written.append(card.name)
+    print("wrote models/" + ", ".join(written))
 
 
 if __name__ == "__main__":
