@@ -23,6 +23,9 @@ from drake_catch.networks.weights import load_weights
 from drake_catch.scenario import PredictorConfig
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
+# Shipped weights made before 0.12.0 do not name their datasets; their model cards do.
+CARDS_DATASETS = {"cnn_predictor.pt": "colour tracks (seed 1)",
+                  "cnn_predictor_long.pt": "cnn_mask tracks (seed 21)"}
 
 
 def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
@@ -38,9 +41,11 @@ def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
     for path in weights:
         model, metadata = load_weights(path, "predictor")
         window = int(metadata.get("window", 10))
-        trained_on = [d.get("localizer", "?") for d in metadata.get("datasets", [])]
-        predictors.append({"weights": path.name, "window": window,
-                           "trained_on": "+".join(trained_on) or "colour"})
+        # Weights before 0.12.0 do not name their datasets (their cards do).
+        trained_on = [f"{d.get('localizer', '?')} tracks (seed {d.get('seed')})"
+                      for d in metadata.get("datasets", [])]
+        trained_on = " + ".join(trained_on) or CARDS_DATASETS.get(path.name, "not recorded")
+        predictors.append({"weights": path.name, "window": window, "trained_on": trained_on})
         row = []
         for test in tests:
             samples = prefix_samples(test["points"], test["length"], test["intercept_xy_m"],
@@ -64,7 +69,7 @@ def markdown(report: dict) -> str:
         cells = [f"{cm(m['cnn_median_error_m'])} / {cm(m['cnn_median_error_300ms_before_m'])}"
                  f" / {cm(m['cnn_median_error_last_prefix_m'])}" for m in row]
         lines.append(f"| `{predictor['weights']}` (window {predictor['window']}) | "
-                     f"{predictor['trained_on']} tracks | " + " | ".join(cells) + " |")
+                     f"{predictor['trained_on']} | " + " | ".join(cells) + " |")
     fits = [f"{cm(m['ballistic_median_error_m'])} / "
             f"{cm(m['ballistic_median_error_300ms_before_m'])} / "
             f"{cm(m['ballistic_median_error_last_prefix_m'])}"
@@ -79,7 +84,8 @@ def main() -> None:
     parser.add_argument("--data", type=Path, nargs="+", required=True,
                         help="trajectory dataset folders")
     parser.add_argument("--weights", type=Path, nargs="*",
-                        default=sorted(MODELS.glob("cnn_predictor*.pt")),
+                        default=sorted(p for p in MODELS.glob("cnn_predictor*.pt")
+                                       if not p.name.endswith(".checkpoint.pt")),
                         help="predictor weights (default: every models/cnn_predictor*.pt)")
     parser.add_argument("--out", type=Path, default=MODELS / "predictor_cross_evaluation",
                         help="writes <out>.json and <out>.md")
