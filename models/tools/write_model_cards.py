@@ -387,6 +387,14 @@ TRACKS_PREDICTORS = {
         " loop instead of the colour filter's, so that it learns that localiser's errors, as"
         " the paper's hypothesis says it can. Select it with `predictor.cnn_weights:"
         " models/cnn_predictor_cnn_tracks.pt` (`examples/results/cnn_tracks_predictor.yaml`)."),
+    "cnn_predictor_long_cnn_tracks.pt": (
+        "our long-window predictor trained on the paper's CNN localiser's tracks",
+        "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
+        " network with a 30-point window and standardised inputs), trained on the tracks"
+        " that the paper's CNN localiser (`cnn_localizer.pt`) produces in the loop: the"
+        " predictor of ours behind the paper's localiser. Select it with"
+        " `predictor.cnn_weights: models/cnn_predictor_long_cnn_tracks.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/cnn_tracks_long_predictor.yaml`)."),
     "cnn_predictor_mix.pt": (
         "the paper's predictor trained on colour-filter and CNN-localiser tracks",
         "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
