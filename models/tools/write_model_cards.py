@@ -405,6 +405,13 @@ TRACKS_PREDICTORS = {
 }
 
 
+# Generation time of the trajectory datasets (by seed), as measured when they were made.
+DATASET_MINUTES = {
+    31: "50 minutes with 2 workers, sharing the 2 cores with another generation",
+    1: "65 minutes with 1 worker, sharing the 2 cores with other jobs",
+}
+
+
 def tracks_predictor_card(report: dict, weights: str) -> str:
     s, t = report["summary"], report["test"]
     title, intro = TRACKS_PREDICTORS[weights]
@@ -417,7 +424,8 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
             f"- `drake-catch dataset trajectories --out {folder} --localizer {d['localizer']}"
             f" --seed {d['seed']} --workers 2`: {splits['train']} / {splits['validation']} /"
             f" {splits['test']} throws from 4.5-7 m, each simulated in the full cell with the"
-            f" {d['localizer']} localiser, the radar filter and the track, the arm on the oracle.")
+            f" {d['localizer']} localiser, the radar filter and the track, the arm on the oracle"
+            + (f" ({DATASET_MINUTES[d['seed']]})." if d["seed"] in DATASET_MINUTES else "."))
     lines = [
         f"# Model card: {title} (`{weights}`)",
         "",
@@ -434,6 +442,11 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         _predictor_command(s, weights, len(datasets)),
         "",
         *_training_lines(s),
+        *([f"- Its validation loss was lowest after epoch {s['best_epoch']} and did not fall"
+           f" again in {s['epochs_trained'] - s['best_epoch']} epochs while the training loss"
+           " kept falling (on the shifted copies too, which keep it above the validation"
+           " loss): what it learns after that does not carry over to unseen throws."]
+          if s["best_epoch"] <= 3 else []),
         f"- The learning curve: `{weights[:-3]}.png`; everything measured: `{weights[:-3]}.json`.",
         "",
         f"## Test metrics (the test throws of its dataset{'s' if len(datasets) > 1 else ''},"
