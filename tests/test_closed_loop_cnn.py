@@ -29,8 +29,13 @@ MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (8, 0.0797), "cnn_mask+cnn": (
 
 # Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.
 LONG_PREDICTOR = Path(__file__).parents[1] / "examples/results/cnn_mask_long_predictor.yaml"
-SCENARIOS = {"cnn_mask+cnn, long predictor": (LONG_PREDICTOR, "cnn_mask+cnn")}
+# The paper's two networks, the predictor trained on the paper's localiser's tracks
+# (0.12.0): 5 catches, 0.0817 m (the colour-trained predictor behind it: 8, 0.0797 m).
+CNN_TRACKS_PREDICTOR = LONG_PREDICTOR.with_name("cnn_tracks_predictor.yaml")
+SCENARIOS = {"cnn_mask+cnn, long predictor": (LONG_PREDICTOR, "cnn_mask+cnn"),
+             "cnn+cnn, predictor on cnn tracks": (CNN_TRACKS_PREDICTOR, "cnn+cnn")}
 MEASURED["cnn_mask+cnn, long predictor"] = (10, 0.0480)
+MEASURED["cnn+cnn, predictor on cnn tracks"] = (5, 0.0817)
 
 
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))
