@@ -395,13 +395,6 @@ TRACKS_PREDICTORS = {
         " predictor of ours behind the paper's localiser. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_cnn_tracks.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/cnn_tracks_long_predictor.yaml`)."),
-    "cnn_predictor_mix.pt": (
-        "the paper's predictor trained on colour-filter and CNN-localiser tracks",
-        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
-        " on the colour filter's tracks and the paper's CNN localiser's together (two"
-        " datasets of different throws), so that one network serves either localiser."
-        " Select it with `predictor.cnn_weights: models/cnn_predictor_mix.pt`"
-        " (`examples/results/mix_tracks_predictor.yaml`)."),
 }
 
 
