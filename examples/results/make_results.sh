@@ -160,3 +160,26 @@ $DC experiment compare --out all_pipelines_0.11 --throws 200 \
     --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
     --reuse sprung_basket_0.8 ballistic_0.9 cnn_sprung_basket_0.8 identified_flight_0.9 \
         cnn_mask_0.10 long_predictor_colour_0.10 cnn_mask_long_predictor_0.10 --verify 3
+# drake-catch 0.12.0 (issue 10): the paper's cnn+cnn with its predictor trained on the
+# paper's CNN localiser's tracks (models/cnn_predictor_cnn_tracks.md), and our
+# long-window predictor on the same tracks (this run's third entry was stopped at the
+# session's end and is resumed by running the same command), then every pipeline in one
+# report, the new entry's records taken from the run before it.
+$DC experiment compare --out cnn_track_predictors_0.12 --throws 200 \
+    --entry cnn+cnn cnn+cnn robot_safety_off.yaml \
+    --entry "cnn+cnn, predictor on cnn tracks" cnn+cnn cnn_tracks_predictor_safety_off.yaml \
+    --entry "cnn+cnn, long predictor on cnn tracks" cnn+cnn \
+        cnn_tracks_long_predictor_safety_off.yaml \
+    --reuse all_pipelines_0.11 --verify 3
+$DC experiment compare --out all_pipelines_0.12 --throws 200 \
+    --entry oracle oracle robot_safety_off.yaml \
+    --entry colour+ballistic colour+ballistic robot_safety_off.yaml \
+    --entry colour+cnn colour+cnn robot_safety_off.yaml \
+    --entry cnn+cnn cnn+cnn robot_safety_off.yaml \
+    --entry "cnn+cnn, predictor on cnn tracks" cnn+cnn cnn_tracks_predictor_safety_off.yaml \
+    --entry colour+ekf colour+ekf robot_safety_off.yaml \
+    --entry "colour+ekf identified" colour+ekf identified_flight_safety_off.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn robot_safety_off.yaml \
+    --entry "colour+cnn long" colour+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --reuse all_pipelines_0.11 cnn_track_predictors_0.12 --verify 3
