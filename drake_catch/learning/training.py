@@ -200,7 +200,7 @@ class PredictorTask(WholeSampleBatches):
         self.window = window
         arrays = trajectory_data.load_combined_splits(data)
         self.datasets = [_dataset_summary(folder) for folder in data]
-        data = ", ".join(str(folder) for folder in data)
+        names = ", ".join(str(folder) for folder in data)
         train = arrays["train"]
         augmented = augment_with_shifts(train["points"], train["length"],
                                         train["intercept_xy_m"], train["arrival_time_s"],
@@ -216,7 +216,7 @@ class PredictorTask(WholeSampleBatches):
             samples[name] = prefix_samples(a["points"], a["length"], a["intercept_xy_m"],
                                            a["arrival_time_s"], self.min_points, window)
         if len(samples["train"].targets) == 0:
-            raise DatasetError(f"{data}: no training track has {self.min_points} points "
+            raise DatasetError(f"{names}: no training track has {self.min_points} points "
                                "before its crossing")
         self.train_tracks = int(len(augmented[0]))
         self.test_points = arrays["test"]["points"]
@@ -276,7 +276,7 @@ def localizer_covariance_P(weights: Path) -> np.ndarray:
 
 
 def _data_fingerprint(data: list[Path]) -> str:
-    """One hash of the datasets' manifests (one folder: as before several could be given)."""
+    """One hash of the datasets' manifests; one folder's is unchanged (old checkpoints resume)."""
     texts = []
     for folder in data:
         manifest = read_manifest(folder)
