@@ -162,9 +162,9 @@ $DC experiment compare --out all_pipelines_0.11 --throws 200 \
         cnn_mask_0.10 long_predictor_colour_0.10 cnn_mask_long_predictor_0.10 --verify 3
 # drake-catch 0.12.0 (issue 10): the paper's cnn+cnn with its predictor trained on the
 # paper's CNN localiser's tracks (models/cnn_predictor_cnn_tracks.md), and our
-# long-window predictor on the same tracks (this run's third entry was stopped at the
-# session's end and is resumed by running the same command), then every pipeline in one
-# report, the new entry's records taken from the run before it.
+# long-window predictor on the same tracks (models/cnn_predictor_long_cnn_tracks.md);
+# then every pipeline in one report, the paper's predictor on cnn tracks taken from the
+# run before it.
 $DC experiment compare --out cnn_track_predictors_0.12 --throws 200 \
     --entry cnn+cnn cnn+cnn robot_safety_off.yaml \
     --entry "cnn+cnn, predictor on cnn tracks" cnn+cnn cnn_tracks_predictor_safety_off.yaml \
