@@ -17,8 +17,8 @@ import json
 from pathlib import Path
 
 from drake_catch.learning.evaluation import predictor_metrics
-from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.learning.trajectory_data import KIND, prefix_samples
+from drake_catch.learning.shards import load_split
+from drake_catch.learning.trajectory_data import KIND, dataset_summary, prefix_samples
 from drake_catch.networks.weights import load_weights
 from drake_catch.scenario import PredictorConfig
 
@@ -33,9 +33,7 @@ def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
     min_points = PredictorConfig().min_points
     described, tests = [], []
     for folder in datasets:
-        config = read_manifest(folder)["config"]
-        described.append({"folder": str(folder), "localizer": config.get("localizer", "colour"),
-                          "seed": config.get("seed")})
+        described.append(dataset_summary(folder))
         tests.append(load_split(folder, "test", KIND))
     predictors, results = [], []
     for path in weights:

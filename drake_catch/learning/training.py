@@ -199,7 +199,7 @@ class PredictorTask(WholeSampleBatches):
         self.min_points = PredictorConfig().min_points
         self.window = window
         arrays = trajectory_data.load_combined_splits(data)
-        self.datasets = [_dataset_summary(folder) for folder in data]
+        self.datasets = [trajectory_data.dataset_summary(folder) for folder in data]
         names = ", ".join(str(folder) for folder in data)
         train = arrays["train"]
         augmented = augment_with_shifts(train["points"], train["length"],
@@ -255,14 +255,6 @@ class PredictorTask(WholeSampleBatches):
     def test_metrics(self, model, metadata) -> dict:
         return predictor_metrics(model, metadata, self.test_points, self.test_samples,
                                  self.target_mean)
-
-
-def _dataset_summary(folder: Path) -> dict:
-    """Which tracks a trajectory dataset holds: its seed, localiser and split sizes."""
-    manifest = read_manifest(folder)
-    config = manifest["config"]
-    return {"folder": str(folder), "seed": config.get("seed"),
-            "localizer": config.get("localizer", "colour"), "splits": manifest["splits"]}
 
 
 def localizer_covariance_P(weights: Path) -> np.ndarray:

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-from drake_catch.learning.shards import ShardPlan, load_splits, sample_seed
+from drake_catch.learning.shards import ShardPlan, load_splits, read_manifest, sample_seed
 from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
@@ -182,3 +182,11 @@ def load_combined_splits(folders: list[Path]) -> dict[str, dict[str, np.ndarray]
     return {split: {key: np.concatenate([splits[split][key] for splits in loaded])
                     for key in loaded[0][split]}
             for split in loaded[0]}
+
+
+def dataset_summary(folder: Path) -> dict:
+    """Which tracks a trajectory dataset holds: its folder, seed, localiser and split sizes."""
+    manifest = read_manifest(folder)
+    config = manifest["config"]
+    return {"folder": str(folder), "seed": config.get("seed"),
+            "localizer": config.get("localizer", "colour"), "splits": manifest["splits"]}

@@ -401,7 +401,6 @@ TRACKS_PREDICTORS = {
 # Generation time of the trajectory datasets (by seed), as measured when they were made.
 DATASET_MINUTES = {
     31: "50 minutes with 2 workers, sharing the 2 cores with another generation",
-    1: "65 minutes with 1 worker, sharing the 2 cores with other jobs",
 }
 
 
