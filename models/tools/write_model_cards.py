@@ -395,11 +395,29 @@ TRACKS_PREDICTORS = {
         " predictor of ours behind the paper's localiser. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_cnn_tracks.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/cnn_tracks_long_predictor.yaml`)."),
+    "cnn_predictor_mix.pt": (
+        "the paper's predictor trained on the colour filter's and the CNN localiser's tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on the tracks of both of the paper's localisers together: the colour filter's (the"
+        " shipped predictor's own dataset) and the paper's CNN localiser's, so that one"
+        " network serves behind either. Select it with `predictor.cnn_weights:"
+        " models/cnn_predictor_mix.pt`."),
+    "cnn_predictor_long_mix.pt": (
+        "our long-window predictor trained on the colour filter's and the CNN localiser's"
+        " tracks",
+        "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
+        " network with a 30-point window and standardised inputs), trained on the tracks of"
+        " both of the paper's localisers together: the colour filter's and the paper's CNN"
+        " localiser's (`cnn_localizer.pt`), so that one network serves behind either. Select"
+        " it with `predictor.cnn_weights: models/cnn_predictor_long_mix.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/mix_long_predictor.yaml`)."),
 }
 
 
 # Generation time of the trajectory datasets (by seed), as measured when they were made.
 DATASET_MINUTES = {
+    1: "about 33 minutes with 2 workers: 34 s a shard of 8 throws, timed on the last 16 of"
+       " its 58 shards; the first 42 were made while other jobs shared the cores",
     31: "50 minutes with 2 workers, sharing the 2 cores with another generation",
 }
 
