@@ -158,3 +158,67 @@ def test_localizer_augmentation_mirrors_the_label_with_the_frame(small_dataset):
         else:
             assert x_after == pytest.approx(x, abs=1e-6)
     assert mirrored >= 3  # about half of the frames with Piglet
+
+
+def test_panels_keep_out_of_each_objects_hue_range_under_every_lamp():
+    import colorsys
+
+    from drake_catch.learning.render_rig import (
+        HUE_CLEARANCE_CV,
+        PIGLET_PANEL_HUES_DEG,
+        SATURATION_CLEARANCE_CV,
+        _lamp_rgb,
+        sample_environment,
+    )
+    from drake_catch.world.objects import OBJECTS
+
+    tints = [np.array(_lamp_rgb(k)) for k in (2700.0, 6500.0)] + [np.ones(3)]
+    for thrown in OBJECTS.values():
+        rng = np.random.default_rng(3)
+        panels = [panel for _ in range(40) for panel in sample_environment(
+            rng, thrown.hsv_lower, thrown.hsv_upper).panels]
+        coloured = [p.rgba[:3] for p in panels if colorsys.rgb_to_hsv(*p.rgba[:3])[1] > 0]
+        assert len(coloured) > 100, thrown.name
+        if thrown.name == "piglet":  # the arc its datasets were made with
+            hues_deg = np.array([360.0 * colorsys.rgb_to_hsv(*rgb)[0] for rgb in coloured])
+            assert ((PIGLET_PANEL_HUES_DEG[0] <= hues_deg)
+                    & (hues_deg <= PIGLET_PANEL_HUES_DEG[1])).all()
+            continue
+        for rgb in coloured:
+            for tint in tints:
+                hue, saturation, _ = colorsys.rgb_to_hsv(*(np.array(rgb) * tint))
+                hue_cv, low, high = 180.0 * hue, thrown.hsv_lower[0], thrown.hsv_upper[0]
+                outside = 0.0 if low <= hue_cv <= high else min(
+                    (low - hue_cv) % 180.0, (hue_cv - high) % 180.0)
+                assert (outside >= HUE_CLEARANCE_CV - 1 or 255.0 * saturation
+                        < thrown.hsv_lower[1] - SATURATION_CLEARANCE_CV + 1), (thrown.name, rgb)
+
+
+def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
+    from drake_catch.world.objects import OBJECTS
+
+    scenario = tmp_path / "tennis_ball.yaml"
+    scenario.write_text("throw:\n  object: tennis_ball\n")
+    out = tmp_path / "tennis_ball"
+    assert main(["dataset", "localization", "--out", str(out), "--samples", "12", "--seed",
+                 str(SEED), "--scenario", str(scenario), "--quiet"]) == 0
+    manifest = read_manifest(out)
+    assert manifest["config"]["object"] == "tennis_ball"
+    data = _all(out)
+    X_PC = RigidTransform(np.array(manifest["config"]["X_PC_true"]))
+    camera = CameraConfig()
+    radius_m = 0.0335  # the ITF ball's, models/tennis_ball.sdf
+    seen = 0
+    for i in np.nonzero(data["truth_present"])[0]:
+        x, y, z = X_PC.inverse() @ data["truth_P"][i].astype(float)
+        u, v = camera.focal_px * x / z + camera.cx_px, camera.focal_px * y / z + camera.cy_px
+        disc_px = np.pi * (camera.focal_px * radius_m / z) ** 2
+        if 30 < u < camera.width - 30 and 30 < v < camera.height - 30:
+            # Its whole disc is in view, with the ball's size: Piglet would cover ~9x.
+            assert 0.6 < data["visible_px"][i] / disc_px < 1.4
+            seen += 1
+            # The colour filter with the ball's yellow range finds it.
+            error = np.linalg.norm(data["colour_filter_P"][i] - data["truth_P"][i])
+            assert error < 0.1
+    assert seen >= 3
+    assert OBJECTS["tennis_ball"].hsv_lower[0] == 27  # the range the scenario applied

@@ -1,5 +1,9 @@
 """The localiser's dataset: rendered RGB-D frames of thrown Piglets with 3D labels.
 
+Piglet unless the scenario's `throw.object` names another object: then its model, mass
+(its drag flight) and colour-filter range (the labels, and the hues panels avoid); the
+manifest records the object.
+
 Each sample is its own seeded throw (distance, aim, spin from the scenario's thrower),
 seen at a random time of its drag flight, in the plain cell the closed loop renders or
 in one of the dataset's random environments (lights, backdrops). About
@@ -41,12 +45,12 @@ from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame
 from drake_catch.sensors.mounting import believed_pose, camera_mount
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
+from drake_catch.world.models import thrown_object_mass_kg
 from drake_catch.world.thrower import sample_throw
 from drake_catch.world.thrower_figure import ReleaseState
 
 KIND = "localization"
 LABEL_SOURCES = ("truth", "colour")
-PIGLET_MASS_KG = 0.15
 
 
 @dataclass
@@ -106,14 +110,18 @@ class LocalizationSampler:
         self.config = config
         rng = np.random.default_rng([config.seed, 0xE4])
         # Index 0: the plain cell, as the closed loop renders it; then random conditions.
+        hsv = (tuple(scenario.perception.hsv_lower), tuple(scenario.perception.hsv_upper))
         self._environments = [Environment((), ())] + [
-            sample_environment(rng) for _ in range(config.environments)]
+            sample_environment(rng, *hsv) for _ in range(config.environments)]
         self._rigs: dict[int, FrameRig] = {}
         self.X_PC_true = camera_mount(scenario.camera)
         self.X_PC_believed = believed_pose(self.X_PC_true, scenario.camera.calibration_error)
         self._colour_filter = ColourFilterLocalizer(scenario.perception, scenario.camera,
                                                     self.X_PC_believed)
-        self._k = drag_constant_per_m(scenario.aerodynamics, PIGLET_MASS_KG)
+        # A point mass's drag flight: exact for a round object, the attitude-averaged
+        # drag for the bottle (its frames need plausible poses, not its true flight).
+        self._k = drag_constant_per_m(scenario.aerodynamics,
+                                      thrown_object_mass_kg(scenario.throw.object))
 
     def rig(self, environment: int) -> FrameRig:
         """The rig of one environment, built when first needed."""
@@ -202,7 +210,7 @@ def manifest_config(scenario: Scenario, config: LocalizationDataConfig) -> dict:
     """The config as the manifest records it, with the camera and its poses."""
     X_PC = camera_mount(scenario.camera)
     believed = believed_pose(X_PC, scenario.camera.calibration_error)
-    return {**asdict(config), "camera": asdict(scenario.camera),
+    return {**asdict(config), "object": scenario.throw.object, "camera": asdict(scenario.camera),
             "X_PC_label": label_pose(scenario, config).GetAsMatrix4().tolist(),
             "X_PC_believed": believed.GetAsMatrix4().tolist(),
             "X_PC_true": X_PC.GetAsMatrix4().tolist()}

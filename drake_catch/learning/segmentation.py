@@ -101,6 +101,7 @@ class SegmenterTask:
         camera = self.config["camera"]
         return {"output": "piglet_logit_per_pixel", "labels": "truth_mask",
                 "presence_threshold": PRESENCE_THRESHOLD,
+                "object": self.config.get("object", "piglet"),
                 "camera": {k: camera[k] for k in ("width", "height", "focal_px", "cx_px",
                                                   "cy_px")}}
 

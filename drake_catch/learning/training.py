@@ -171,6 +171,7 @@ class LocalizerTask(WholeSampleBatches):
         camera = self.config["camera"]
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
                 "output_frame": "camera", "labels": self.config["labels"],
+                "object": self.config.get("object", "piglet"),
                 "camera": {k: camera[k] for k in ("width", "height", "focal_px", "cx_px",
                                                   "cy_px")}}
 

@@ -138,6 +138,9 @@ class TrajectorySampler:
         throw = self.cell.sample_throw(distance, seed)
         self.cell.simulate(throw)
         track = track_to_array(self.cell.final_track(self.cell.simulator().get_context()))
+        # The label: the point-mass drag flight's crossing, the simulated one for a round
+        # object; for the bottle, its attitude-averaged drag's (what the EKF predicts),
+        # from which its tumbling flight departs.
         crossing = propagate_to_plane(throw.position_m, throw.velocity_m_s,
                                       self.cell.drag_constant_per_m, INTERCEPTION_PLANE_Z_M)
         stored = np.zeros((MAX_POINTS, 5))
@@ -167,7 +170,8 @@ def tracking_scenario(scenario: Scenario, localizer: str = "colour") -> Scenario
 def manifest_config(scenario: Scenario, config: TrajectoryDataConfig) -> dict:
     """The config as the manifest records it, with the sensors that made the tracks."""
     scenario = tracking_scenario(scenario, config.localizer)
-    return {**asdict(config), "camera": asdict(scenario.camera), "radar": asdict(scenario.radar),
+    return {**asdict(config), "object": scenario.throw.object,
+            "camera": asdict(scenario.camera), "radar": asdict(scenario.radar),
             "perception": asdict(scenario.perception)}
 
 
@@ -185,8 +189,9 @@ def load_combined_splits(folders: list[Path]) -> dict[str, dict[str, np.ndarray]
 
 
 def dataset_summary(folder: Path) -> dict:
-    """Which tracks a trajectory dataset holds: its folder, seed, localiser and split sizes."""
+    """Which tracks a trajectory dataset holds: folder, seed, localiser, object, splits."""
     manifest = read_manifest(folder)
     config = manifest["config"]
     return {"folder": str(folder), "seed": config.get("seed"),
-            "localizer": config.get("localizer", "colour"), "splits": manifest["splits"]}
+            "localizer": config.get("localizer", "colour"),
+            "object": config.get("object", "piglet"), "splits": manifest["splits"]}

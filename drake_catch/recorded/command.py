@@ -78,16 +78,11 @@ def recording_paths(path: Path) -> list[Path]:
 
 def piglet_drag_per_m() -> float:
     """Our Piglet's k from its model file's mass and the default aerodynamics."""
-    from pydrake.multibody.plant import MultibodyPlant
-
     from drake_catch.scenario import AerodynamicsConfig
     from drake_catch.world.aerodynamics import drag_constant_per_m
-    from drake_catch.world.models import add_piglet
+    from drake_catch.world.models import thrown_object_mass_kg
 
-    plant = MultibodyPlant(0.0)
-    instance = add_piglet(plant)
-    mass = sum(plant.get_body(i).default_mass() for i in plant.GetBodyIndices(instance))
-    return drag_constant_per_m(AerodynamicsConfig(), mass)
+    return drag_constant_per_m(AerodynamicsConfig(), thrown_object_mass_kg("piglet"))
 
 
 def run_evaluate_predictors(args) -> int:

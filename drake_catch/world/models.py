@@ -64,6 +64,13 @@ def add_thrown_object(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
     return Parser(plant).AddModels(str(MODELS_DIR / f"{name}.sdf"))[0]
 
 
+def thrown_object_mass_kg(name: str) -> float:
+    """The mass of models/<name>.sdf [kg], read from the model file itself."""
+    plant = MultibodyPlant(0.0)
+    instance = add_thrown_object(plant, name)
+    return sum(plant.get_body(i).default_mass() for i in plant.GetBodyIndices(instance))
+
+
 def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Floor, walls and pedestal (a static model)."""
     return Parser(plant).AddModels(str(CELL_SDF))[0]
