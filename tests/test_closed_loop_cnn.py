@@ -29,13 +29,15 @@ MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (8, 0.0797), "cnn_mask+cnn": (
 
 # Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.
 LONG_PREDICTOR = Path(__file__).parents[1] / "examples/results/cnn_mask_long_predictor.yaml"
-# The paper's two networks, the predictor trained on the paper's localiser's tracks
-# (0.12.0): 5 catches, 0.0817 m (the colour-trained predictor behind it: 8, 0.0797 m).
-CNN_TRACKS_PREDICTOR = LONG_PREDICTOR.with_name("cnn_tracks_predictor.yaml")
+# The paper's two networks with our long-window predictor trained on the colour filter's
+# and the paper's CNN localiser's tracks together (0.13.0): 9 catches, 0.0498 m (trained
+# on the CNN localiser's tracks alone: 9, 0.0467 m; the paper's predictor trained on them,
+# 0.12.0: 5, 0.0817 m, left to the held-out report and the shipped-files test).
+MIX_PREDICTOR = LONG_PREDICTOR.with_name("mix_long_predictor.yaml")
 SCENARIOS = {"cnn_mask+cnn, long predictor": (LONG_PREDICTOR, "cnn_mask+cnn"),
-             "cnn+cnn, predictor on cnn tracks": (CNN_TRACKS_PREDICTOR, "cnn+cnn")}
+             "cnn+cnn, long predictor on the mix": (MIX_PREDICTOR, "cnn+cnn")}
 MEASURED["cnn_mask+cnn, long predictor"] = (10, 0.0480)
-MEASURED["cnn+cnn, predictor on cnn tracks"] = (5, 0.0817)
+MEASURED["cnn+cnn, long predictor on the mix"] = (9, 0.0498)
 
 
 @pytest.mark.parametrize("pipeline", sorted(MEASURED))
