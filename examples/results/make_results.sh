@@ -183,3 +183,23 @@ $DC experiment compare --out all_pipelines_0.12 --throws 200 \
     --entry "colour+cnn long" colour+cnn cnn_mask_long_predictor_safety_off.yaml \
     --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
     --reuse all_pipelines_0.11 cnn_track_predictors_0.12 --verify 3
+# drake-catch 0.13.0 (issue 10): our long-window predictor trained on the colour filter's
+# and the paper's CNN localiser's tracks together (models/cnn_predictor_long_mix.md),
+# behind each of the paper's localisers, beside every pipeline above on the same throws.
+$DC experiment compare --out all_pipelines_0.13 --throws 200 \
+    --entry oracle oracle robot_safety_off.yaml \
+    --entry colour+ballistic colour+ballistic robot_safety_off.yaml \
+    --entry colour+cnn colour+cnn robot_safety_off.yaml \
+    --entry cnn+cnn cnn+cnn robot_safety_off.yaml \
+    --entry "cnn+cnn, predictor on cnn tracks" cnn+cnn cnn_tracks_predictor_safety_off.yaml \
+    --entry "cnn+cnn, long predictor on cnn tracks" cnn+cnn \
+        cnn_tracks_long_predictor_safety_off.yaml \
+    --entry "cnn+cnn, long predictor on the mix" cnn+cnn mix_long_predictor_safety_off.yaml \
+    --entry "colour+cnn, long predictor on the mix" colour+cnn \
+        mix_long_predictor_safety_off.yaml \
+    --entry colour+ekf colour+ekf robot_safety_off.yaml \
+    --entry "colour+ekf identified" colour+ekf identified_flight_safety_off.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn robot_safety_off.yaml \
+    --entry "colour+cnn long" colour+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
+    --reuse all_pipelines_0.12 cnn_track_predictors_0.12 --verify 3
