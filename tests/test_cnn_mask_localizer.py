@@ -123,6 +123,7 @@ def test_a_short_training_finds_piglet_better_than_the_constant_answer(plain_fra
     assert metrics["median_centroid_error_px"] < 1.5
     model, metadata = load_weights(out, "segmenter", [4, 120, 160])
     assert metadata["output"] == "piglet_logit_per_pixel"
+    assert metadata["object"] == summary["object"] == "piglet"
     assert metadata["camera"]["focal_px"] == CameraConfig().focal_px
 
 

@@ -170,6 +170,7 @@ def test_the_predictor_trains_on_several_datasets_together(session_tracks, noisy
         assert summary[key] == alone["clean"][key] + alone["noisy"][key]
     _, metadata = load_weights(out, "predictor", [10, 5])
     assert [d["splits"]["train"] for d in metadata["datasets"]] == [90, 30]
+    assert metadata["object"] == summary["object"] == "piglet"
     assert metadata["datasets"][1]["folder"] == str(noisy_tracks)
     # The pair resumes from its checkpoint (its identity hashes both manifests).
     again = train_network("predictor", [session_tracks, noisy_tracks], out, _options(epochs=2))

@@ -99,9 +99,9 @@ class SegmenterTask:
 
     def metadata(self) -> dict:
         camera = self.config["camera"]
-        return {"output": "piglet_logit_per_pixel", "labels": "truth_mask",
-                "presence_threshold": PRESENCE_THRESHOLD,
-                "object": self.config.get("object", "piglet"),
+        thrown = self.config.get("object", "piglet")
+        return {"output": f"{thrown}_logit_per_pixel", "labels": "truth_mask",
+                "presence_threshold": PRESENCE_THRESHOLD, "object": thrown,
                 "camera": {k: camera[k] for k in ("width", "height", "focal_px", "cx_px",
                                                   "cy_px")}}
 

@@ -248,6 +248,7 @@ class PredictorTask(WholeSampleBatches):
         return {"target_mean": self.target_mean.tolist(), "target_std": self.target_std.tolist(),
                 "min_points": self.min_points, "augmented_train_tracks": self.train_tracks,
                 "window": self.window, **self.input_normalisation, "datasets": self.datasets,
+                "object": ", ".join(sorted({d["object"] for d in self.datasets})),
                 "camera_noise_from": self.camera_noise_from or ""}
 
     def fitted_metadata(self, model, metadata) -> dict:
@@ -393,7 +394,8 @@ def train_network(network: str, data: Path | list[Path], out: Path,
     model.eval()
     baseline = _evaluate_constant(task)
     summary = {
-        "network": network, "data": ", ".join(map(str, data)), "epochs_trained": epoch,
+        "network": network, "object": task.metadata().get("object", "piglet"),
+        "data": ", ".join(map(str, data)), "epochs_trained": epoch,
         "epochs_asked": options.epochs, "stopped_by": stop_reason, "best_epoch": best["epoch"],
         "best_validation_loss": best["loss"],
         "validation_loss_of_training_mean": baseline,
