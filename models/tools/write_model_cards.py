@@ -244,15 +244,31 @@ def _comparison_section(comparison: dict) -> list[str]:
     ]
 
 
-def segmenter_card(report: dict, comparisons: list[dict]) -> str:
+# Segmenters trained for another thrown object: weights -> (object's name in a sentence,
+# the scenario its dataset was made with, minutes its dataset took here).
+OBJECT_SEGMENTERS = {
+    "cnn_mask_localizer_tennis_ball.pt": (
+        "the tennis ball", "examples/results/tennis_ball.yaml",
+        "13 minutes with 1 worker, sharing the cores with an experiment"),
+}
+
+
+def segmenter_card(report: dict, comparisons: list[dict],
+                   weights: str = "cnn_mask_localizer.pt") -> str:
     s, t = report["summary"], report["test"]
+    thrown, scenario, minutes = OBJECT_SEGMENTERS.get(weights, ("Piglet", "", ""))
+    stem = weights.removesuffix(".pt")
+    scenario_flag = f" --scenario {scenario}" if scenario else ""
+    use = (f" Select it with `perception.cnn_mask_weights: models/{weights}` in a scenario"
+           f" that throws {thrown} (`{scenario}`)." if scenario else "")
     lines = [
-        "# Model card: CNN mask localiser (`cnn_mask_localizer.pt`, ours)",
+        f"# Model card: CNN mask localiser (`{weights}`, ours)",
         "",
         "Beside the paper's CNN, not instead of it (`perception.localizer: cnn_mask`). The"
         " paper's network regresses (x, y, z) from a 120x160 image and most of its error is"
-        " depth; this one is asked only where Piglet is. `SegmenterNet`: a small U-Net (three"
-        " encoder levels of 8/16/32 channels, 3x3 convolutions, PReLU, 2x2 max-pool; a"
+        f" depth; this one is asked only where {thrown} is." + use
+        + " `SegmenterNet`: a small U-Net (three encoder levels of 8/16/32 channels, 3x3"
+        " convolutions, PReLU, 2x2 max-pool; a"
         " bottleneck at 1/8 resolution; a 16/8/8-channel decoder with skip connections; 28 k"
         " parameters) on the same 120x160 RGB-D input, out one logit per pixel. `CnnMaskLocalizer`"
         " keeps the connected region above the threshold (0.5) with the most probability,"
@@ -263,36 +279,39 @@ def segmenter_card(report: dict, comparisons: list[dict]) -> str:
         "",
         "## Data",
         "",
-        f"`drake-catch dataset localization --out DIR --samples 4000 --seed 11` (the defaults:"
+        f"`drake-catch dataset localization --out DIR --samples 4000 --seed 11{scenario_flag}`"
+        + (f" ({minutes})" if minutes else "") +
+        " (the defaults:"
         f" a quarter of the frames in the plain cell as the closed loop renders it, the rest"
-        f" in 64 random lab conditions; about 80 % show Piglet): {s['train_samples']} /"
+        f" in 64 random lab conditions; {100 * t['frames_with_piglet'] / t['frames']:.0f} % of"
+        f" the test frames show {thrown}): {s['train_samples']} /"
         f" {s['validation_samples']} / {t['frames']} frames. Targets: the share of each"
-        " 120x160 pixel that Piglet covers in the ideal label image at capture time (the"
+        f" 120x160 pixel that {thrown} covers in the ideal label image at capture time (the"
         " centre of the motion-blur smear).",
         "",
         "## Training",
         "",
-        "`drake-catch train segmenter --data DIR --out models/cnn_mask_localizer.pt --threads 2"
+        f"`drake-catch train segmenter --data DIR --out models/{weights} --threads 2"
         " --learning-rate 1e-3 --epochs 80 --patience 12 --time-limit-min 40`",
         "",
         *_training_lines(s)[:1],
         f"- Recipe: per-pixel binary cross-entropy plus a soft Dice term, Adam, learning rate"
         f" {s['learning_rate']:g}, batch {s['batch_size']}, seed {s['seed']}; random 64x64"
-        " crops (70 % around Piglet), flipped left-right, a random gain of +-15 % per colour"
+        f" crops (70 % around {thrown}), flipped left-right, a random gain of +-15 % per colour"
         " channel; validated on whole frames.",
         *_training_lines(s)[2:],
-        "- The learning curve: `cnn_mask_localizer.png`; everything measured:"
-        " `cnn_mask_localizer.json`.",
+        f"- The learning curve: `{stem}.png`; everything measured:"
+        f" `{stem}.json`.",
         "- Inference: about 6 ms per frame on one core (120x160 input).",
         "",
         "## Test metrics (the dataset's test split, network resolution)",
         "",
         "| metric | value |",
         "|---|---|",
-        f"| frames (with Piglet) | {t['frames']} ({t['frames_with_piglet']}) |",
+        f"| frames (with {thrown}) | {t['frames']} ({t['frames_with_piglet']}) |",
         f"| presence accuracy | {pct(t['presence_accuracy'])} |",
-        f"| detection rate (Piglet in view) | {pct(t['detection_rate'])} |",
-        f"| false detections (Piglet not in view) | {pct(t['false_detection_rate'])} |",
+        f"| detection rate ({thrown} in view) | {pct(t['detection_rate'])} |",
+        f"| false detections ({thrown} not in view) | {pct(t['false_detection_rate'])} |",
         f"| mean IoU with the true mask | {t['mean_iou_with_piglet']:.2f} |",
         f"| centroid error, median / p95 (120x160 px) | {t['median_centroid_error_px']:.2f} /"
         f" {t['p95_centroid_error_px']:.2f} |",
@@ -305,13 +324,13 @@ def segmenter_card(report: dict, comparisons: list[dict]) -> str:
         blur = comparisons[0]["config"]["strong_blur_px"]
         lines += [
             "",
-            "Errors are 3D distances in the paper frame to Piglet's true centre, on the full"
-            " 640x480 frame. \"error\": as answered, through the believed camera pose (the"
+            f"Errors are 3D distances in the paper frame to {thrown}'s true centre, on the full"
+            f" 640x480 frame. \"error\": as answered, through the believed camera pose (the"
             " default calibration error, 1.2/-0.8/1.5 cm and 0.6/-0.8/0.4 deg, which alone"
             " puts a point 5-7 cm off at 5 m); \"at the centre\": surface points moved 4 cm"
             " along the line of sight, as the EKF does; \"own\": the same through the true"
             " pose, the localiser's own error. Strong blur: at least"
-            f" {blur:g} px of Piglet's motion during the colour exposure.",
+            f" {blur:g} px of {thrown}'s motion during the colour exposure.",
         ]
     lines += [
         "",
@@ -496,9 +515,16 @@ def main() -> None:
     segmenter = json.loads((MODELS / "cnn_mask_localizer.json").read_text())
     comparisons = [json.loads(path.read_text()) for path in args.comparison if path.is_file()]
     (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
+    object_cards = []
+    for weights in OBJECT_SEGMENTERS:
+        report = MODELS / weights.replace(".pt", ".json")
+        if report.is_file():
+            card = MODELS / weights.replace(".pt", ".md")
+            card.write_text(segmenter_card(json.loads(report.read_text()), [], weights))
+            object_cards.append(card.name)
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
-    written = ["cnn_localizer.md", "cnn_mask_localizer.md", "cnn_predictor.md",
+    written = ["cnn_localizer.md", "cnn_mask_localizer.md", *object_cards, "cnn_predictor.md",
                "cnn_predictor_long.md"]
     for weights in TRACKS_PREDICTORS:
         report = MODELS / weights.replace(".pt", ".json")
