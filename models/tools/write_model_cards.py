@@ -245,20 +245,25 @@ def _comparison_section(comparison: dict) -> list[str]:
 
 
 # Segmenters trained for another thrown object: weights -> (object's name in a sentence,
-# the scenario its dataset was made with, minutes its dataset took here).
+# the scenario its dataset was made with, how long its dataset took here, what shared the
+# cores while it trained).
 OBJECT_SEGMENTERS = {
     "cnn_mask_localizer_tennis_ball.pt": (
         "the tennis ball", "examples/results/tennis_ball.yaml",
-        "13 minutes with 1 worker, sharing the cores with an experiment"),
+        "13 minutes with 1 worker, sharing the cores with an experiment",
+        "it shared the 2 cores with an experiment, then with the test suite, for all of its"
+        " 40 minutes, so the time limit stopped it at about half the epochs it would have"
+        " had alone"),
 }
 
 
 def segmenter_card(report: dict, comparisons: list[dict],
                    weights: str = "cnn_mask_localizer.pt") -> str:
     s, t = report["summary"], report["test"]
-    thrown, scenario, minutes = OBJECT_SEGMENTERS.get(weights, ("Piglet", "", ""))
+    thrown, scenario, minutes, shared = OBJECT_SEGMENTERS.get(weights, ("Piglet", "", "", ""))
     stem = weights.removesuffix(".pt")
     scenario_flag = f" --scenario {scenario}" if scenario else ""
+    on_frames = f"localizer_comparison_{s.get('object', 'piglet')}.json"
     use = (f" Select it with `perception.cnn_mask_weights: models/{weights}` in a scenario"
            f" that throws {thrown} (`{scenario}`)." if scenario else "")
     lines = [
@@ -280,8 +285,7 @@ def segmenter_card(report: dict, comparisons: list[dict],
         "## Data",
         "",
         f"`drake-catch dataset localization --out DIR --samples 4000 --seed 11{scenario_flag}`"
-        + (f" ({minutes})" if minutes else "") +
-        " (the defaults:"
+        + " (" + (f"{minutes}; " if minutes else "") + "the defaults:"
         f" a quarter of the frames in the plain cell as the closed loop renders it, the rest"
         f" in 64 random lab conditions; {100 * t['frames_with_piglet'] / t['frames']:.0f} % of"
         f" the test frames show {thrown}): {s['train_samples']} /"
@@ -300,6 +304,7 @@ def segmenter_card(report: dict, comparisons: list[dict],
         f" crops (70 % around {thrown}), flipped left-right, a random gain of +-15 % per colour"
         " channel; validated on whole frames.",
         *_training_lines(s)[2:],
+        *([f"- Shared cores: {shared}."] if shared else []),
         f"- The learning curve: `{stem}.png`; everything measured:"
         f" `{stem}.json`.",
         "- Inference: about 6 ms per frame on one core (120x160 input).",
@@ -318,7 +323,7 @@ def segmenter_card(report: dict, comparisons: list[dict],
     ]
     if comparisons:
         lines += ["", "## Next to the colour filter and the paper's CNN"
-                  " (`localizer_comparison*.json`)"]
+                  f" (`{'localizer_comparison*.json' if not scenario else on_frames}`)"]
         for comparison in comparisons:
             lines += ["", *_comparison_section(comparison)]
         blur = comparisons[0]["config"]["strong_blur_px"]
@@ -327,15 +332,23 @@ def segmenter_card(report: dict, comparisons: list[dict],
             f"Errors are 3D distances in the paper frame to {thrown}'s true centre, on the full"
             f" 640x480 frame. \"error\": as answered, through the believed camera pose (the"
             " default calibration error, 1.2/-0.8/1.5 cm and 0.6/-0.8/0.4 deg, which alone"
-            " puts a point 5-7 cm off at 5 m); \"at the centre\": surface points moved 4 cm"
-            " along the line of sight, as the EKF does; \"own\": the same through the true"
+            " puts a point 5-7 cm off at 5 m); \"at the centre\": surface points moved along"
+            " the line of sight by the EKF's surface offset (4 cm for Piglet), as the EKF does;"
+            " \"own\": the same through the true"
             " pose, the localiser's own error. Strong blur: at least"
             f" {blur:g} px of {thrown}'s motion during the colour exposure.",
         ]
+    piglet_networks = MODELS / on_frames.replace(".json", "_piglet_networks.json")
+    if scenario and piglet_networks.is_file():
+        lines += ["", "The networks trained on Piglet, on the same frames"
+                  f" (`{piglet_networks.name}`):", "",
+                  *markdown_table(json.loads(piglet_networks.read_text())).splitlines()]
     lines += [
         "",
         "## Limits",
         "",
+        *([f"- Trained on {thrown} only: for Piglet the shipped `cnn_mask_localizer.pt`."]
+          if scenario else []),
         "- Trained for the default camera (640x480, f = 610 px); another camera is refused at"
         " load, another mounting is not checked.",
         "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
@@ -520,7 +533,10 @@ def main() -> None:
         report = MODELS / weights.replace(".pt", ".json")
         if report.is_file():
             card = MODELS / weights.replace(".pt", ".md")
-            card.write_text(segmenter_card(json.loads(report.read_text()), [], weights))
+            thrown = json.loads(report.read_text())["summary"]["object"]
+            on_its_frames = MODELS / f"localizer_comparison_{thrown}.json"
+            own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
+            card.write_text(segmenter_card(json.loads(report.read_text()), own, weights))
             object_cards.append(card.name)
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
