@@ -35,8 +35,12 @@ def test_a_shipped_scenario_loads_and_its_weights_fit_it(path):
         check_camera(weights, metadata, scenario.camera)
 
 
-@pytest.mark.parametrize("weights", sorted(MODELS_DIR.glob("*.pt")),
-                         ids=lambda p: p.name)
+# A training's checkpoint (`*.checkpoint.pt`, git-ignored) is not a shipped network.
+SHIPPED_WEIGHTS = sorted(p for p in MODELS_DIR.glob("*.pt")
+                         if not p.name.endswith(".checkpoint.pt"))
+
+
+@pytest.mark.parametrize("weights", SHIPPED_WEIGHTS, ids=lambda p: p.name)
 def test_every_shipped_network_has_its_card_and_training_report(weights):
     assert weights.with_suffix(".md").is_file()
     assert weights.with_suffix(".json").is_file()
