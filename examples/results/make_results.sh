@@ -203,3 +203,8 @@ $DC experiment compare --out all_pipelines_0.13 --throws 200 \
     --entry "colour+cnn long" colour+cnn cnn_mask_long_predictor_safety_off.yaml \
     --entry "cnn_mask+cnn long" cnn_mask+cnn cnn_mask_long_predictor_safety_off.yaml \
     --reuse all_pipelines_0.12 cnn_track_predictors_0.12 --verify 3
+# drake-catch 0.13.0 (issue 12): each object again in the default cell (sprung basket,
+# safety layer on), the first 50 held-out throws per distance.
+$DC experiment sweep --out objects_0.13 --param throw.object \
+    --values piglet tennis_ball foam_ball bottle --pipelines oracle colour+ekf --throws 50 \
+    --playbacks 1
