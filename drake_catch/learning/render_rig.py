@@ -47,6 +47,7 @@ from drake_catch.sensors.camera import camera_info
 from drake_catch.sensors.camera_model import CameraModel
 from drake_catch.sensors.mounting import camera_mount
 from drake_catch.world.models import add_cell, add_robot, add_thrown_object
+from drake_catch.world.objects import OBJECTS
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
 BACKDROP_LABEL = RenderLabel(900)
@@ -58,7 +59,8 @@ HUE_CLEARANCE_CV = 8
 SATURATION_CLEARANCE_CV = 30
 # Piglet's datasets were made, before other objects, with panel hues of 12-250 degrees;
 # that arc is kept for Piglet's pink so that their seeds draw the same panels.
-PIGLET_HUE_RANGE_CV = (155, 179)
+PIGLET = OBJECTS["piglet"]
+PIGLET_HUE_RANGE_CV = (PIGLET.hsv_lower[0], PIGLET.hsv_upper[0])
 PIGLET_PANEL_HUES_DEG = (12.0, 250.0)
 PANEL_SATURATIONS = (0.2, 0.9)
 
@@ -141,8 +143,8 @@ def _panel_colour(rng: np.random.Generator, hsv_lower: tuple[int, int, int],
 
 
 def sample_environment(rng: np.random.Generator,
-                       hsv_lower: tuple[int, int, int] = (155, 80, 50),
-                       hsv_upper: tuple[int, int, int] = (179, 255, 255)) -> Environment:
+                       hsv_lower: tuple[int, int, int] = PIGLET.hsv_lower,
+                       hsv_upper: tuple[int, int, int] = PIGLET.hsv_upper) -> Environment:
     """Random lights and panels on the far wall, the side walls and the ceiling.
 
     No panel takes the colour filter's HSV range (OpenCV; Piglet's pink unless given).

@@ -393,8 +393,9 @@ def train_network(network: str, data: Path | list[Path], out: Path,
     model.load_state_dict(best["state"])
     model.eval()
     baseline = _evaluate_constant(task)
+    task_metadata = task.metadata()
     summary = {
-        "network": network, "object": task.metadata().get("object", "piglet"),
+        "network": network, "object": task_metadata.get("object", "piglet"),
         "data": ", ".join(map(str, data)), "epochs_trained": epoch,
         "epochs_asked": options.epochs, "stopped_by": stop_reason, "best_epoch": best["epoch"],
         "best_validation_loss": best["loss"],
@@ -410,7 +411,7 @@ def train_network(network: str, data: Path | list[Path], out: Path,
         "datasets": getattr(task, "datasets", None),
         "validation_samples": int(len(task.splits["validation"].inputs)),
     }
-    metadata = {**task.metadata(), "training": summary}
+    metadata = {**task_metadata, "training": summary}
     metadata.update(task.fitted_metadata(model, metadata))
     save_weights(out, network, model, task.input_shape, metadata)
     metrics = task.test_metrics(model, metadata)

@@ -533,10 +533,10 @@ def main() -> None:
         report = MODELS / weights.replace(".pt", ".json")
         if report.is_file():
             card = MODELS / weights.replace(".pt", ".md")
-            thrown = json.loads(report.read_text())["summary"]["object"]
-            on_its_frames = MODELS / f"localizer_comparison_{thrown}.json"
+            trained = json.loads(report.read_text())
+            on_its_frames = MODELS / f"localizer_comparison_{trained['summary']['object']}.json"
             own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
-            card.write_text(segmenter_card(json.loads(report.read_text()), own, weights))
+            card.write_text(segmenter_card(trained, own, weights))
             object_cards.append(card.name)
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
