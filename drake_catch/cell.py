@@ -271,9 +271,9 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     q_home = np.array(solve_home_posture(
         float(home_xy[0]), float(home_xy[1]), scenario.robot.basket_tilt_deg,
         scenario.robot.posture, scenario.diff_ik.free_basket_spin,
-        scenario.diff_ik.velocity_limit_fraction))
+        scenario.diff_ik.velocity_limit_fraction, scenario.robot.basket_mount.pad))
     plant.SetDefaultPositions(robot.panda, q_home)
-    robot_plant, _ = make_robot_plant()
+    robot_plant, _ = make_robot_plant(scenario.robot.basket_mount.pad)
     R_WC_home = basket_pose_at(robot_plant, q_home).rotation()
 
     # Air drag on Piglet.

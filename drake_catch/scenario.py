@@ -91,7 +91,16 @@ FRANKA_MAX_ACCELERATION_M_S2 = 13.0
 SPRUNG_MOVING_MASS_KG = 0.2
 # The preload must hold them at the stop against their weight and Franka's 13 m/s^2 [N].
 MIN_MOUNT_PRELOAD_N = SPRUNG_MOVING_MASS_KG * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
+
+
+def sprung_moving_mass_kg(pad: str) -> float:
+    """The sprung cup and carriage, with the pad if there is one [kg]."""
+    if pad == "none":
+        return SPRUNG_MOVING_MASS_KG
+    from drake_catch.world.foam_pad import FoamPadModel
+    return SPRUNG_MOVING_MASS_KG + FoamPadModel().mass_kg
 BASKET_MOUNTS = ("rigid", "sprung")
+BASKET_PADS = ("none", "memory_foam")
 
 
 @dataclass
@@ -118,6 +127,10 @@ class BasketMountConfig:
     # Across the axis: the cup on the carriage [N/m], [N s/m].
     lateral_stiffness_n_per_m: float = 300.0
     lateral_damping_n_s_per_m: float = 8.0
+    # What lines the cup's bottom: nothing (the paper's bare cup) or memory_foam (ours,
+    # drake_catch/world/foam_pad.py: a 6 cm pad that keeps a tennis ball in; the wall
+    # is 6 cm taller, the cup 68 g heavier, so the sprung mount's preload must be too).
+    pad: str = "none"
 
 
 @dataclass
@@ -791,6 +804,7 @@ def _validate_collision_behavior(c: CollisionBehaviorConfig, where: str) -> None
 def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
     key = "robot.basket_mount"
     _require_choice(mount.kind, BASKET_MOUNTS, where, f"{key}.kind")
+    _require_choice(mount.pad, BASKET_PADS, where, f"{key}.pad")
     for name in ("stiffness_n_per_m", "lateral_stiffness_n_per_m"):
         value = getattr(mount, name)
         _require(math.isfinite(value) and value > 0, where, f"{key}.{name}", "a positive number",
@@ -803,9 +817,12 @@ def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
              f"{key}.rebound_damping_n_s_per_m",
              f"at least {key}.damping_n_s_per_m ({mount.damping_n_s_per_m})",
              mount.rebound_damping_n_s_per_m)
-    _require(math.isfinite(mount.preload_n) and mount.preload_n >= MIN_MOUNT_PRELOAD_N, where,
-             f"{key}.preload_n", f"at least {MIN_MOUNT_PRELOAD_N:.2f} N (the "
-             f"{SPRUNG_MOVING_MASS_KG} kg cup and carriage's weight plus Franka's 13 m/s^2, so "
+    moving_kg = sprung_moving_mass_kg(mount.pad)
+    least_n = moving_kg * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
+    _require(mount.kind != "sprung" or (math.isfinite(mount.preload_n)
+                                        and mount.preload_n >= least_n), where,
+             f"{key}.preload_n", f"at least {least_n:.2f} N (the "
+             f"{moving_kg:.3g} kg cup and carriage's weight plus Franka's 13 m/s^2, so "
              "that they stay at the stop while the arm moves)", mount.preload_n)
 
 

@@ -40,6 +40,11 @@ def scene():
 def test_generated_model_files_are_current():
     assert models.PANDA_URDF.read_text() == make_models.make_urdf()
     assert models.BASKET_SDF.read_text() == make_models.make_basket_sdf()
+    assert models.SPRUNG_BASKET_SDF.read_text() == make_models.make_sprung_basket_sdf()
+    assert models.BASKET_SDFS["rigid", True].read_text() == make_models.make_basket_sdf(
+        make_models.PAD)
+    assert models.BASKET_SDFS["sprung", True].read_text() == (
+        make_models.make_sprung_basket_sdf(make_models.PAD))
 
 
 def test_judge_uses_the_basket_geometry():

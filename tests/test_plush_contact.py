@@ -89,8 +89,10 @@ def test_the_model_files_give_the_pair_the_model_asks_for():
         (MODEL.stiffness_n_m, MODEL.dissipation_s_m), rel=1e-12)
 
 
-def drop_onto_basket(speed_m_s: float, thrown: str = "piglet") -> tuple[float, float]:
-    """Drake drops Piglet (body sphere first) or a ball onto the bottom of an upright basket.
+def drop_onto_basket(speed_m_s: float, thrown: str = "piglet",
+                     basket_sdf=BASKET_SDF) -> tuple[float, float]:
+    """Drake drops Piglet (body sphere first) or a ball onto the bottom of an upright basket
+    (the bare cup's bottom, or the padded cup's pad: both 0.10 m below the opening).
 
     Returns the rebound over the impact speed and the largest compression [m].
     """
@@ -98,7 +100,7 @@ def drop_onto_basket(speed_m_s: float, thrown: str = "piglet") -> tuple[float, f
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=0.001, discrete_contact_approximation="lagged"), builder)
     parser = Parser(plant)
-    basket = parser.AddModels(str(BASKET_SDF))[0]
+    basket = parser.AddModels(str(basket_sdf))[0]
     parser.AddModels(str(PIGLET_SDF if thrown == "piglet" else MODELS_DIR / f"{thrown}.sdf"))
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(BASKET_CENTER_FRAME, basket))
     plant.Finalize()

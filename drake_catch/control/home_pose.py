@@ -22,7 +22,7 @@ from pydrake.solvers import Solve
 
 from drake_catch.control.reach import plane_reach
 from drake_catch.frames import paper_to_world_vector, plane_point_to_world
-from drake_catch.scenario import ControllerConfig, ScenarioError
+from drake_catch.scenario import BasketMountConfig, ControllerConfig, ScenarioError
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_robot
 
 # Keep this far from every joint limit at home [rad].
@@ -52,10 +52,10 @@ def basket_axis_world(tilt_deg: float) -> np.ndarray:
     return paper_to_world_vector(np.array([0.0, math.cos(tilt), math.sin(tilt)]))
 
 
-def make_robot_plant() -> tuple[MultibodyPlant, object]:
-    """A plant with only the Panda and basket: for IK and as the controllers' model."""
+def make_robot_plant(pad: str = "none") -> tuple[MultibodyPlant, object]:
+    """The Panda and the rigid basket (`pad` in its cup) alone: IK's and the controllers' model."""
     plant = MultibodyPlant(time_step=0.0)
-    instances = add_robot(plant)
+    instances = add_robot(plant, BasketMountConfig(kind="rigid", pad=pad))
     plant.Finalize()
     return plant, instances
 
@@ -81,7 +81,8 @@ def home_ik(plant: MultibodyPlant, target_W: np.ndarray, axis_W: np.ndarray,
 @functools.lru_cache(maxsize=16)
 def solve_home_posture(home_x_m: float, home_y_m: float, tilt_deg: float,
                        posture: str = "centred", free_spin: bool = False,
-                       velocity_limit_fraction: float = 0.9) -> tuple[float, ...]:
+                       velocity_limit_fraction: float = 0.9, pad: str = "none"
+                       ) -> tuple[float, ...]:
     """Joint positions that put the basket centre at (X, Y) on the plane, tilted.
 
     posture "centred": closest to the middle of every joint's range, with a
@@ -89,9 +90,10 @@ def solve_home_posture(home_x_m: float, home_y_m: float, tilt_deg: float,
     in the plane under the joint limits (control/reach.py), judged at its slowest
     direction over home and eight points around it (AGILE_TEST_OFFSETS_M), where the
     basket goes for most throws; the search starts from the centred guesses and
-    AGILE_RANDOM_STARTS seeded random ones, so it is the same on every run.
+    AGILE_RANDOM_STARTS seeded random ones, so it is the same on every run. `pad`: the
+    cup's pad, which moves the basket centre out along the cup's axis.
     """
-    plant, _ = make_robot_plant()
+    plant, _ = make_robot_plant(pad)
     target = plane_point_to_world(np.array([home_x_m, home_y_m]))
     axis = basket_axis_world(tilt_deg)
     lower = plant.GetPositionLowerLimits() + HOME_LIMIT_MARGIN_RAD

@@ -20,6 +20,10 @@ MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 PANDA_URDF = MODELS_DIR / "panda_arm.urdf"
 BASKET_SDF = MODELS_DIR / "basket.sdf"
 SPRUNG_BASKET_SDF = MODELS_DIR / "basket_sprung.sdf"
+# The same cups with a memory-foam pad (world/foam_pad.py), by (mount kind, padded).
+BASKET_SDFS = {("rigid", False): BASKET_SDF, ("sprung", False): SPRUNG_BASKET_SDF,
+               ("rigid", True): MODELS_DIR / "basket_padded.sdf",
+               ("sprung", True): MODELS_DIR / "basket_sprung_padded.sdf"}
 PIGLET_SDF = MODELS_DIR / "piglet.sdf"
 CELL_SDF = MODELS_DIR / "cell.sdf"
 
@@ -36,13 +40,15 @@ class RobotInstances:
 def add_robot(plant: MultibodyPlant, mount: BasketMountConfig | None = None) -> RobotInstances:
     """The Panda on its pedestal with the basket on the flange (panda_link8).
 
-    The basket is rigid unless `mount.kind` is sprung (world/basket_mount.py); the
-    controller's own model of the arm is always the rigid one.
+    The basket is rigid unless `mount.kind` is sprung (world/basket_mount.py), bare
+    unless `mount.pad` names a pad (world/foam_pad.py); the controller's own model of
+    the arm is always the rigid cup, padded like the real one.
     """
     parser = Parser(plant)
     panda = parser.AddModels(str(PANDA_URDF))[0]
     sprung = mount is not None and mount.kind == "sprung"
-    basket = parser.AddModels(str(SPRUNG_BASKET_SDF if sprung else BASKET_SDF))[0]
+    padded = mount is not None and mount.pad != "none"
+    basket = parser.AddModels(str(BASKET_SDFS["sprung" if sprung else "rigid", padded]))[0]
     if sprung:
         from drake_catch.world.basket_mount import add_sprung_mount
 

@@ -40,6 +40,14 @@ from scipy.optimize import brentq
 from drake_catch.frames import GRAVITY_M_S2
 
 LBF_N = 4.4482216
+# ASTM D3574 test B1's indenter foot (50 in^2, 8 in diameter) and sample (4 in thick).
+IFD_INDENTER_AREA_M2 = 0.0323
+IFD_SAMPLE_THICKNESS_M = 0.100
+
+
+def ifd_secant_modulus_pa(ifd_25_lbf: float) -> float:
+    """A foam's secant compressive modulus at 25 % strain from its 25 % IFD [Pa]."""
+    return ifd_25_lbf * LBF_N / IFD_INDENTER_AREA_M2 / 0.25
 
 
 @dataclass(frozen=True)
@@ -47,8 +55,6 @@ class PlushContactModel:
     """The stated model of Piglet's contact; every number is in docs/sources.md."""
 
     ifd_25_lbf: float = 15.0
-    indenter_area_m2: float = 0.0323  # ASTM D3574: 50 in^2, 8 in diameter
-    sample_thickness_m: float = 0.100  # ASTM D3574: 4 in
     radius_m: float = 0.052  # Piglet's body sphere (models/piglet.sdf)
     mass_kg: float = 0.15
     # Relative speed of a catch's impact: Piglet crosses the plane at 6-8 m/s.
@@ -59,7 +65,7 @@ class PlushContactModel:
     @property
     def modulus_pa(self) -> float:
         """Secant compressive modulus at 25 % strain [Pa]."""
-        return self.ifd_25_lbf * LBF_N / self.indenter_area_m2 / 0.25
+        return ifd_secant_modulus_pa(self.ifd_25_lbf)
 
     @property
     def winkler_modulus_n_m3(self) -> float:

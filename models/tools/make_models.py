@@ -15,6 +15,8 @@ Geometry: capsules and cylinders that trace the Panda's links, in white and grey
 
 basket.sdf: the 7.5 cm catching basket (a ring of boxes, since SceneGraph has no tube).
 basket_sprung.sdf: the same cup on a sprung rail (ours; robot.basket_mount).
+basket_padded.sdf, basket_sprung_padded.sdf: those cups, deeper by a memory-foam pad
+on their bottom (ours; robot.basket_mount.pad, drake_catch/world/foam_pad.py).
 
 Run `python models/tools/make_models.py` after changing a number here.
 """
@@ -22,7 +24,11 @@ Run `python models/tools/make_models.py` after changing a number here.
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+from drake_catch.world.foam_pad import FoamPadModel  # noqa: E402
 
 # (a, d, alpha) per joint, Franka's DH table (Craig convention); then the flange.
 DH = [
@@ -218,6 +224,47 @@ def _sdf_shape(name: str, pose: tuple, geometry: str, colour: str) -> str:
     )
 
 
+# The padded cups (ours): a memory-foam pad fills the cup's bottom and the wall is taller
+# by its thickness, so the free depth above the pad is the bare cup's. The pad is its
+# own link welded to the cup (Drake filters contact between welded bodies); its
+# collision cylinder reaches down through the cup's bottom, so point contact meets the
+# shell's stiff contact too once an object has pressed through the whole pad.
+PAD = FoamPadModel()
+PAD_COLOUR = "0.55 0.56 0.6 1"
+
+
+def _rim_height_m(pad: FoamPadModel | None) -> float:
+    return BASKET_RIM_HEIGHT_M + (pad.thickness_m if pad else 0.0)
+
+
+def _pad_link(cup_link: str, pad: FoamPadModel) -> str:
+    """The pad as a link welded to `cup_link`, with the foam's contact properties."""
+    zc = BASKET_AXIS_OFFSET_M
+    r, t, m = pad.radius_m, pad.thickness_m, pad.mass_kg
+    contact = (BASKET_CONTACT
+               .replace("stiffness>20000<", f"stiffness>{pad.stiffness_n_m:.6g}<")
+               .replace("dissipation>0<", f"dissipation>{pad.dissipation_s_m:.6g}<"))
+    collision_length = t + BASKET_BOTTOM_M
+    return (
+        '    <link name="basket_pad">\n'
+        f"      <inertial><pose>{BASKET_BOTTOM_M + t / 2:.4f} 0 {zc} 0 0 0</pose>"
+        f"<mass>{m:.6g}</mass><inertia><ixx>{m * r**2 / 2:.6g}</ixx>"
+        f"<iyy>{m * (3 * r**2 + t**2) / 12:.6g}</iyy><izz>{m * (3 * r**2 + t**2) / 12:.6g}</izz>"
+        "<ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n"
+        f'      <visual name="pad_visual"><pose>{BASKET_BOTTOM_M + t / 2:.4f} 0 {zc} 0 '
+        f"{HALF_PI:.9f} 0</pose><geometry><cylinder><radius>{r}</radius><length>{t}</length>"
+        f"</cylinder></geometry><material><diffuse>{PAD_COLOUR}</diffuse></material></visual>\n"
+        f'      <collision name="pad_collision"><pose>{collision_length / 2:.4f} 0 {zc} 0 '
+        f"{HALF_PI:.9f} 0</pose><geometry><cylinder><radius>{r}</radius>"
+        f"<length>{collision_length:.4f}</length></cylinder></geometry>\n{contact}\n"
+        "      </collision>\n"
+        "    </link>\n"
+        '    <joint name="basket_pad_weld" type="fixed">\n'
+        f"      <parent>{cup_link}</parent><child>basket_pad</child>\n"
+        "    </joint>\n"
+    )
+
+
 def _bracket_shapes(stem_back_m: float = 0.0) -> list[str]:
     """The L-bracket's stem on the flange, `stem_back_m` behind the cup's bottom."""
     stem_height = BASKET_AXIS_OFFSET_M + 0.02
@@ -225,7 +272,7 @@ def _bracket_shapes(stem_back_m: float = 0.0) -> list[str]:
                        f"<box><size>0.03 0.05 {stem_height}</size></box>", BRACKET_COLOUR)]
 
 
-def _cup_shapes() -> list[str]:
+def _cup_shapes(rim_height_m: float) -> list[str]:
     """The cup: its bottom against the bracket, a ring of boxes as its wall."""
     outer = BASKET_INNER_RADIUS_M + BASKET_WALL_M
     zc = BASKET_AXIS_OFFSET_M
@@ -235,20 +282,20 @@ def _cup_shapes() -> list[str]:
     ring_radius = BASKET_INNER_RADIUS_M + BASKET_WALL_M / 2
     # Tangential width with 10 % overlap, so the ring has no gaps.
     width = 2 * math.pi * outer / BASKET_SEGMENTS * 1.1
-    x_mid = BASKET_BOTTOM_M + BASKET_RIM_HEIGHT_M / 2
+    x_mid = BASKET_BOTTOM_M + rim_height_m / 2
     for k in range(BASKET_SEGMENTS):
         angle = 2 * math.pi * k / BASKET_SEGMENTS
         pose = (x_mid, ring_radius * math.cos(angle), zc + ring_radius * math.sin(angle),
                 angle - math.pi / 2, 0, 0)
-        box = f"<box><size>{BASKET_RIM_HEIGHT_M} {width:.5f} {BASKET_WALL_M}</size></box>"
+        box = f"<box><size>{rim_height_m:.10g} {width:.5f} {BASKET_WALL_M}</size></box>"
         shapes.append(_sdf_shape(f"rim_{k:02d}", pose, box, BASKET_COLOUR))
     return shapes
 
 
-def _cup_inertial(mass_kg: float) -> str:
+def _cup_inertial(mass_kg: float, rim_height_m: float) -> str:
     """A thin-walled cup of this mass and the basket's size, about its centre."""
     outer = BASKET_INNER_RADIUS_M + BASKET_WALL_M
-    rim_top = BASKET_BOTTOM_M + BASKET_RIM_HEIGHT_M
+    rim_top = BASKET_BOTTOM_M + rim_height_m
     i_axis = mass_kg * outer**2
     i_across = mass_kg * (outer**2 / 2 + rim_top**2 / 12)
     return (f"      <inertial><pose>{rim_top / 2:.4f} 0 {BASKET_AXIS_OFFSET_M} 0 0 0</pose>"
@@ -256,8 +303,8 @@ def _cup_inertial(mass_kg: float) -> str:
             f"<izz>{i_across:.6g}</izz><ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n")
 
 
-def _basket_center_frame() -> str:
-    rim_top = BASKET_BOTTOM_M + BASKET_RIM_HEIGHT_M
+def _basket_center_frame(rim_height_m: float) -> str:
+    rim_top = BASKET_BOTTOM_M + rim_height_m
     return ("    <!-- The centre of the basket's opening: the point the controller steers\n"
             "         onto the interception point. Its z axis is the cup's axis. -->\n"
             f'    <frame name="basket_center" attached_to="basket">'
@@ -269,16 +316,18 @@ _SDF_HEAD = ('<?xml version="1.0"?>\n'
              '<sdf version="1.9">\n')
 
 
-def make_basket_sdf() -> str:
-    """The rigid basket: bracket and cup one link, welded to the flange."""
+def make_basket_sdf(pad: FoamPadModel | None = None) -> str:
+    """The rigid basket: bracket and cup one link, welded to the flange (and the pad)."""
+    rim = _rim_height_m(pad)
     return (
         _SDF_HEAD + '  <model name="basket">\n'
         "    <!-- The link frame is the flange's (panda_link8). -->\n"
         '    <link name="basket">\n'
-        + _cup_inertial(BASKET_MASS_KG)
-        + "".join(_bracket_shapes() + _cup_shapes())
+        + _cup_inertial(BASKET_MASS_KG, rim)
+        + "".join(_bracket_shapes() + _cup_shapes(rim))
         + "    </link>\n"
-        + _basket_center_frame()
+        + (_pad_link("basket", pad) if pad else "")
+        + _basket_center_frame(rim)
         + "  </model>\n</sdf>\n"
     )
 
@@ -300,8 +349,9 @@ def _small_inertial(mass_kg: float, x_m: float, z_m: float) -> str:
             "<ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n")
 
 
-def make_sprung_basket_sdf() -> str:
-    """Bracket (link `basket`, welded to the flange), carriage on the rail, and cup."""
+def make_sprung_basket_sdf(pad: FoamPadModel | None = None) -> str:
+    """Bracket (link `basket`, welded to the flange), carriage on the rail, cup (and pad)."""
+    rim = _rim_height_m(pad)
     bracket_mass = BASKET_MASS_KG - SPRUNG_CARRIAGE_MASS_KG - SPRUNG_CUP_MASS_KG
     return (
         _SDF_HEAD + '  <model name="basket">\n'
@@ -314,17 +364,18 @@ def make_sprung_basket_sdf() -> str:
         + _small_inertial(SPRUNG_CARRIAGE_MASS_KG, 0.0, BASKET_AXIS_OFFSET_M)
         + "    </link>\n"
         '    <link name="basket_cup">\n'
-        + _cup_inertial(SPRUNG_CUP_MASS_KG)
-        + "".join(_cup_shapes())
+        + _cup_inertial(SPRUNG_CUP_MASS_KG, rim)
+        + "".join(_cup_shapes(rim))
         + "    </link>\n"
-        "    <!-- Positive: the carriage pushed into its rail, from the stop at 0. -->\n"
+        + (_pad_link("basket_cup", pad) if pad else "")
+        + "    <!-- Positive: the carriage pushed into its rail, from the stop at 0. -->\n"
         '    <joint name="basket_mount" type="prismatic">\n'
         "      <parent>basket</parent><child>basket_carriage</child>\n"
         "      <axis><xyz>-1 0 0</xyz>"
         f"<limit><lower>0</lower><upper>{SPRUNG_STROKE_M}</upper><effort>0</effort></limit>"
         "</axis>\n"
         "    </joint>\n"
-        + _basket_center_frame()
+        + _basket_center_frame(rim)
         + "  </model>\n</sdf>\n"
     )
 
@@ -332,6 +383,8 @@ def make_sprung_basket_sdf() -> str:
 if __name__ == "__main__":
     models = Path(__file__).resolve().parents[1]
     for name, text in (("panda_arm.urdf", make_urdf()), ("basket.sdf", make_basket_sdf()),
-                       ("basket_sprung.sdf", make_sprung_basket_sdf())):
+                       ("basket_sprung.sdf", make_sprung_basket_sdf()),
+                       ("basket_padded.sdf", make_basket_sdf(PAD)),
+                       ("basket_sprung_padded.sdf", make_sprung_basket_sdf(PAD))):
         (models / name).write_text(text)
         print(f"wrote {models / name}")
