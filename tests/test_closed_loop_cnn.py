@@ -15,16 +15,16 @@ from drake_catch.scenario import load_scenario
 from conftest import simulate_seed, without_robot_safety
 
 CNN_SEEDS = range(10)
-# Measured on CNN_SEEDS (tuning block) with drake-catch 0.5.0: catches, and the median
-# final-estimate error [m]. Each test asserts at most two catches fewer and at most a
-# quarter more error. These seeds are not the README's throws; its rates are the
-# held-out reports under examples/results/. cnn+ballistic (1 catch, 0.3431 m) is left to
-# the CLI test below and the held-out reports: with one catch only its error bound could
-# fail here, for a minute of the suite.
-# cnn_mask+cnn (our segmenting localiser, drake-catch 0.10.0): 9 catches, 0.0654 m.
-# cnn+cnn with the paper's localiser as retrained in 0.11.0: 8 catches, 0.0797 m (the
-# earlier weights: 6, 0.0927 m).
-MEASURED = {"colour+cnn": (6, 0.0655), "cnn+cnn": (8, 0.0797), "cnn_mask+cnn": (9, 0.0654)}
+# Measured on CNN_SEEDS (tuning block): catches, and the median final-estimate error
+# [m]. Each test asserts at most two catches fewer and at most a quarter more error.
+# These seeds are not the README's throws; its rates are the held-out reports under
+# examples/results/. cnn+cnn with the paper's localiser as retrained in 0.11.0: 8
+# catches, 0.0797 m (the earlier weights: 6, 0.0927 m). Left to the CLI test below and
+# the held-out reports, for two to three minutes of the suite each: cnn+ballistic (1
+# catch, 0.3431 m: only its error bound could fail here), colour+cnn (0.5.0: 6, 0.0655 m;
+# its predictor runs in cnn+cnn here) and cnn_mask+cnn (0.10.0: 9, 0.0654 m; its
+# localiser runs with the long predictor here).
+MEASURED = {"cnn+cnn": (8, 0.0797)}
 
 
 # Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.

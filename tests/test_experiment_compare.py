@@ -29,8 +29,10 @@ def earlier_run(tmp_path_factory):
 def compare(out, reuse, scenario_dir, *extra):
     safety_off = scenario_dir / "safety_off.yaml"
     safety_off.write_text(SAFETY_OFF)
+    # One worker: the earlier run's two cover the process pool, and each worker costs a
+    # Python start with drake and torch imported.
     return run_cli("experiment", "compare", "--out", str(out), "--throws", "1",
-                   "--first-seed", "1000", "--workers", "2",
+                   "--first-seed", "1000", "--workers", "1",
                    "--entry", "oracle", "oracle", "default",
                    "--entry", "oracle, safety off", "oracle", str(safety_off),
                    "--reuse", str(reuse), "--verify", "1", *extra)
@@ -80,7 +82,7 @@ def test_a_later_comparison_reuses_an_earlier_comparisons_entries(earlier_run, t
     safety_off = tmp_path / "safety_off.yaml"
     later = tmp_path / "later"
     result = run_cli("experiment", "compare", "--out", str(later), "--throws", "1",
-                     "--first-seed", "1000", "--workers", "2",
+                     "--first-seed", "1000", "--workers", "1",
                      "--entry", "plain", "oracle", "default",
                      "--entry", "no safety", "oracle", str(safety_off),
                      "--reuse", str(first), "--verify", "1")

@@ -3,6 +3,7 @@ scenario's object presets, and each object seen by the colour filter and the rad
 
 import colorsys
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -124,6 +125,20 @@ def test_the_colour_filter_tracks_each_object_and_the_oracle_reaches_it(name, ou
     oracle_cell = build_cell(oracle)
     result = oracle_cell.simulate(throw_for_seed(oracle_cell, 1001)).outcome
     assert result.miss_distance_m < 0.03 and result.outcome == outcome
+
+
+PADDED_BASKET = Path(__file__).resolve().parents[1] / "examples/results/padded_basket.yaml"
+
+
+def test_the_padded_cup_keeps_the_tennis_ball_the_bare_cup_returns():
+    """Seed 1001 again (the bare cup returned it, above), in padded_basket.yaml's cup and
+    with Franka's safety layer on: the pad keeps it and the arm's reflex never fires."""
+    scenario = Scenario.for_object("tennis_ball")
+    scenario.robot.basket_mount = load_scenario(PADDED_BASKET).robot.basket_mount
+    cell = build_cell(scenario)
+    result = cell.simulate(throw_for_seed(cell, 1001)).outcome
+    assert result.outcome == "caught" and result.safety_violation is None
+    assert max(result.peak_external_wrench[:3]) < 40.0  # the ROS 2 driver's reflex force
 
 
 # One strip 10 cm long and 6 cm wide, 2 cm above the centre of mass, and one 10 cm long
