@@ -192,7 +192,8 @@ def test_the_example_script_throws_every_object():
     import sys
     from pathlib import Path
     example = Path(__file__).resolve().parents[1] / "examples" / "throw_other_objects.py"
-    result = subprocess.run([sys.executable, str(example), "--seed", "1001"],
+    # --padded: the padded cup's path; the bare cup's is the scenario's default.
+    result = subprocess.run([sys.executable, str(example), "--seed", "1001", "--padded"],
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     lines = result.stdout.strip().splitlines()

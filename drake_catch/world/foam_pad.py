@@ -29,6 +29,7 @@ as well, as it would meet the cup's bottom.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -78,7 +79,7 @@ class FoamPadModel:
         """Test H's rebound speed over impact speed."""
         return math.sqrt(self.ball_rebound)
 
-    @property
+    @functools.cached_property  # a root search over integrated impacts: once
     def dissipation_s_m(self) -> float:
         """Hunt-Crossley d whose rebound in test H has the foam's restitution [s/m]."""
         return dissipation_for_restitution(self.stiffness_n_m, self.test_ball_mass_kg,
