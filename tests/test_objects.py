@@ -22,7 +22,8 @@ from tests.conftest import throw_for_seed, without_robot_safety
 PUBLISHED = {"tennis_ball": ((0.0560, 0.0594), (0.0327, 0.0343)),
              "foam_ball": ((0.0050, 0.0080), (0.0345, 0.0355))}
 SCENE_COLOURS = {"skin": (0.90, 0.66, 0.60), "shirt": (0.22, 0.33, 0.58),
-                 "trousers": (0.28, 0.28, 0.31), "floor": (0.42, 0.43, 0.45)}
+                 "trousers": (0.28, 0.28, 0.31), "floor": (0.42, 0.43, 0.45),
+                 "foam pad": (0.55, 0.56, 0.6)}  # models/basket_padded.sdf
 
 
 def _model(name):
