@@ -208,3 +208,14 @@ $DC experiment compare --out all_pipelines_0.13 --throws 200 \
 $DC experiment sweep --out objects_0.13 --param throw.object \
     --values piglet tennis_ball foam_ball bottle --pipelines oracle colour+ekf --throws 50 \
     --playbacks 1
+# Issue 12, after 0.13.0 (version string 0.13.0, commit 598448f on): the padded cup
+# (padded_basket.yaml) for the objects the bare cup loses; the tennis ball with its own
+# segmenter and the Piglet-trained paper predictor in the same cup.
+$DC experiment sweep --out objects_padded_0.14 --scenario padded_basket.yaml \
+    --param throw.object --values piglet foam_ball bottle --pipelines oracle colour+ekf \
+    --throws 50 --playbacks 1 --workers 2
+$DC experiment compare --out tennis_ball_padded_0.14 --throws 50 \
+    --entry oracle oracle tennis_ball_padded.yaml \
+    --entry colour+ekf colour+ekf tennis_ball_padded.yaml \
+    --entry cnn_mask+ekf cnn_mask+ekf tennis_ball_padded.yaml \
+    --entry colour+cnn colour+cnn tennis_ball_padded.yaml --workers 2
