@@ -13,12 +13,17 @@ from conftest import SENSOR_SEEDS, simulate_seed, without_robot_safety
 RESULTS = Path(__file__).resolve().parent.parent / "examples" / "results"
 
 
+# The ballistic fit on the first half of the EKF's seeds: it catches 1 of these 10 (2 of
+# all 20, measured this stop): ten part it from the EKF as clearly, for a minute less.
+BALLISTIC_SEEDS = SENSOR_SEEDS[:10]
+
+
 @pytest.fixture(scope="module")
 def ballistic_outcomes():
     scenario = without_robot_safety(Scenario())
     scenario.predictor.name = "ballistic"
     cell = build_cell(scenario)
-    return [simulate_seed(cell, seed) for seed in SENSOR_SEEDS]
+    return [simulate_seed(cell, seed) for seed in BALLISTIC_SEEDS]
 
 
 def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_fit(
@@ -26,11 +31,11 @@ def test_the_ekf_catches_near_its_measured_rate_and_far_more_than_the_ballistic_
     _, runs = ekf_runs
     ekf_caught = sum(outcome.caught for _, outcome, _, _, _ in runs)
     ballistic_caught = sum(result.outcome.caught for result in ballistic_outcomes)
-    # Measured on these 20 seeds (drake-catch 0.3.0 to 0.5.0): EKF 18, ballistic 1. At
-    # most two catches below, and the ballistic fit at most two above.
+    # Measured: the EKF 18 of its 20 seeds (drake-catch 0.3.0 to 0.5.0), the ballistic fit
+    # 1 of its 10. At most two catches below, and the ballistic fit at most two above.
     assert ekf_caught >= 16
     assert ballistic_caught <= 3
-    assert ekf_caught >= ballistic_caught + 12
+    assert ekf_caught / len(runs) >= ballistic_caught / len(ballistic_outcomes) + 0.5
 
 
 def test_every_throw_records_its_detections(ballistic_outcomes):

@@ -111,7 +111,7 @@ def test_records_of_a_default_that_changed_since_are_not_reused(tmp_path):
     rigid.write_text("robot:\n  basket_mount:\n    kind: rigid\n")
     old = tmp_path / "old"
     result = run_cli("experiment", "catch-rate", "--out", str(old), "--throws", "1",
-                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "2",
+                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "1",
                      "--playbacks", "0", "--scenario", str(rigid))
     assert result.returncode == 0, result.stderr
     manifest = json.loads((old / "experiment.json").read_text())
