@@ -89,16 +89,21 @@ class AerodynamicsConfig:
 FRANKA_MAX_ACCELERATION_M_S2 = 13.0
 # The sprung basket's cup and carriage, as in models/basket_sprung.sdf [kg].
 SPRUNG_MOVING_MASS_KG = 0.2
-# The preload must hold them at the stop against their weight and Franka's 13 m/s^2 [N].
-MIN_MOUNT_PRELOAD_N = SPRUNG_MOVING_MASS_KG * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
 
 
 def sprung_moving_mass_kg(pad: str) -> float:
     """The sprung cup and carriage, with the pad if there is one [kg]."""
     if pad == "none":
         return SPRUNG_MOVING_MASS_KG
-    from drake_catch.world.foam_pad import FoamPadModel
-    return SPRUNG_MOVING_MASS_KG + FoamPadModel().mass_kg
+    from drake_catch.world.foam_pad import MEMORY_FOAM  # scipy: only when padded
+    return SPRUNG_MOVING_MASS_KG + MEMORY_FOAM.mass_kg
+
+
+def min_mount_preload_n(pad: str) -> float:
+    """The preload that holds the cup at its stop against its weight and Franka's 13 m/s^2."""
+    return sprung_moving_mass_kg(pad) * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
+
+
 BASKET_MOUNTS = ("rigid", "sprung")
 BASKET_PADS = ("none", "memory_foam")
 
@@ -817,8 +822,7 @@ def _validate_basket_mount(mount: BasketMountConfig, where: str) -> None:
              f"{key}.rebound_damping_n_s_per_m",
              f"at least {key}.damping_n_s_per_m ({mount.damping_n_s_per_m})",
              mount.rebound_damping_n_s_per_m)
-    moving_kg = sprung_moving_mass_kg(mount.pad)
-    least_n = moving_kg * (GRAVITY_M_S2 + FRANKA_MAX_ACCELERATION_M_S2)
+    moving_kg, least_n = sprung_moving_mass_kg(mount.pad), min_mount_preload_n(mount.pad)
     _require(mount.kind != "sprung" or (math.isfinite(mount.preload_n)
                                         and mount.preload_n >= least_n), where,
              f"{key}.preload_n", f"at least {least_n:.2f} N (the "

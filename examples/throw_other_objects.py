@@ -26,10 +26,10 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1000)  # tuning block
     parser.add_argument("--padded", action="store_true", help="the padded cup")
     args = parser.parse_args()
-    padded = load_scenario(PADDED_BASKET).robot.basket_mount
+    padded = load_scenario(PADDED_BASKET).robot.basket_mount if args.padded else None
     for name in OBJECTS:
         scenario = Scenario.for_object(name)
-        if args.padded:
+        if padded is not None:
             scenario.robot.basket_mount = padded
         scenario.predictor.name = "ekf"
         cell = build_cell(scenario)

@@ -5,18 +5,18 @@ import re
 
 import pytest
 from scipy.integrate import quad
-from test_plush_contact import drop_onto_basket
+from test_plush_contact import collision_contact, drop_onto_basket
 
 from drake_catch.control.home_pose import make_robot_plant
 from drake_catch.scenario import ScenarioError, load_scenario
 from drake_catch.world.foam_pad import FoamPadModel
-from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDFS
-from drake_catch.world.plush_contact import hunt_crossley_impact
+from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDFS, MODELS_DIR
+from drake_catch.world.plush_contact import combined_pair, hunt_crossley_impact
 
 PAD = FoamPadModel()
 PADDED_SDF = BASKET_SDFS["rigid", True]
 TENNIS_BALL_MASS_KG = 0.057
-TENNIS_BALL_CONTACT = (20000.0, 0.0)  # models/tennis_ball.sdf
+TENNIS_BALL_SDF = MODELS_DIR / "tennis_ball.sdf"
 
 
 def test_the_pads_spring_stores_the_winkler_beds_energy_at_full_compression():
@@ -48,20 +48,13 @@ def test_hunt_crossley_restitution_depends_only_on_dissipation_times_speed(mass_
     assert other.restitution == pytest.approx(reference.restitution, abs=1e-6)
 
 
-def _contact(sdf_text: str, collision: str) -> tuple[float, float]:
-    block = re.search(rf'<collision name="{collision}".*?</collision>', sdf_text, re.S).group(0)
-    k = float(re.search(r"<drake:point_contact_stiffness>([\d.e+-]+)<", block).group(1))
-    d = float(re.search(r"<drake:hunt_crossley_dissipation>([\d.e+-]+)<", block).group(1))
-    return k, d
-
-
 @pytest.mark.parametrize("kind", ["rigid", "sprung"])
 def test_both_padded_cups_carry_the_models_pad(kind):
-    text = BASKET_SDFS[kind, True].read_text()
-    assert _contact(text, "pad_collision") == (
+    path = BASKET_SDFS[kind, True]
+    assert collision_contact(path, "pad_collision") == (
         pytest.approx(PAD.stiffness_n_m, rel=1e-5), pytest.approx(PAD.dissipation_s_m, rel=1e-5))
-    assert re.search(r"<mass>([\d.]+)</mass>", text.split('name="basket_pad"')[1]).group(1) \
-        == f"{PAD.mass_kg:.6g}"
+    pad_link = path.read_text().split('name="basket_pad"')[1]
+    assert re.search(r"<mass>([\d.]+)</mass>", pad_link).group(1) == f"{PAD.mass_kg:.6g}"
 
 
 def test_the_pad_moves_the_basket_centre_out_by_its_thickness():
@@ -75,16 +68,11 @@ def test_the_pad_moves_the_basket_centre_out_by_its_thickness():
     assert offset == pytest.approx([PAD.thickness_m, 0.0, 0.0], abs=1e-9)
 
 
-def _pair(own: tuple[float, float], other: tuple[float, float]) -> tuple[float, float]:
-    """Drake's combination of two geometries' point contact (in series)."""
-    (k1, d1), (k2, d2) = own, other
-    return k1 * k2 / (k1 + k2), (k2 * d1 + k1 * d2) / (k1 + k2)
-
-
 @pytest.mark.parametrize("speed_m_s", [3.0, 6.0])
 def test_a_tennis_ball_dropped_onto_the_pad_rebounds_as_the_model_says(speed_m_s):
     rebound, compression = drop_onto_basket(speed_m_s, "tennis_ball", PADDED_SDF)
-    k, d = _pair((PAD.stiffness_n_m, PAD.dissipation_s_m), TENNIS_BALL_CONTACT)
+    k, d = combined_pair(PAD.stiffness_n_m, PAD.dissipation_s_m,
+                         *collision_contact(TENNIS_BALL_SDF, "ball_collision"))
     model = hunt_crossley_impact(k, d, TENNIS_BALL_MASS_KG, speed_m_s)
     assert rebound == pytest.approx(model.restitution, abs=0.03)
     assert compression == pytest.approx(model.max_compression_m, rel=0.1)

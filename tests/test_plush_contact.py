@@ -68,7 +68,8 @@ def test_undamped_impact_rebounds_fully_and_the_stated_drop_rebounds_at_0_15():
         dissipation_for_restitution(k, 0.15, 4.0, 1.2)
 
 
-def _contact(path, geometry: str) -> tuple[float, float]:
+def collision_contact(path, geometry: str) -> tuple[float, float]:
+    """A model file's point-contact stiffness and dissipation of one collision geometry."""
     text = path.read_text()
     block = text[text.index(f'<collision name="{geometry}"'):]
     k = float(re.search(r"<drake:point_contact_stiffness>([\d.e+]+)<", block).group(1))
@@ -77,10 +78,10 @@ def _contact(path, geometry: str) -> tuple[float, float]:
 
 
 def test_the_model_files_give_the_pair_the_model_asks_for():
-    k_basket, d_basket = _contact(BASKET_SDF, "bottom_collision")
+    k_basket, d_basket = collision_contact(BASKET_SDF, "bottom_collision")
     assert d_basket == 0.0
     for geometry in ("body_collision", "head_collision"):
-        k, d = combined_pair(*_contact(PIGLET_SDF, geometry), k_basket, d_basket)
+        k, d = combined_pair(*collision_contact(PIGLET_SDF, geometry), k_basket, d_basket)
         assert k == pytest.approx(MODEL.stiffness_n_m, rel=1e-3)
         assert d == pytest.approx(MODEL.dissipation_s_m, rel=1e-3)
     k_own, d_own = own_values_for_pair(MODEL.stiffness_n_m, MODEL.dissipation_s_m,

@@ -65,12 +65,6 @@ class FoamPadModel:
         return 2.0 / 3.0 * math.pi * self.modulus_pa * self.reference_radius_m
 
     @property
-    def winkler_energy_j(self) -> float:
-        """What the reference sphere stores pressed through the whole pad [J]."""
-        winkler = self.modulus_pa / self.thickness_m
-        return math.pi * winkler * self.reference_radius_m * self.thickness_m ** 3 / 3.0
-
-    @property
     def test_speed_m_s(self) -> float:
         return math.sqrt(2.0 * GRAVITY_M_S2 * self.test_drop_height_m)
 
@@ -88,3 +82,7 @@ class FoamPadModel:
     @property
     def mass_kg(self) -> float:
         return self.density_kg_m3 * math.pi * self.radius_m ** 2 * self.thickness_m
+
+
+# The pad `robot.basket_mount.pad: memory_foam` names: the model files' and the mount's.
+MEMORY_FOAM = FoamPadModel()

@@ -18,17 +18,16 @@ basket_sprung.sdf: the same cup on a sprung rail (ours; robot.basket_mount).
 basket_padded.sdf, basket_sprung_padded.sdf: those cups, deeper by a memory-foam pad
 on their bottom (ours; robot.basket_mount.pad, drake_catch/world/foam_pad.py).
 
-Run `python models/tools/make_models.py` after changing a number here.
+Run `.venv/bin/python models/tools/make_models.py` (it imports drake_catch for the pad's
+model) after changing a number here.
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from drake_catch.world.foam_pad import FoamPadModel  # noqa: E402
+from drake_catch.world.foam_pad import MEMORY_FOAM, FoamPadModel
 
 # (a, d, alpha) per joint, Franka's DH table (Craig convention); then the flange.
 DH = [
@@ -204,13 +203,20 @@ BASKET_SEGMENTS = 20
 BASKET_MASS_KG = 0.3
 BASKET_COLOUR = "0.16 0.17 0.2 1"
 BRACKET_COLOUR = "0.35 0.36 0.38 1"
-BASKET_CONTACT = """        <drake:proximity_properties>
-          <drake:point_contact_stiffness>20000</drake:point_contact_stiffness>
-          <drake:hunt_crossley_dissipation>0</drake:hunt_crossley_dissipation>
+
+
+def _proximity(stiffness: str = "20000", dissipation: str = "0") -> str:
+    """The cup's contact properties: the rigid shell's unless given (the pad's)."""
+    return f"""        <drake:proximity_properties>
+          <drake:point_contact_stiffness>{stiffness}</drake:point_contact_stiffness>
+          <drake:hunt_crossley_dissipation>{dissipation}</drake:hunt_crossley_dissipation>
           <drake:relaxation_time>0.02</drake:relaxation_time>
           <drake:mu_dynamic>0.9</drake:mu_dynamic>
           <drake:mu_static>1.0</drake:mu_static>
         </drake:proximity_properties>"""
+
+
+BASKET_CONTACT = _proximity()
 
 
 def _sdf_shape(name: str, pose: tuple, geometry: str, colour: str) -> str:
@@ -229,7 +235,7 @@ def _sdf_shape(name: str, pose: tuple, geometry: str, colour: str) -> str:
 # own link welded to the cup (Drake filters contact between welded bodies); its
 # collision cylinder reaches down through the cup's bottom, so point contact meets the
 # shell's stiff contact too once an object has pressed through the whole pad.
-PAD = FoamPadModel()
+PAD = MEMORY_FOAM
 PAD_COLOUR = "0.55 0.56 0.6 1"
 
 
@@ -241,15 +247,14 @@ def _pad_link(cup_link: str, pad: FoamPadModel) -> str:
     """The pad as a link welded to `cup_link`, with the foam's contact properties."""
     zc = BASKET_AXIS_OFFSET_M
     r, t, m = pad.radius_m, pad.thickness_m, pad.mass_kg
-    contact = (BASKET_CONTACT
-               .replace("stiffness>20000<", f"stiffness>{pad.stiffness_n_m:.6g}<")
-               .replace("dissipation>0<", f"dissipation>{pad.dissipation_s_m:.6g}<"))
+    contact = _proximity(f"{pad.stiffness_n_m:.6g}", f"{pad.dissipation_s_m:.6g}")
     collision_length = t + BASKET_BOTTOM_M
+    i_across = m * (3 * r**2 + t**2) / 12
     return (
         '    <link name="basket_pad">\n'
         f"      <inertial><pose>{BASKET_BOTTOM_M + t / 2:.4f} 0 {zc} 0 0 0</pose>"
         f"<mass>{m:.6g}</mass><inertia><ixx>{m * r**2 / 2:.6g}</ixx>"
-        f"<iyy>{m * (3 * r**2 + t**2) / 12:.6g}</iyy><izz>{m * (3 * r**2 + t**2) / 12:.6g}</izz>"
+        f"<iyy>{i_across:.6g}</iyy><izz>{i_across:.6g}</izz>"
         "<ixy>0</ixy><ixz>0</ixz><iyz>0</iyz></inertia></inertial>\n"
         f'      <visual name="pad_visual"><pose>{BASKET_BOTTOM_M + t / 2:.4f} 0 {zc} 0 '
         f"{HALF_PI:.9f} 0</pose><geometry><cylinder><radius>{r}</radius><length>{t}</length>"
