@@ -28,6 +28,13 @@ CARDS_DATASETS = {"cnn_predictor.pt": "colour tracks (seed 1)",
                   "cnn_predictor_long.pt": "cnn_mask tracks (seed 21)"}
 
 
+def tracks_label(dataset: dict) -> str:
+    """'colour tracks (seed 1)', with the object named when it is not Piglet."""
+    thrown = dataset.get("object", "piglet")
+    of = "" if thrown == "piglet" else f"{thrown} "
+    return f"{dataset.get('localizer', '?')} {of}tracks (seed {dataset.get('seed')})"
+
+
 def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
     """{"datasets": [...], "predictors": [...], "results": [[metrics per dataset] per weights]}."""
     min_points = PredictorConfig().min_points
@@ -40,8 +47,7 @@ def evaluate(datasets: list[Path], weights: list[Path]) -> dict:
         model, metadata = load_weights(path, "predictor")
         window = int(metadata.get("window", 10))
         # Weights before 0.12.0 do not name their datasets (their cards do).
-        trained_on = [f"{d.get('localizer', '?')} tracks (seed {d.get('seed')})"
-                      for d in metadata.get("datasets", [])]
+        trained_on = [tracks_label(d) for d in metadata.get("datasets", [])]
         trained_on = " + ".join(trained_on) or CARDS_DATASETS.get(path.name, "not recorded")
         predictors.append({"weights": path.name, "window": window, "trained_on": trained_on})
         row = []
@@ -58,8 +64,8 @@ def markdown(report: dict) -> str:
     def cm(value) -> str:
         return "n/a" if value is None else f"{100 * value:.1f}"
 
-    heads = [f"{d['localizer']} tracks (seed {d['seed']})" for d in report["datasets"]]
-    lines = ["Median intercept error on each dataset's 40 test throws, cm: all prefixes /"
+    heads = [tracks_label(d) for d in report["datasets"]]
+    lines = ["Median intercept error on each dataset's test throws, cm: all prefixes /"
              " 300 ms before the crossing / last prefix.", "",
              "| predictor | trained on | " + " | ".join(heads) + " |",
              "|---|---|" + "---|" * len(heads)]

@@ -254,6 +254,10 @@ OBJECT_SEGMENTERS = {
         "it shared the 2 cores with an experiment, then with the test suite, for all of its"
         " 40 minutes, so the time limit stopped it at about half the epochs it would have"
         " had alone"),
+    "cnn_mask_localizer_foam_ball.pt": (
+        "the foam ball", "examples/results/foam_ball.yaml",
+        "12.5 minutes with 1 worker, sharing the cores with a trajectory dataset's two",
+        "FOAM_SHARED"),
 }
 
 
@@ -443,6 +447,38 @@ TRACKS_PREDICTORS = {
         " localiser's (`cnn_localizer.pt`), so that one network serves behind either. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_mix.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/mix_long_predictor.yaml`)."),
+    "cnn_predictor_tennis_ball.pt": (
+        "the paper's predictor retrained on tennis-ball tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on tracks of thrown tennis balls that our cnn_mask localiser with the tennis-ball"
+        " segmenter (`cnn_mask_localizer_tennis_ball.pt`) produces in the loop: the Piglet-trained"
+        " predictor does not carry over to the ball's lower drag (k = 0.020 against Piglet's"
+        " 0.060 1/m; colour + CNN caught 27 of 100 held-out tennis balls in the padded cup,"
+        " `examples/results/tennis_ball_padded_0.14`). With the segmenter it makes the paper's"
+        " two-network pipeline for the tennis ball. Select it with `predictor.cnn_weights:"
+        " models/cnn_predictor_tennis_ball.pt` (`examples/results/tennis_ball_padded_cnn.yaml`)."),
+    "cnn_predictor_long_tennis_ball.pt": (
+        "our long-window predictor retrained on tennis-ball tracks",
+        "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
+        " network with a 30-point window and standardised inputs), trained on tracks of thrown"
+        " tennis balls that our cnn_mask localiser with the tennis-ball segmenter"
+        " (`cnn_mask_localizer_tennis_ball.pt`) produces in the loop. Select it with"
+        " `predictor.cnn_weights: models/cnn_predictor_long_tennis_ball.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/tennis_ball_padded_long_cnn.yaml`)."),
+}
+
+
+# What was looked into after training (weights -> lines for the card's Training section).
+TRACKS_PREDICTOR_NOTES = {
+    "cnn_predictor_tennis_ball.pt": [
+        "- Its validation loss was still falling when the 800 epochs ran out (best at epoch"
+        " 772); the paper's recipe was kept, not lengthened.",
+        "- Its last-prefix error (6.6 cm) is larger than 300 ms before the crossing (1.6 cm):"
+        " the test tracks end a median 0.19 s before the crossing, all 40 on a radar point"
+        " (median error by lead time: 2.2 cm at 0.3-0.5 s, 2.6 cm at 0.2-0.3 s, 3.7 cm at"
+        " 0.1-0.2 s). That the ten-point window follows the noisier radar point is a guess,"
+        " not tested.",
+    ],
 }
 
 
@@ -451,7 +487,11 @@ DATASET_MINUTES = {
     1: "about 33 minutes with 2 workers: 34 s a shard of 8 throws, timed on the last 16 of"
        " its 58 shards; the first 42 were made while other jobs shared the cores",
     31: "50 minutes with 2 workers, sharing the 2 cores with another generation",
+    41: "39 minutes with 2 workers; for 13 of them a localisation dataset's worker shared"
+        " the 2 cores",
 }
+# The scenario a dataset was made with, where it was not the default one (by seed).
+DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml"}
 
 
 def tracks_predictor_card(report: dict, weights: str) -> str:
@@ -462,11 +502,16 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
     for i, d in enumerate(datasets):
         splits = d["splits"]
         folder = "DIR" if len(datasets) == 1 else f"DIR{i + 1}"
+        scenario = DATASET_SCENARIOS.get(d["seed"])
+        thrown = d.get("object", "piglet").replace("_", " ")
         data_lines.append(
             f"- `drake-catch dataset trajectories --out {folder} --localizer {d['localizer']}"
-            f" --seed {d['seed']} --workers 2`: {splits['train']} / {splits['validation']} /"
-            f" {splits['test']} throws from 4.5-7 m, each simulated in the full cell with the"
-            f" {d['localizer']} localiser, the radar filter and the track, the arm on the oracle"
+            f" --seed {d['seed']} --workers 2"
+            + (f" --scenario {scenario}" if scenario else "")
+            + f"`: {splits['train']} / {splits['validation']} / {splits['test']} throws of"
+            f" {'the ' + thrown if thrown != 'piglet' else 'Piglet'} from 4.5-7 m, each"
+            f" simulated in the full cell with the {d['localizer']} localiser, the radar filter"
+            " and the track, the arm on the oracle"
             + (f" ({DATASET_MINUTES[d['seed']]})." if d["seed"] in DATASET_MINUTES else "."))
     lines = [
         f"# Model card: {title} (`{weights}`)",
@@ -489,6 +534,7 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
            " kept falling (on the shifted copies too, which keep it above the validation"
            " loss): what it learns after that does not carry over to unseen throws."]
           if s["best_epoch"] <= 3 else []),
+        *TRACKS_PREDICTOR_NOTES.get(weights, []),
         f"- The learning curve: `{weights[:-3]}.png`; everything measured: `{weights[:-3]}.json`.",
         "",
         f"## Test metrics (the test throws of its dataset{'s' if len(datasets) > 1 else ''},"
@@ -496,18 +542,24 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         "",
         *_predictor_table(t),
     ]
-    cross = MODELS / "predictor_cross_evaluation.md"
+    thrown = s.get("object", "piglet")
+    cross = MODELS / ("predictor_cross_evaluation.md" if thrown == "piglet"
+                      else f"predictor_cross_evaluation_{thrown}.md")
     if cross.is_file():
-        lines += ["", "## Every predictor on every dataset's test throws"
-                  " (`benchmarks/predictor_cross_evaluation.py`, `predictor_cross_evaluation.md`)",
+        where = ("every dataset's test throws" if thrown == "piglet"
+                 else f"the {thrown.replace('_', ' ')} dataset's test throws")
+        lines += ["", f"## Every predictor on {where}"
+                  f" (`benchmarks/predictor_cross_evaluation.py`, `{cross.name}`)",
                   "", *cross.read_text().strip().splitlines()]
     lines += [
         "",
         "## Limits",
         "",
-        "- Trained on tracks of the default sensors and mounting, the arm on the oracle (the"
-        " loop's camera sees the arm where the oracle puts it); 4.5-7 m throws aimed near the"
-        " basket's home.",
+        ("- Trained on tracks of the default sensors and mounting" if thrown == "piglet" else
+         f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in the"
+         " padded cup's scenario")
+        + ", the arm on the oracle (the loop's camera sees the arm where the oracle puts it);"
+        " 4.5-7 m throws aimed near the basket's home.",
         "",
     ]
     return "\n".join(lines)
