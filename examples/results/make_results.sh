@@ -219,3 +219,17 @@ $DC experiment compare --out tennis_ball_padded_0.14 --throws 50 \
     --entry colour+ekf colour+ekf tennis_ball_padded.yaml \
     --entry cnn_mask+ekf cnn_mask+ekf tennis_ball_padded.yaml \
     --entry colour+cnn colour+cnn tennis_ball_padded.yaml --workers 2
+# The tennis ball's own CNN predictors (models/cnn_predictor_tennis_ball.md,
+# cnn_predictor_long_tennis_ball.md; trained on the tracks of
+#   drake-catch dataset trajectories --out DIR --localizer cnn_mask --seed 41 --workers 2 \
+#       --scenario examples/results/tennis_ball_padded.yaml),
+# with its segmenter: both of the paper's networks retrained for the ball. The other
+# four entries are taken from tennis_ball_padded_0.14.
+$DC experiment compare --out tennis_ball_cnn_0.14 --throws 50 \
+    --entry oracle oracle tennis_ball_padded.yaml \
+    --entry colour+ekf colour+ekf tennis_ball_padded.yaml \
+    --entry cnn_mask+ekf cnn_mask+ekf tennis_ball_padded.yaml \
+    --entry colour+cnn_piglet colour+cnn tennis_ball_padded.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn tennis_ball_padded_cnn.yaml \
+    --entry cnn_mask+cnn_long cnn_mask+cnn tennis_ball_padded_long_cnn.yaml \
+    --reuse tennis_ball_padded_0.14 --workers 2
