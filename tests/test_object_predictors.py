@@ -1,0 +1,99 @@
+"""The CNN predictors retrained on tennis-ball tracks, on tennis-ball throws they never saw.
+
+A few throws of the tennis ball in the padded cup (dataset seed 7, a tuning seed; the
+shipped tennis-ball predictors were trained on dataset seed 41), tracked by the colour
+filter and the radar. Each predictor answers every prefix of every track; the truth is
+each throw's drag flight from its release, checked here against an independent
+integration with the ball's published numbers. The Piglet-trained predictors learnt three
+times the ball's drag and put the crossing too low; the retrained ones must not.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drake_catch.cli import main
+from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
+from drake_catch.learning.evaluation import predictor_outputs
+from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.trajectory_data import prefix_samples
+from drake_catch.networks.weights import MODELS_DIR, load_weights
+from drake_catch.scenario import PredictorConfig
+
+SCENARIO = Path(__file__).resolve().parents[1] / "examples" / "results" / "tennis_ball_padded.yaml"
+THROWS = 6
+# The tennis ball's published numbers (docs/sources.md: ITF 57 g and 6.7 cm, Cd 0.55 from
+# Mehta and Pallis), air at 1.2 kg/m^3: k = rho Cd A / (2 m).
+TENNIS_K_PER_M = 1.2 * 0.55 * np.pi * 0.0335**2 / (2 * 0.057)
+# Each retrained predictor beside the Piglet-trained one of the same design, and what it
+# measured on these 6 throws (colour-filter tracks; it was trained on cnn_mask ones): the
+# median error of the prefixes 0.2-0.5 s before the crossing, where the arm acts.
+PAIRS = {"cnn_predictor_tennis_ball.pt": ("cnn_predictor.pt", 0.020),
+         "cnn_predictor_long_tennis_ball.pt": ("cnn_predictor_long.pt", 0.029)}
+# The Piglet-trained ones there: 6.3 cm (window 10) and 12.3 cm (window 30).
+
+
+@pytest.fixture(scope="module")
+def tennis_tracks(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tennis_tracks")
+    assert main(["dataset", "trajectories", "--out", str(folder), "--throws", str(THROWS),
+                 "--seed", "7", "--scenario", str(SCENARIO), "--quiet"]) == 0
+    assert read_manifest(folder)["config"]["object"] == "tennis_ball"
+    parts = [load_split(folder, split, "trajectories") for split in ("train", "validation",
+                                                                     "test")]
+    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+
+def _errors(weights: str, tracks: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(X, Y) errors [m] of every prefix, and which prefixes end 0.2-0.5 s before the crossing."""
+    model, metadata = load_weights(MODELS_DIR / weights, "predictor")
+    samples = prefix_samples(tracks["points"], tracks["length"], tracks["intercept_xy_m"],
+                             tracks["arrival_time_s"], PredictorConfig().min_points,
+                             int(metadata.get("window", 10)))
+    errors = predictor_outputs(model, metadata, samples.inputs) - samples.targets
+    return errors, (samples.lead_time_s >= 0.2) & (samples.lead_time_s < 0.5)
+
+
+def _euler_crossing(state, k, h=1e-5):
+    """Semi-implicit Euler with a tiny step, independent of the package's RK4."""
+    p, v = np.array(state[:3], float), np.array(state[3:], float)
+    while True:
+        v = v + h * (-k * np.linalg.norm(v) * v - np.array([0.0, GRAVITY_M_S2, 0.0]))
+        p_next = p + h * v
+        if p_next[2] <= INTERCEPTION_PLANE_Z_M:
+            w = (p[2] - INTERCEPTION_PLANE_Z_M) / (p[2] - p_next[2])
+            return p + w * (p_next - p)
+        p = p_next
+
+
+def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_tracks):
+    assert len(tennis_tracks["length"]) == THROWS
+    for state, xy in zip(tennis_tracks["release_state"], tennis_tracks["intercept_xy_m"]):
+        np.testing.assert_allclose(xy, _euler_crossing(state, TENNIS_K_PER_M)[:2], atol=2e-3)
+        # Piglet's drag (three times the ball's) would put the crossing far lower.
+        assert _euler_crossing(state, 3 * TENNIS_K_PER_M)[1] < xy[1] - 0.05
+
+
+@pytest.mark.parametrize("weights", PAIRS)
+def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
+        tennis_tracks, weights, record_property):
+    piglet_weights, measured_m = PAIRS[weights]
+    retrained, late = _errors(weights, tennis_tracks)
+    piglet, piglet_late = _errors(piglet_weights, tennis_tracks)
+    retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
+    piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
+    record_property("retrained_median_m", retrained_m)
+    record_property("piglet_trained_median_m", piglet_m)
+    assert late.sum() >= 10 * THROWS
+    assert retrained_m <= 1.25 * measured_m
+    assert retrained_m < 0.5 * piglet_m
+    # Over every prefix too (measured 3.9 and 4.2 cm against 9.8 and 13.2).
+    assert (np.median(np.linalg.norm(retrained, axis=1))
+            < 0.6 * np.median(np.linalg.norm(piglet, axis=1)))
+    # The Piglet-trained one expects three times the drag and answers low (measured: a
+    # mean of -4.6 and -12.1 cm in Y); the retrained one's bias is a fraction of that
+    # (-1.1 and -2.1 cm).
+    piglet_bias_m = float(piglet[piglet_late, 1].mean())
+    assert piglet_bias_m < -0.03
+    assert abs(float(retrained[late, 1].mean())) < 0.5 * abs(piglet_bias_m)
