@@ -2,9 +2,10 @@
 
 import numpy as np
 import pytest
+from independent_flight import euler_crossing
 
 from drake_catch.cli import main
-from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
+from drake_catch.frames import GRAVITY_M_S2
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m
@@ -16,20 +17,6 @@ def throws(tmp_path_factory):
     assert main(["dataset", "trajectories", "--out", str(folder), "--throws", "3",
                  "--seed", "5", "--shard-size", "1", "--quiet"]) == 0
     return folder
-
-
-def _euler_crossing(state, k, h=1e-5):
-    """Semi-implicit Euler with a tiny step, independent of the package's RK4."""
-    p, v, t = np.array(state[:3], float), np.array(state[3:], float), 0.0
-    while p[2] > INTERCEPTION_PLANE_Z_M:
-        a = -k * np.linalg.norm(v) * v - np.array([0.0, GRAVITY_M_S2, 0.0])
-        v = v + h * a
-        p_next = p + h * v
-        if p_next[2] <= INTERCEPTION_PLANE_Z_M:
-            w = (p[2] - INTERCEPTION_PLANE_Z_M) / (p[2] - p_next[2])
-            return p + w * (p_next - p), t + w * h
-        p, t = p_next, t + h
-    return p, t
 
 
 def test_manifest_split_and_shapes(throws):
@@ -46,7 +33,7 @@ def test_true_crossing_matches_an_independent_integration(throws):
         data = load_split(throws, split, "trajectories")
         for state, xy, arrival in zip(data["release_state"], data["intercept_xy_m"],
                                       data["arrival_time_s"]):
-            p, t = _euler_crossing(state, k)
+            p, t = euler_crossing(state, k)
             np.testing.assert_allclose(xy, p[:2], atol=2e-3)
             assert arrival == pytest.approx(t, abs=1e-3)
 

@@ -233,3 +233,15 @@ $DC experiment compare --out tennis_ball_cnn_0.14 --throws 50 \
     --entry cnn_mask+cnn cnn_mask+cnn tennis_ball_padded_cnn.yaml \
     --entry cnn_mask+cnn_long cnn_mask+cnn tennis_ball_padded_long_cnn.yaml \
     --reuse tennis_ball_padded_0.14 --workers 2
+# The foam ball's segmenter (models/cnn_mask_localizer_foam_ball.md; its frames from
+#   drake-catch dataset localization --out DIR --samples 4000 --seed 11 \
+#       --scenario examples/results/foam_ball.yaml)
+# in the bare cup, beside the colour filter on the same throws. Its offline comparison:
+#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball.json \
+#       --scenario examples/results/foam_ball.yaml --localizers colour cnn_mask --samples 200 --seed 31
+# and the Piglet-trained networks on the same frames (a scenario of `throw: {object: foam_ball}`):
+#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball_piglet_networks.json \
+#       --scenario FOAM_ONLY.yaml --localizers cnn_mask cnn --samples 200 --seed 31
+$DC experiment compare --out foam_ball_cnn_mask_0.14 --throws 50 \
+    --entry colour+ekf colour+ekf foam_ball.yaml \
+    --entry cnn_mask+ekf cnn_mask+ekf foam_ball.yaml --workers 2

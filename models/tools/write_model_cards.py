@@ -257,7 +257,10 @@ OBJECT_SEGMENTERS = {
     "cnn_mask_localizer_foam_ball.pt": (
         "the foam ball", "examples/results/foam_ball.yaml",
         "12.5 minutes with 1 worker, sharing the cores with a trajectory dataset's two",
-        "FOAM_SHARED"),
+        "for its first 55 minutes it ran at the lowest priority beside a trajectory"
+        " dataset's two workers, two predictor trainings and a 200-throw experiment; run"
+        " first with `--time-limit-min 60`, which stopped it at epoch 64 (best 60), then"
+        " resumed from its checkpoint with 78 to its 80 epochs, alone"),
 }
 
 
@@ -300,7 +303,8 @@ def segmenter_card(report: dict, comparisons: list[dict],
         "## Training",
         "",
         f"`drake-catch train segmenter --data DIR --out models/{weights} --threads 2"
-        " --learning-rate 1e-3 --epochs 80 --patience 12 --time-limit-min 40`",
+        f" --learning-rate 1e-3 --epochs 80 --patience 12 --time-limit-min"
+        f" {s.get('time_limit_min') or 40:g}`",
         "",
         *_training_lines(s)[:1],
         f"- Recipe: per-pixel binary cross-entropy plus a soft Dice term, Adam, learning rate"

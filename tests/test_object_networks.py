@@ -1,25 +1,29 @@
-"""The CNN predictors retrained on tennis-ball tracks, on tennis-ball throws they never saw.
+"""The networks retrained for other objects, on throws and frames they never saw.
 
-A few throws of the tennis ball in the padded cup (dataset seed 7, a tuning seed; the
-shipped tennis-ball predictors were trained on dataset seed 41), tracked by the colour
-filter and the radar. Each predictor answers every prefix of every track; the truth is
-each throw's drag flight from its release, checked here against an independent
-integration with the ball's published numbers. The Piglet-trained predictors learnt three
-times the ball's drag and put the crossing too low; the retrained ones must not.
+Segmenters (the tennis ball's, the foam ball's): on fresh frames of the plain cell (seed
+5; they were trained on seed 11) each finds its object as the colour filter does, where
+the Piglet-trained one finds neither. Predictors: a few throws of the tennis ball in the
+padded cup (dataset seed 7, a tuning seed; the shipped tennis-ball predictors were
+trained on dataset seed 41), tracked by the colour filter and the radar. Each predictor
+answers every prefix of every track; the truth is each throw's drag flight from its
+release, checked here against an independent integration with the ball's published
+numbers. The Piglet-trained predictors learnt three times the ball's drag and put the
+crossing too low; the retrained ones must not.
 """
 
 from pathlib import Path
 
 import numpy as np
 import pytest
+from independent_flight import euler_crossing
 
 from drake_catch.cli import main
-from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.evaluation import predictor_outputs
+from drake_catch.learning.localizer_comparison import ComparisonConfig, compare_localizers
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import prefix_samples
 from drake_catch.networks.weights import MODELS_DIR, load_weights
-from drake_catch.scenario import PredictorConfig
+from drake_catch.scenario import PredictorConfig, Scenario
 
 SCENARIO = Path(__file__).resolve().parents[1] / "examples" / "results" / "tennis_ball_padded.yaml"
 THROWS = 6
@@ -55,24 +59,12 @@ def _errors(weights: str, tracks: dict) -> tuple[np.ndarray, np.ndarray]:
     return errors, (samples.lead_time_s >= 0.2) & (samples.lead_time_s < 0.5)
 
 
-def _euler_crossing(state, k, h=1e-5):
-    """Semi-implicit Euler with a tiny step, independent of the package's RK4."""
-    p, v = np.array(state[:3], float), np.array(state[3:], float)
-    while True:
-        v = v + h * (-k * np.linalg.norm(v) * v - np.array([0.0, GRAVITY_M_S2, 0.0]))
-        p_next = p + h * v
-        if p_next[2] <= INTERCEPTION_PLANE_Z_M:
-            w = (p[2] - INTERCEPTION_PLANE_Z_M) / (p[2] - p_next[2])
-            return p + w * (p_next - p)
-        p = p_next
-
-
 def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_tracks):
     assert len(tennis_tracks["length"]) == THROWS
     for state, xy in zip(tennis_tracks["release_state"], tennis_tracks["intercept_xy_m"]):
-        np.testing.assert_allclose(xy, _euler_crossing(state, TENNIS_K_PER_M)[:2], atol=2e-3)
+        np.testing.assert_allclose(xy, euler_crossing(state, TENNIS_K_PER_M)[0][:2], atol=2e-3)
         # Piglet's drag (three times the ball's) would put the crossing far lower.
-        assert _euler_crossing(state, 3 * TENNIS_K_PER_M)[1] < xy[1] - 0.05
+        assert euler_crossing(state, 3 * TENNIS_K_PER_M)[0][1] < xy[1] - 0.05
 
 
 @pytest.mark.parametrize("weights", PAIRS)
@@ -97,3 +89,35 @@ def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
     piglet_bias_m = float(piglet[piglet_late, 1].mean())
     assert piglet_bias_m < -0.03
     assert abs(float(retrained[late, 1].mean())) < 0.5 * abs(piglet_bias_m)
+
+
+# Each object's segmenter and what it measured on these 40 frames: own error (through the
+# true camera pose, surface moved to the centre), median [m]; the colour filter's there:
+# 0.53 and 0.52 cm. Both found every frame with their object (31 and 32 of 40).
+SEGMENTERS = {"tennis_ball": ("cnn_mask_localizer_tennis_ball.pt", 0.0055),
+              "foam_ball": ("cnn_mask_localizer_foam_ball.pt", 0.0050)}
+
+
+@pytest.mark.parametrize("name", SEGMENTERS)
+def test_an_objects_segmenter_finds_it_as_the_colour_filter_does(name, record_property):
+    weights, measured_m = SEGMENTERS[name]
+    scenario = Scenario.for_object(name)
+    scenario.perception.cnn_mask_weights = str(MODELS_DIR / weights)
+    report = compare_localizers(scenario, ComparisonConfig(
+        localizers=["colour", "cnn_mask"], samples=40, seed=5))
+    result = report["results"][0]
+    mask, colour = result["localizers"]["cnn_mask"], result["localizers"]["colour"]
+    record_property("cnn_mask_own_error_m", mask["own_error"]["median_m"])
+    assert result["frames_with_piglet"] >= 25
+    assert mask["detection_rate"] >= 0.95 and mask["false_detection_rate"] <= 0.1
+    assert mask["own_error"]["median_m"] <= 1.25 * measured_m
+    assert mask["own_error"]["median_m"] <= 1.2 * colour["own_error"]["median_m"]
+
+
+@pytest.mark.parametrize("name", SEGMENTERS)
+def test_the_piglet_trained_segmenter_does_not_find_another_object(name):
+    report = compare_localizers(Scenario.for_object(name), ComparisonConfig(
+        localizers=["cnn_mask"], samples=20, seed=5))
+    assert report["results"][0]["frames_with_piglet"] >= 10
+    # Measured on 200 fresh frames (seed 31): 0 % of either ball.
+    assert report["results"][0]["localizers"]["cnn_mask"]["detection_rate"] <= 0.1
