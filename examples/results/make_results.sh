@@ -245,3 +245,11 @@ $DC experiment compare --out tennis_ball_cnn_0.14 --throws 50 \
 $DC experiment compare --out foam_ball_cnn_mask_0.14 --throws 50 \
     --entry colour+ekf colour+ekf foam_ball.yaml \
     --entry cnn_mask+ekf cnn_mask+ekf foam_ball.yaml --workers 2
+# The bottle: no network trained on it. The Piglet-trained networks on fresh bottle frames
+# (a scenario of `throw: {object: bottle}`):
+#   drake-catch evaluate-localizers --out models/localizer_comparison_bottle_piglet_networks.json \
+#       --scenario BOTTLE_ONLY.yaml --localizers colour cnn cnn_mask --samples 200 --seed 31
+# and the Piglet-trained segmenter in the loop, in the padded cup; the oracle's and colour +
+# EKF's records of the same seeds and scenario are objects_padded_0.14's.
+$DC experiment compare --out bottle_padded_cnn_mask_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml --workers 2
