@@ -1,14 +1,14 @@
 """The networks retrained for other objects, on throws and frames they never saw.
 
-Segmenters (the tennis ball's, the foam ball's): on fresh frames of the plain cell (seed
-5; they were trained on seed 11) each finds its object as the colour filter does, where
-the Piglet-trained one finds neither. Predictors: a few throws of the tennis ball in the
-padded cup (dataset seed 7, a tuning seed; the shipped tennis-ball predictors were
-trained on dataset seed 41), tracked by the colour filter and the radar. Each predictor
-answers every prefix of every track; the truth is each throw's drag flight from its
-release, checked here against an independent integration with the ball's published
-numbers. The Piglet-trained predictors learnt three times the ball's drag and put the
-crossing too low; the retrained ones must not.
+Segmenters (Piglet's, the tennis ball's, the foam ball's): on fresh frames of the plain
+cell (seed 5; they were trained on seed 11) each finds its object as the colour filter
+does, where the Piglet-trained one finds neither ball. Predictors: a few throws of the
+tennis ball in the padded cup (dataset seed 7, a tuning seed; the shipped tennis-ball
+predictors were trained on dataset seed 41), tracked by the colour filter and the radar.
+Each predictor answers every prefix of every track; the truth is each throw's drag flight
+from its release, checked here against an independent integration with the ball's
+published numbers. The Piglet-trained predictors learnt three times the ball's drag and
+put the crossing too low; the retrained ones must not.
 """
 
 from pathlib import Path
@@ -20,7 +20,7 @@ from independent_flight import euler_crossing
 from drake_catch.cli import main
 from drake_catch.learning.evaluation import predictor_outputs
 from drake_catch.learning.localizer_comparison import ComparisonConfig, compare_localizers
-from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.shards import load_splits, read_manifest
 from drake_catch.learning.trajectory_data import prefix_samples
 from drake_catch.networks.weights import MODELS_DIR, load_weights
 from drake_catch.scenario import PredictorConfig, Scenario
@@ -44,8 +44,7 @@ def tennis_tracks(tmp_path_factory):
     assert main(["dataset", "trajectories", "--out", str(folder), "--throws", str(THROWS),
                  "--seed", "7", "--scenario", str(SCENARIO), "--quiet"]) == 0
     assert read_manifest(folder)["config"]["object"] == "tennis_ball"
-    parts = [load_split(folder, split, "trajectories") for split in ("train", "validation",
-                                                                     "test")]
+    parts = list(load_splits(folder, "trajectories").values())
     return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
 
 
@@ -93,9 +92,12 @@ def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
 
 # Each object's segmenter and what it measured on these 40 frames: own error (through the
 # true camera pose, surface moved to the centre), median [m]; the colour filter's there:
-# 0.53 and 0.52 cm. Both found every frame with their object (31 and 32 of 40).
-SEGMENTERS = {"tennis_ball": ("cnn_mask_localizer_tennis_ball.pt", 0.0055),
+# Piglet 1.6 cm, the tennis ball 0.53, the foam ball 0.52. Each found every frame with its
+# object (31 and 32 of 40 for the balls).
+SEGMENTERS = {"piglet": ("cnn_mask_localizer.pt", 0.017),
+              "tennis_ball": ("cnn_mask_localizer_tennis_ball.pt", 0.0055),
               "foam_ball": ("cnn_mask_localizer_foam_ball.pt", 0.0050)}
+OTHER_OBJECTS = [name for name in SEGMENTERS if name != "piglet"]
 
 
 @pytest.mark.parametrize("name", SEGMENTERS)
@@ -114,7 +116,7 @@ def test_an_objects_segmenter_finds_it_as_the_colour_filter_does(name, record_pr
     assert mask["own_error"]["median_m"] <= 1.2 * colour["own_error"]["median_m"]
 
 
-@pytest.mark.parametrize("name", SEGMENTERS)
+@pytest.mark.parametrize("name", OTHER_OBJECTS)
 def test_the_piglet_trained_segmenter_does_not_find_another_object(name):
     report = compare_localizers(Scenario.for_object(name), ComparisonConfig(
         localizers=["cnn_mask"], samples=20, seed=5))

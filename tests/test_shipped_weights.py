@@ -13,12 +13,10 @@ from pydrake.math import RigidTransform
 from drake_catch.cli import main
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.evaluation import localizer_metrics, predictor_metrics
-from drake_catch.learning.localizer_comparison import ComparisonConfig, compare_localizers
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.learning.trajectory_data import MAX_POINTS, prefix_samples
 from drake_catch.networks.track_features import track_to_array
 from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
-from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
 
 
@@ -85,20 +83,4 @@ def test_cnn_predictor_beats_the_ballistic_fit(session_prefixes, record_property
             < metrics["ballistic_median_error_300ms_before_m"])
 
 
-def test_the_cnn_mask_localiser_is_as_accurate_as_the_colour_filter_on_fresh_frames(
-        record_property):
-    """40 fresh frames of the plain cell (seed 5; the segmenter was trained on seed 11).
-
-    Measured: both detect every frame with Piglet; own error (through the true camera
-    pose, surface moved to the centre) 1.7 cm at the median for cnn_mask, 1.6 cm for
-    the colour filter.
-    """
-    report = compare_localizers(Scenario(), ComparisonConfig(
-        localizers=["colour", "cnn_mask"], samples=40, seed=5))
-    result = report["results"][0]
-    mask, colour = result["localizers"]["cnn_mask"], result["localizers"]["colour"]
-    record_property("cnn_mask_own_error_m", mask["own_error"]["median_m"])
-    assert result["frames_with_piglet"] >= 25
-    assert mask["detection_rate"] >= 0.95 and mask["false_detection_rate"] <= 0.1
-    assert mask["own_error"]["median_m"] <= 1.25 * 0.017
-    assert mask["own_error"]["median_m"] <= 1.2 * colour["own_error"]["median_m"]
+# The cnn_mask localiser's segmenters, Piglet's among them: tests/test_object_networks.py.
