@@ -14,6 +14,7 @@ from drake_catch.prediction.flight_identification import (
     fit_throw_drag,
     identify_flight,
     innovation_log_likelihood,
+    on_grid_edge,
     pool_random_effects,
 )
 from drake_catch.scenario import EkfConfig
@@ -137,6 +138,21 @@ def test_identify_flight_measures_an_unknown_drag_and_sets_the_filter_to_it():
     assert state.x[6] == pytest.approx(result.drag.drag_per_m, rel=0.1)
     with pytest.raises(ValueError, match="none of the 1 tracks"):
         identify_flight([Track()], NO_OFFSET, 0.06)
+
+
+def test_a_noisy_flight_picks_the_grids_top_acceleration_and_says_so():
+    rng = np.random.default_rng(8)
+    gusty = [_track(*_flight(0.05, rng, process_psd=3.0), 0.01, rng) for _ in range(6)]
+    narrow = identify_flight(gusty, NO_OFFSET, 0.05, process_acceleration_grid=(0.03, 0.3),
+                             drag_random_walk_grid=(0.0, 0.01), drag_prior_grid=(0.02,))
+    assert narrow.process_acceleration_psd == 0.3
+    assert "process_acceleration_psd" in on_grid_edge(narrow)
+    wider = identify_flight(gusty, NO_OFFSET, 0.05, process_acceleration_grid=(0.3, 3.0, 30.0),
+                            drag_random_walk_grid=(0.0, 0.01), drag_prior_grid=(0.02,))
+    # The flight's own 3.0, inside the grid; a random walk of 0 is the end of what is
+    # possible, not of the grid, and a one-value grid has no edge to report.
+    assert (wider.process_acceleration_psd, wider.drag_random_walk) == (3.0, 0.0)
+    assert on_grid_edge(wider) == []
 
 
 @pytest.mark.parametrize("arguments, message", [

@@ -35,8 +35,10 @@ from drake_catch.world.aerodynamics import propagate
 # Camera detections a throw needs for its own fit of k (7 unknowns, 3 numbers each).
 MIN_FIT_DETECTIONS = 8
 # The likelihood grid: white-noise acceleration [m/s^2/sqrt(Hz)], random walk of k
-# [1/m/sqrt(s)], the prior's 1-sigma on k relative to its mean.
-PROCESS_ACCELERATION_GRID = (0.01, 0.03, 0.1, 0.3, 1.0)
+# [1/m/sqrt(s)], the prior's 1-sigma on k relative to its mean. The acceleration's reaches
+# 10: a tumbling bottle's attitude-dependent drag and wandering visible centre chose 1,
+# the top of a grid that ended there.
+PROCESS_ACCELERATION_GRID = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
 DRAG_RANDOM_WALK_GRID = (0.0, 0.003, 0.01)
 DRAG_PRIOR_RELATIVE_STD_GRID = (0.02, 0.05, 0.1, 0.25)
 # Residuals beyond this many sigma count linearly (soft L1): a few blurred frames.
@@ -198,3 +200,16 @@ def identify_flight(tracks, config: EkfConfig, nominal_drag_per_m: float,
         for walk in drag_random_walk_grid}
     best_prior, best_q, best_walk = max(likelihood, key=likelihood.get)
     return FlightIdentification(drag, best_prior, best_q, best_walk, likelihood, fits)
+
+
+def on_grid_edge(result: FlightIdentification) -> list[str]:
+    """The settings the likelihood chose at an end of the grid it searched (0 excepted).
+
+    Their best value may lie beyond it: names ('process_acceleration_psd', ...) in order.
+    """
+    grids = {"drag_prior_relative_std": sorted({key[0] for key in result.log_likelihood}),
+             "process_acceleration_psd": sorted({key[1] for key in result.log_likelihood}),
+             "drag_random_walk": sorted({key[2] for key in result.log_likelihood})}
+    return [name for name, grid in grids.items()
+            if len(grid) > 1 and getattr(result, name) in (grid[0], grid[-1])
+            and getattr(result, name) != 0]

@@ -36,7 +36,7 @@ def add_command(commands) -> None:
 def run_identify_flight(args, scenario_from) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
-    from drake_catch.prediction.flight_identification import identify_flight
+    from drake_catch.prediction.flight_identification import identify_flight, on_grid_edge
     from drake_catch.sensors.calibration import calibration_tracks
 
     tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
@@ -51,6 +51,9 @@ def run_identify_flight(args, scenario_from) -> int:
     print(f"most likely EKF: drag prior 1-sigma {100 * result.drag_prior_relative_std:.0f} %, "
           f"white-noise acceleration {result.process_acceleration_psd:g} m/s^2/sqrt(Hz), "
           f"drag random walk {result.drag_random_walk:g} 1/m/sqrt(s)")
+    for name in on_grid_edge(result):
+        print(f"note: {name} = {getattr(result, name):g} is at an end of the searched grid; "
+              "its most likely value may lie beyond it")
     scenario.predictor.ekf = result.apply(scenario.predictor.ekf)
     header = (f"# predictor.ekf from `drake-catch identify-flight --throws {args.throws} "
               f"--seed {args.seed}`\n")
