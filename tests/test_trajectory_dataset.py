@@ -5,10 +5,11 @@ import pytest
 from independent_flight import euler_crossing
 
 from drake_catch.cli import main
-from drake_catch.frames import GRAVITY_M_S2
+from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M, world_to_paper_point
 from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.trajectory_data import TrajectoryDataConfig, TrajectorySampler
 from drake_catch.scenario import Scenario
-from drake_catch.world.aerodynamics import drag_constant_per_m
+from drake_catch.world.aerodynamics import drag_constant_per_m, propagate_to_plane
 
 
 @pytest.fixture(scope="module")
@@ -60,3 +61,34 @@ def test_track_points_lie_on_the_flight_at_their_capture_times(throws):
             # Sensor noise, calibration errors, the toy's size and radar ghosts: the
             # median point is within 15 cm of where Piglet really was.
             assert np.median(errors) < 0.15
+
+
+def test_a_tumbling_bottles_label_is_the_crossing_of_its_simulated_flight():
+    sampler = TrajectorySampler(Scenario.for_object("bottle"), TrajectoryDataConfig(seed=5))
+    cell, path, throws = sampler.cell, [], []
+    simulate = cell.simulate
+
+    def observed(throw, **_):
+        throws.append(throw)
+
+        def look(root):
+            plant_context = cell.plant.GetMyContextFromRoot(root)
+            centre_W = cell.plant.EvalBodyPoseInWorld(plant_context, cell.piglet).translation()
+            path.append((root.get_time(), *world_to_paper_point(centre_W)))
+        return simulate(throw, observer=look)
+
+    cell.simulate = observed
+    sample = sampler.sample(0)
+    # The bottle's centre of mass (its link frame) at every step, crossing the plane.
+    a = np.array(path)
+    z = a[:, 3] - INTERCEPTION_PLANE_Z_M
+    i = np.nonzero((z[:-1] > 0) & (z[1:] <= 0))[0][0]
+    w = (a[i, 3] - INTERCEPTION_PLANE_Z_M) / (a[i, 3] - a[i + 1, 3])
+    np.testing.assert_allclose(sample["intercept_xy_m"], (1 - w) * a[i, 1:3] + w * a[i + 1, 1:3],
+                               atol=1e-6)
+    assert sample["arrival_time_s"] == pytest.approx((1 - w) * a[i, 0] + w * a[i + 1, 0], abs=1e-6)
+    # Its attitude-averaged point-mass flight, which the thrower aims with, crosses 9.5 cm
+    # away: a label from that would teach a predictor the wrong point.
+    point_mass = propagate_to_plane(throws[0].position_m, throws[0].velocity_m_s,
+                                    cell.drag_constant_per_m, INTERCEPTION_PLANE_Z_M)
+    assert np.linalg.norm(point_mass.position_m[:2] - sample["intercept_xy_m"]) > 0.05

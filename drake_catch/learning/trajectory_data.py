@@ -4,8 +4,9 @@ Generation simulates each seeded throw in the full cell with both sensors and th
 localisers (by default the colour filter; `localizer` picks cnn or cnn_mask so that a
 predictor can learn that localiser's errors), the radar filter and the track, the arm
 catching with the oracle, and stores the throw's track (capture time, X, Y, Z, sensor
-flag; camera 1, radar 0) with the true crossing of the plane Z = -0.4 m (the drag flight from the
-release, i.e. what a perfect predictor would say).
+flag; camera 1, radar 0) with the true crossing of the plane Z = -0.4 m (what a perfect
+predictor would say: the drag flight's from the release, or for a tumbling bottle the
+simulated one's).
 
 Training samples are the track's prefixes that end before the crossing: the last ten
 points, each (X, Y, Z, time since the window's first point, sensor flag), zero-padded
@@ -27,6 +28,7 @@ from drake_catch.learning.shards import ShardPlan, load_splits, read_manifest, s
 from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate_to_plane
+from drake_catch.world.objects import OBJECTS
 
 KIND = "trajectories"
 MAX_POINTS = 256  # per stored track; 30 fps camera + 30 fps radar over 1.3 s < 100
@@ -136,21 +138,32 @@ class TrajectorySampler:
         rng = np.random.default_rng([seed, 0xD1])
         distance = float(rng.uniform(*self.config.distance_range_m))
         throw = self.cell.sample_throw(distance, seed)
-        self.cell.simulate(throw)
+        outcome = self.cell.simulate(throw).outcome
         track = track_to_array(self.cell.final_track(self.cell.simulator().get_context()))
-        # The label: the point-mass drag flight's crossing, the simulated one for a round
-        # object; for the bottle, its attitude-averaged drag's (what the EKF predicts),
-        # from which its tumbling flight departs.
-        crossing = propagate_to_plane(throw.position_m, throw.velocity_m_s,
-                                      self.cell.drag_constant_per_m, INTERCEPTION_PLANE_Z_M)
+        intercept_xy_m, arrival_time_s = self._label(throw, outcome)
         stored = np.zeros((MAX_POINTS, 5))
         n = min(len(track), MAX_POINTS)
         stored[:n] = track[:n]
         return {"points": stored, "length": np.int32(n),
-                "intercept_xy_m": crossing.position_m[:2], "arrival_time_s":
-                np.float64(crossing.time_to_cross_s), "release_state": np.concatenate(
+                "intercept_xy_m": intercept_xy_m, "arrival_time_s":
+                np.float64(arrival_time_s), "release_state": np.concatenate(
                     [throw.position_m, throw.velocity_m_s]), "distance_m": np.float64(distance),
                 "throw_seed": np.uint32(seed)}
+
+    def _label(self, throw, outcome) -> tuple[np.ndarray, float]:
+        """The throw's true crossing of the plane (X, Y) and when it came [m, s].
+
+        A round object's flight is the point-mass drag flight from its release, integrated
+        here to the plane. An elongated one (the bottle) tumbles, its drag changing with
+        its attitude, and departs from that flight: its label is the crossing the judge
+        saw in the simulation (continued from the last free state when it touched the
+        basket first), or the point-mass one if it never crossed.
+        """
+        if OBJECTS[self.scenario.throw.object].strips and outcome.crossed_plane:
+            return np.array(outcome.crossing_xy_m), float(outcome.time_of_flight_s)
+        crossing = propagate_to_plane(throw.position_m, throw.velocity_m_s,
+                                      self.cell.drag_constant_per_m, INTERCEPTION_PLANE_Z_M)
+        return crossing.position_m[:2], float(crossing.time_to_cross_s)
 
     def make_shard(self, plan: ShardPlan) -> dict[str, np.ndarray]:
         rows = [self.sample(plan.first_index + i) for i in range(plan.count)]
