@@ -253,3 +253,14 @@ $DC experiment compare --out foam_ball_cnn_mask_0.14 --throws 50 \
 # EKF's records of the same seeds and scenario are objects_padded_0.14's.
 $DC experiment compare --out bottle_padded_cnn_mask_0.14 --throws 50 \
     --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml --workers 2
+# The bottle's flight model measured first (identify-flight, tuning seeds 1000-1039; the
+# scenario file's header): the identified EKF catches fewer, 3 against 10. Run as one
+# compare of three entries, stopped once its second entry had its 100 records (its third,
+# colour + EKF identified, was dropped), then this command with `--reuse
+# bottle_padded_cnn_mask_0.14 <the stopped run>` for the report.
+#   drake-catch identify-flight --scenario bottle_padded.yaml --out bottle_identified.yaml \
+#       --throws 40 --seed 1000
+$DC experiment compare --out bottle_identified_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
+    --entry cnn_mask+ekf_identified cnn_mask+ekf bottle_padded_identified.yaml \
+    --reuse bottle_padded_cnn_mask_0.14 --workers 2
