@@ -469,6 +469,25 @@ TRACKS_PREDICTORS = {
         " (`cnn_mask_localizer_tennis_ball.pt`) produces in the loop. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_tennis_ball.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/tennis_ball_padded_long_cnn.yaml`)."),
+    "cnn_predictor_bottle.pt": (
+        "the paper's predictor retrained on bottle tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on tracks of the tumbling bottle that our cnn_mask localiser (the Piglet-trained"
+        " segmenter, which finds the bottle: `localizer_comparison_bottle_piglet_networks.md`)"
+        " produces in the loop, labelled with the crossings of the bottle's simulated flights"
+        " (its attitude-dependent drag takes them away from any point-mass flight). The"
+        " Piglet-trained predictor learnt Piglet's flight (colour + CNN caught 11 of 40"
+        " held-out bottles in the bare cup, `examples/results/objects_cnn`). Select it with"
+        " `predictor.cnn_weights: models/cnn_predictor_bottle.pt`"
+        " (`examples/results/bottle_padded_cnn.yaml`)."),
+    "cnn_predictor_long_bottle.pt": (
+        "our long-window predictor retrained on bottle tracks",
+        "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
+        " network with a 30-point window and standardised inputs), trained on tracks of the"
+        " tumbling bottle that our cnn_mask localiser (the Piglet-trained segmenter) produces"
+        " in the loop, labelled with the crossings of the bottle's simulated flights. Select"
+        " it with `predictor.cnn_weights: models/cnn_predictor_long_bottle.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/bottle_padded_long_cnn.yaml`)."),
 }
 
 
@@ -495,7 +514,8 @@ DATASET_MINUTES = {
         " the 2 cores",
 }
 # The scenario a dataset was made with, where it was not the default one (by seed).
-DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml"}
+DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml",
+                     51: "examples/results/bottle_padded.yaml"}
 
 
 def tracks_predictor_card(report: dict, weights: str) -> str:
