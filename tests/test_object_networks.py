@@ -8,7 +8,9 @@ predictors were trained on dataset seed 41), tracked by the colour filter and th
 Each predictor answers every prefix of every track; the truth is each throw's drag flight
 from its release, checked here against an independent integration with the ball's
 published numbers. The Piglet-trained predictors learnt three times the ball's drag and
-put the crossing too low; the retrained ones must not.
+put the crossing too low; the retrained ones must not. The bottle's predictors, on a few
+fresh bottle throws (dataset seed 7) labelled with their simulated crossings, must have
+learnt more than their training mean.
 """
 
 from pathlib import Path
@@ -48,14 +50,16 @@ def tennis_tracks(tmp_path_factory):
     return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
 
 
-def _errors(weights: str, tracks: dict) -> tuple[np.ndarray, np.ndarray]:
-    """(X, Y) errors [m] of every prefix, and which prefixes end 0.2-0.5 s before the crossing."""
+def _errors(weights: str, tracks: dict):
+    """(X, Y) errors [m] of every prefix, which prefixes end 0.2-0.5 s before the crossing,
+    and the prefixes' targets and the predictor's metadata."""
     model, metadata = load_weights(MODELS_DIR / weights, "predictor")
     samples = prefix_samples(tracks["points"], tracks["length"], tracks["intercept_xy_m"],
                              tracks["arrival_time_s"], PredictorConfig().min_points,
                              int(metadata.get("window", 10)))
     errors = predictor_outputs(model, metadata, samples.inputs) - samples.targets
-    return errors, (samples.lead_time_s >= 0.2) & (samples.lead_time_s < 0.5)
+    late = (samples.lead_time_s >= 0.2) & (samples.lead_time_s < 0.5)
+    return errors, late, samples.targets, metadata
 
 
 def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_tracks):
@@ -70,8 +74,8 @@ def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_track
 def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
         tennis_tracks, weights, record_property):
     piglet_weights, measured_m = PAIRS[weights]
-    retrained, late = _errors(weights, tennis_tracks)
-    piglet, piglet_late = _errors(piglet_weights, tennis_tracks)
+    retrained, late, _, _ = _errors(weights, tennis_tracks)
+    piglet, piglet_late, _, _ = _errors(piglet_weights, tennis_tracks)
     retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
     piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
     record_property("retrained_median_m", retrained_m)
@@ -88,6 +92,42 @@ def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
     piglet_bias_m = float(piglet[piglet_late, 1].mean())
     assert piglet_bias_m < -0.03
     assert abs(float(retrained[late, 1].mean())) < 0.5 * abs(piglet_bias_m)
+
+
+
+BOTTLE_SCENARIO = SCENARIO.parent / "bottle_padded.yaml"
+BOTTLE_THROWS = 4
+# The bottle's retrained predictors and what they measured on these 4 throws (colour
+# tracks; trained on cnn_mask ones), 0.2-0.5 s before the crossing, median [m]; their
+# training mean, the answer of a predictor that learnt nothing, was 0.198 m off there.
+# Over the dataset's 40 test throws they beat the Piglet-trained ones by 3.4 and 5.5 cm
+# 300 ms before the crossing (models/predictor_cross_evaluation_bottle.md); on these 4 the
+# Piglet-trained long window is ahead (8.3 cm), so no ranking is asserted here.
+BOTTLE_PREDICTORS = {"cnn_predictor_bottle.pt": 0.140, "cnn_predictor_long_bottle.pt": 0.111}
+
+
+@pytest.fixture(scope="module")
+def bottle_tracks(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("bottle_tracks")
+    assert main(["dataset", "trajectories", "--out", str(folder), "--throws",
+                 str(BOTTLE_THROWS), "--seed", "7", "--scenario", str(BOTTLE_SCENARIO),
+                 "--quiet"]) == 0
+    assert read_manifest(folder)["config"]["object"] == "bottle"
+    parts = list(load_splits(folder, "trajectories").values())
+    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+
+@pytest.mark.parametrize("weights", BOTTLE_PREDICTORS)
+def test_a_bottle_predictor_learnt_more_than_its_training_mean(bottle_tracks, weights,
+                                                               record_property):
+    errors, late, targets, metadata = _errors(weights, bottle_tracks)
+    median_m = float(np.median(np.linalg.norm(errors[late], axis=1)))
+    trivial_m = float(np.median(np.linalg.norm(
+        targets[late] - np.asarray(metadata["target_mean"]), axis=1)))
+    record_property("median_m", median_m)
+    assert late.sum() >= 10 * BOTTLE_THROWS
+    assert median_m <= 1.25 * BOTTLE_PREDICTORS[weights]
+    assert median_m < 0.8 * trivial_m
 
 
 # Each object's segmenter and what it measured on these 40 frames: own error (through the

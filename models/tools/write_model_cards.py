@@ -512,6 +512,8 @@ DATASET_MINUTES = {
     31: "50 minutes with 2 workers, sharing the 2 cores with another generation",
     41: "39 minutes with 2 workers; for 13 of them a localisation dataset's worker shared"
         " the 2 cores",
+    51: "64 minutes with 2 workers; for about 50 of them identify-flight, a closed-loop"
+        " comparison and diagnostics shared the 2 cores",
 }
 # The scenario a dataset was made with, where it was not the default one (by seed).
 DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml",
