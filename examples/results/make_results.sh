@@ -264,3 +264,13 @@ $DC experiment compare --out bottle_identified_0.14 --throws 50 \
     --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
     --entry cnn_mask+ekf_identified cnn_mask+ekf bottle_padded_identified.yaml \
     --reuse bottle_padded_cnn_mask_0.14 --workers 2
+# The bottle's own CNN predictors (models/cnn_predictor_bottle.md, cnn_predictor_long_bottle.md;
+# trained on the tracks of
+#   drake-catch dataset trajectories --localizer cnn_mask --seed 51 --workers 2 \
+#       --scenario examples/results/bottle_padded.yaml),
+# behind the Piglet-trained segmenter, against cnn_mask + EKF (reused).
+$DC experiment compare --out bottle_cnn_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn bottle_padded_cnn.yaml \
+    --entry cnn_mask+cnn_long cnn_mask+cnn bottle_padded_long_cnn.yaml \
+    --reuse bottle_padded_cnn_mask_0.14 --workers 2
