@@ -36,8 +36,7 @@ from drake_catch.world.aerodynamics import propagate
 MIN_FIT_DETECTIONS = 8
 # The likelihood grid: white-noise acceleration [m/s^2/sqrt(Hz)], random walk of k
 # [1/m/sqrt(s)], the prior's 1-sigma on k relative to its mean. The acceleration's reaches
-# 10: a tumbling bottle's attitude-dependent drag and wandering visible centre chose 1,
-# the top of a grid that ended there.
+# 10: the tumbling bottle's tracks chose 1, the top of a grid that ended there.
 PROCESS_ACCELERATION_GRID = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)
 DRAG_RANDOM_WALK_GRID = (0.0, 0.003, 0.01)
 DRAG_PRIOR_RELATIVE_STD_GRID = (0.02, 0.05, 0.1, 0.25)
