@@ -488,6 +488,24 @@ TRACKS_PREDICTORS = {
         " in the loop, labelled with the crossings of the bottle's simulated flights. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_bottle.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/bottle_padded_long_cnn.yaml`)."),
+    "cnn_predictor_foam_ball.pt": (
+        "the paper's predictor retrained on foam-ball tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on tracks of thrown foam balls that our cnn_mask localiser with the foam-ball"
+        " segmenter (`cnn_mask_localizer_foam_ball.pt`) produces in the loop: the"
+        " Piglet-trained predictor does not carry over to the light ball's higher drag"
+        " (colour + CNN caught 4 of 40 held-out foam balls in the bare cup,"
+        " `examples/results/objects_cnn`). With the segmenter it makes the paper's two-network"
+        " pipeline for the foam ball. Select it with `predictor.cnn_weights:"
+        " models/cnn_predictor_foam_ball.pt` (`examples/results/foam_ball_cnn.yaml`)."),
+    "cnn_predictor_long_foam_ball.pt": (
+        "our long-window predictor retrained on foam-ball tracks",
+        "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
+        " network with a 30-point window and standardised inputs), trained on tracks of thrown"
+        " foam balls that our cnn_mask localiser with the foam-ball segmenter"
+        " (`cnn_mask_localizer_foam_ball.pt`) produces in the loop. Select it with"
+        " `predictor.cnn_weights: models/cnn_predictor_long_foam_ball.pt` and"
+        " `predictor.cnn_window: 30` (`examples/results/foam_ball_long_cnn.yaml`)."),
 }
 
 
@@ -514,10 +532,12 @@ DATASET_MINUTES = {
         " the 2 cores",
     51: "64 minutes with 2 workers; for about 50 of them identify-flight, a closed-loop"
         " comparison and diagnostics shared the 2 cores",
+    61: "30 minutes with 2 workers",
 }
 # The scenario a dataset was made with, where it was not the default one (by seed).
 DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml",
-                     51: "examples/results/bottle_padded.yaml"}
+                     51: "examples/results/bottle_padded.yaml",
+                     61: "examples/results/foam_ball.yaml"}
 
 
 def tracks_predictor_card(report: dict, weights: str) -> str:
@@ -582,8 +602,9 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         "## Limits",
         "",
         ("- Trained on tracks of the default sensors and mounting" if thrown == "piglet" else
-         f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in the"
-         " padded cup's scenario")
+         f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in"
+         + (" the padded cup's scenario" if "padded" in (DATASET_SCENARIOS.get(
+             datasets[0]["seed"], "") if datasets else "") else " the bare cup's scenario"))
         + ", the arm on the oracle (the loop's camera sees the arm where the oracle puts it);"
         " 4.5-7 m throws aimed near the basket's home.",
         "",
