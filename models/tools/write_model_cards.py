@@ -488,16 +488,6 @@ TRACKS_PREDICTORS = {
         " in the loop, labelled with the crossings of the bottle's simulated flights. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_bottle.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/bottle_padded_long_cnn.yaml`)."),
-    "cnn_predictor_foam_ball.pt": (
-        "the paper's predictor retrained on foam-ball tracks",
-        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
-        " on tracks of thrown foam balls that our cnn_mask localiser with the foam-ball"
-        " segmenter (`cnn_mask_localizer_foam_ball.pt`) produces in the loop: the"
-        " Piglet-trained predictor does not carry over to the light ball's higher drag"
-        " (colour + CNN caught 4 of 40 held-out foam balls in the bare cup,"
-        " `examples/results/objects_cnn`). With the segmenter it makes the paper's two-network"
-        " pipeline for the foam ball. Select it with `predictor.cnn_weights:"
-        " models/cnn_predictor_foam_ball.pt` (`examples/results/foam_ball_cnn.yaml`)."),
     "cnn_predictor_long_foam_ball.pt": (
         "our long-window predictor retrained on foam-ball tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"

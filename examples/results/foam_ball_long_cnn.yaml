@@ -1,0 +1,10 @@
+# foam_ball.yaml (the foam ball, its segmenter, the bare cup) with our long-window CNN
+# predictor retrained on foam-ball tracks (models/cnn_predictor_long_foam_ball.md; 30
+# track points).
+throw:
+  object: foam_ball
+perception:
+  cnn_mask_weights: models/cnn_mask_localizer_foam_ball.pt
+predictor:
+  cnn_weights: models/cnn_predictor_long_foam_ball.pt
+  cnn_window: 30
