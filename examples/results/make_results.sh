@@ -274,3 +274,10 @@ $DC experiment compare --out bottle_cnn_0.14 --throws 50 \
     --entry cnn_mask+cnn cnn_mask+cnn bottle_padded_cnn.yaml \
     --entry cnn_mask+cnn_long cnn_mask+cnn bottle_padded_long_cnn.yaml \
     --reuse bottle_padded_cnn_mask_0.14 --workers 2
+# The foam ball's own long-window CNN predictor (models/cnn_predictor_long_foam_ball.md;
+# trained on the tracks of `drake-catch dataset trajectories --localizer cnn_mask --seed 61
+# --workers 2 --scenario examples/results/foam_ball.yaml`), against cnn_mask + EKF (reused).
+$DC experiment compare --out foam_ball_cnn_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf foam_ball.yaml \
+    --entry cnn_mask+cnn_long cnn_mask+cnn foam_ball_long_cnn.yaml \
+    --reuse foam_ball_cnn_mask_0.14 --workers 2
