@@ -89,6 +89,14 @@ def throw_budget(sampler, path, index: int, ekf: DragEkf, nominal_k: float) -> d
     return {"model_cm": model_cm, "detection": detection, "filtered": filtered}
 
 
+def _axes(errors: np.ndarray) -> str:
+    """Mean / spread per paper axis [cm], or '-' without detections."""
+    if len(errors) == 0:
+        return "-"
+    return (f"{np.array2string(100 * errors.mean(0), precision=1)} / "
+            f"{np.array2string(100 * errors.std(0), precision=1)}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--object", default="bottle", choices=sorted(OBJECTS))
@@ -108,17 +116,10 @@ def main() -> None:
     for index in range(args.throws):
         row = throw_budget(sampler, path, index, ekf, nominal_k)
         rows.append(row)
-
-        def axes(errors: np.ndarray) -> str:
-            if len(errors) == 0:
-                return "-"
-            return (f"{np.array2string(100 * errors.mean(0), precision=1)} / "
-                    f"{np.array2string(100 * errors.std(0), precision=1)}")
-
         filters = " | ".join("-" if f is None else f"{f[0]:.1f}, {f[1]:.2f}, {f[2]:.1f}"
                              for f in row["filtered"])
         print(f"{index} | {' / '.join(f'{e:.1f}' for e in row['model_cm'])} | "
-              f"{axes(row['detection']['camera'])} | {axes(row['detection']['radar'])} | "
+              f"{_axes(row['detection']['camera'])} | {_axes(row['detection']['radar'])} | "
               f"{filters}")
     model = np.median([r["model_cm"] for r in rows], axis=0)
     print("median true-state flight error [cm]: " + " / ".join(f"{e:.1f}" for e in model))

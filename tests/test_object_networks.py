@@ -40,14 +40,19 @@ PAIRS = {"cnn_predictor_tennis_ball.pt": ("cnn_predictor.pt", 0.020),
 # The Piglet-trained ones there: 6.3 cm (window 10) and 12.3 cm (window 30).
 
 
-@pytest.fixture(scope="module")
-def tennis_tracks(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("tennis_tracks")
-    assert main(["dataset", "trajectories", "--out", str(folder), "--throws", str(THROWS),
-                 "--seed", "7", "--scenario", str(SCENARIO), "--quiet"]) == 0
-    assert read_manifest(folder)["config"]["object"] == "tennis_ball"
+def _fresh_tracks(folder: Path, scenario: Path, throws: int, thrown: str) -> dict:
+    """Every split of a fresh trajectory dataset (dataset seed 7), concatenated."""
+    assert main(["dataset", "trajectories", "--out", str(folder), "--throws", str(throws),
+                 "--seed", "7", "--scenario", str(scenario), "--quiet"]) == 0
+    assert read_manifest(folder)["config"]["object"] == thrown
     parts = list(load_splits(folder, "trajectories").values())
     return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+
+@pytest.fixture(scope="module")
+def tennis_tracks(tmp_path_factory):
+    return _fresh_tracks(tmp_path_factory.mktemp("tennis_tracks"), SCENARIO, THROWS,
+                         "tennis_ball")
 
 
 def _errors(weights: str, tracks: dict):
@@ -94,7 +99,6 @@ def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
     assert abs(float(retrained[late, 1].mean())) < 0.5 * abs(piglet_bias_m)
 
 
-
 BOTTLE_SCENARIO = SCENARIO.parent / "bottle_padded.yaml"
 BOTTLE_THROWS = 4
 # The bottle's retrained predictors and what they measured on these 4 throws (colour
@@ -108,13 +112,8 @@ BOTTLE_PREDICTORS = {"cnn_predictor_bottle.pt": 0.140, "cnn_predictor_long_bottl
 
 @pytest.fixture(scope="module")
 def bottle_tracks(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("bottle_tracks")
-    assert main(["dataset", "trajectories", "--out", str(folder), "--throws",
-                 str(BOTTLE_THROWS), "--seed", "7", "--scenario", str(BOTTLE_SCENARIO),
-                 "--quiet"]) == 0
-    assert read_manifest(folder)["config"]["object"] == "bottle"
-    parts = list(load_splits(folder, "trajectories").values())
-    return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    return _fresh_tracks(tmp_path_factory.mktemp("bottle_tracks"), BOTTLE_SCENARIO,
+                         BOTTLE_THROWS, "bottle")
 
 
 @pytest.mark.parametrize("weights", BOTTLE_PREDICTORS)

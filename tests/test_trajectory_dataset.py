@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from independent_flight import euler_crossing
 
+from benchmarks.filter_error_budget import watched_sampler
 from drake_catch.cli import main
-from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M, world_to_paper_point
+from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.learning.trajectory_data import TrajectoryDataConfig, TrajectorySampler
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate_to_plane
 
@@ -64,22 +64,13 @@ def test_track_points_lie_on_the_flight_at_their_capture_times(throws):
 
 
 def test_a_tumbling_bottles_label_is_the_crossing_of_its_simulated_flight():
-    sampler = TrajectorySampler(Scenario.for_object("bottle"), TrajectoryDataConfig(seed=5))
-    cell, path, throws = sampler.cell, [], []
-    simulate = cell.simulate
-
-    def observed(throw, **_):
-        throws.append(throw)
-
-        def look(root):
-            plant_context = cell.plant.GetMyContextFromRoot(root)
-            centre_W = cell.plant.EvalBodyPoseInWorld(plant_context, cell.piglet).translation()
-            path.append((root.get_time(), *world_to_paper_point(centre_W)))
-        return simulate(throw, observer=look)
-
-    cell.simulate = observed
+    # The sampler's simulations log the bottle's centre of mass (its link frame) at every
+    # step, read from the plant (benchmarks/filter_error_budget.py).
+    sampler, path = watched_sampler("bottle", seed=5, localizer="colour")
+    cell, throws = sampler.cell, []
+    sample_throw = cell.sample_throw
+    cell.sample_throw = lambda *args: throws.append(sample_throw(*args)) or throws[-1]
     sample = sampler.sample(0)
-    # The bottle's centre of mass (its link frame) at every step, crossing the plane.
     a = np.array(path)
     z = a[:, 3] - INTERCEPTION_PLANE_Z_M
     i = np.nonzero((z[:-1] > 0) & (z[1:] <= 0))[0][0]

@@ -587,14 +587,17 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         lines += ["", f"## Every predictor on {where}"
                   f" (`benchmarks/predictor_cross_evaluation.py`, `{cross.name}`)",
                   "", *cross.read_text().strip().splitlines()]
+    scenario = DATASET_SCENARIOS.get(datasets[0]["seed"], "") if datasets else ""
+    cup = "padded" if "padded" in scenario else "bare"
+    scenario = DATASET_SCENARIOS.get(datasets[0]["seed"], "") if datasets else ""
+    cup = "padded" if "padded" in scenario else "bare"
     lines += [
         "",
         "## Limits",
         "",
         ("- Trained on tracks of the default sensors and mounting" if thrown == "piglet" else
-         f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in"
-         + (" the padded cup's scenario" if "padded" in (DATASET_SCENARIOS.get(
-             datasets[0]["seed"], "") if datasets else "") else " the bare cup's scenario"))
+         f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in the"
+         f" {cup} cup's scenario")
         + ", the arm on the oracle (the loop's camera sees the arm where the oracle puts it);"
         " 4.5-7 m throws aimed near the basket's home.",
         "",
