@@ -476,8 +476,8 @@ TRACKS_PREDICTORS = {
         " segmenter, which finds the bottle: `localizer_comparison_bottle_piglet_networks.md`)"
         " produces in the loop, labelled with the crossings of the bottle's simulated flights"
         " (its attitude-dependent drag takes them away from any point-mass flight). The"
-        " Piglet-trained predictor learnt Piglet's flight (colour + CNN caught 11 of 40"
-        " held-out bottles in the bare cup, `examples/results/objects_cnn`). Select it with"
+        " Piglet-trained predictor learnt Piglet's flight (colour + CNN caught 11/40 held-out"
+        " bottles, 16-43 %, in the bare cup, `examples/results/objects_cnn`). Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_bottle.pt`"
         " (`examples/results/bottle_padded_cnn.yaml`)."),
     "cnn_predictor_long_bottle.pt": (
