@@ -8,7 +8,9 @@ predictors were trained on dataset seed 41), tracked by the colour filter and th
 Each predictor answers every prefix of every track; the truth is each throw's drag flight
 from its release, checked here against an independent integration with the ball's
 published numbers. The Piglet-trained predictors learnt three times the ball's drag and
-put the crossing too low; the retrained ones must not. The bottle's predictors, on a few
+put the crossing too low; the retrained ones must not. The foam ball's, on a few bare-cup
+throws (dataset seed 7): the Piglet-trained ones learnt a third of its drag and answer
+high. The bottle's predictors, on a few
 fresh bottle throws (dataset seed 7) labelled with their simulated crossings, must have
 learnt more than their training mean.
 """
@@ -127,6 +129,53 @@ def test_a_bottle_predictor_learnt_more_than_its_training_mean(bottle_tracks, we
     assert late.sum() >= 10 * BOTTLE_THROWS
     assert median_m <= 1.25 * BOTTLE_PREDICTORS[weights]
     assert median_m < 0.8 * trivial_m
+
+
+
+FOAM_SCENARIO = SCENARIO.parent / "foam_ball.yaml"
+FOAM_THROWS = 6
+# The foam ball's published numbers (docs/sources.md: a 7 cm sphere of 35 kg/m^3 foam,
+# 6.3 g, Cd 0.5): k = rho Cd A / (2 m), about twice Piglet's.
+FOAM_K_PER_M = 1.2 * 0.5 * np.pi * 0.035**2 / (2 * 0.0063)
+# The foam ball's retrained predictors beside the Piglet-trained ones of the same design,
+# and what they measured on these 6 throws (colour tracks, bare cup; trained on cnn_mask
+# tracks of dataset seed 61), 0.2-0.5 s before the crossing, median [m]. The
+# Piglet-trained ones there: 17.3 and 36.2 cm.
+FOAM_PAIRS = {"cnn_predictor_foam_ball.pt": ("cnn_predictor.pt", 0.038),
+              "cnn_predictor_long_foam_ball.pt": ("cnn_predictor_long.pt", 0.033)}
+
+
+@pytest.fixture(scope="module")
+def foam_tracks(tmp_path_factory):
+    return _fresh_tracks(tmp_path_factory.mktemp("foam_tracks"), FOAM_SCENARIO, FOAM_THROWS,
+                         "foam_ball")
+
+
+def test_the_foam_balls_true_crossings_are_its_drag_flight(foam_tracks):
+    assert len(foam_tracks["length"]) == FOAM_THROWS
+    for state, xy in zip(foam_tracks["release_state"], foam_tracks["intercept_xy_m"]):
+        np.testing.assert_allclose(xy, euler_crossing(state, FOAM_K_PER_M)[0][:2], atol=2e-3)
+
+
+@pytest.mark.parametrize("weights", FOAM_PAIRS)
+def test_a_foam_ball_predictor_beats_the_piglet_trained_one_on_foam_balls(
+        foam_tracks, weights, record_property):
+    piglet_weights, measured_m = FOAM_PAIRS[weights]
+    retrained, late, _, _ = _errors(weights, foam_tracks)
+    piglet, piglet_late, _, _ = _errors(piglet_weights, foam_tracks)
+    retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
+    piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
+    record_property("retrained_median_m", retrained_m)
+    record_property("piglet_trained_median_m", piglet_m)
+    assert late.sum() >= 6 * FOAM_THROWS
+    assert retrained_m <= 1.25 * measured_m
+    assert retrained_m < 0.5 * piglet_m
+    # The Piglet-trained one expects a third of the ball's drag and answers high
+    # (measured: a mean of +17.7 and +37.4 cm in Y); the retrained one's bias is a
+    # fraction of that (-1.4 and -0.1 cm).
+    piglet_bias_m = float(piglet[piglet_late, 1].mean())
+    assert piglet_bias_m > 0.10
+    assert abs(float(retrained[late, 1].mean())) < 0.25 * piglet_bias_m
 
 
 # Each object's segmenter and what it measured on these 40 frames: own error (through the

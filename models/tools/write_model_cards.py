@@ -488,6 +488,14 @@ TRACKS_PREDICTORS = {
         " in the loop, labelled with the crossings of the bottle's simulated flights. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_bottle.pt` and"
         " `predictor.cnn_window: 30` (`examples/results/bottle_padded_long_cnn.yaml`)."),
+    "cnn_predictor_foam_ball.pt": (
+        "the paper's predictor retrained on foam-ball tracks",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`) but for"
+        " the patience (below), trained on tracks of thrown foam balls that our cnn_mask"
+        " localiser with the foam-ball segmenter (`cnn_mask_localizer_foam_ball.pt`) produces"
+        " in the loop: the Piglet-trained predictor does not carry over to the ball's higher"
+        " drag (k = 0.18 against Piglet's 0.060 1/m). Select it with `predictor.cnn_weights:"
+        " models/cnn_predictor_foam_ball.pt` (`examples/results/foam_ball_cnn.yaml`)."),
     "cnn_predictor_long_foam_ball.pt": (
         "our long-window predictor retrained on foam-ball tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
@@ -501,6 +509,14 @@ TRACKS_PREDICTORS = {
 
 # What was looked into after training (weights -> lines for the card's Training section).
 TRACKS_PREDICTOR_NOTES = {
+    "cnn_predictor_foam_ball.pt": [
+        "- Trained with `--patience 0` (all 800 epochs), not the 100 of the other paper-recipe"
+        " predictors. With patience 100 it stopped at epoch 101 with its best at epoch 1"
+        " (validation 0.222, the training mean's 0.223; test 10.6 cm against the mean's"
+        " 11.0): the validation loss rose to 0.29 by epoch 8 while the training loss fell,"
+        " and came back below epoch 1's at epoch 135. It was still falling at 800"
+        " (0.146 at 500, 0.132 at 786).",
+    ],
     "cnn_predictor_tennis_ball.pt": [
         "- Its validation loss was still falling when the 800 epochs ran out (best at epoch"
         " 772); the paper's recipe was kept, not lengthened.",
