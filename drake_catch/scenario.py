@@ -320,6 +320,15 @@ class EkfConfig:
     # depth is 0.71 r in front of the centre. Piglet's body: r = 0.052-0.06 m
     # (models/piglet.sdf), so 0.04 m.
     camera_surface_offset_m: float = 0.04
+    # Each camera point's spread about the centre of mass beyond its own noise, per axis
+    # [m]. A round body's visible middle is its centre (0). An elongated one's sits d from
+    # its centre of mass along its axis and turns with it: over attitudes uniform on the
+    # sphere the offset's per-axis variance is d^2 / 3. The bottle: d = 4.8 cm, the centre
+    # of its body's cylinder (models/bottle.sdf), so 2.8 cm
+    # (examples/results/bottle_padded_offset_spread.yaml). Modelled as white: the offset
+    # turns at the body's spin, 1.6 Hz at its median 10 rad/s, so successive frames share
+    # much of it.
+    camera_centre_spread_m: float = 0.0
     # Fuse the radar's Doppler reading, gated at chi-square 1 dof, 99.9 %.
     use_radial_velocity: bool = True
     radial_velocity_gate_chi2: float = 10.83
@@ -914,7 +923,7 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     ekf = s.predictor.ekf
     for key in ("process_acceleration_psd", "drag_prior_relative_std", "drag_random_walk",
                 "radar_covariance_scale", "initial_velocity_std_m_s", "deadline_margin_s",
-                "camera_surface_offset_m"):
+                "camera_surface_offset_m", "camera_centre_spread_m"):
         value = getattr(ekf, key)
         _require(math.isfinite(value) and value >= 0, where, f"predictor.ekf.{key}",
                  "a number >= 0", value)

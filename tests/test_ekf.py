@@ -304,6 +304,7 @@ def test_time_to_reach_matches_the_closed_form_without_an_acceleration_limit():
     ("latency.measured_max_s", math.inf), ("ekf.radar_covariance_scale", -1.0),
     ("ekf.publish_intercept_std_m", 0.0), ("ekf.publish_policy", "sometimes"),
     ("ekf.restart_window", 2), ("ekf.camera_surface_offset_m", math.nan),
+    ("ekf.camera_centre_spread_m", -0.01),
 ])
 def test_bad_predictor_settings_are_scenario_errors(key, value):
     scenario = Scenario()
@@ -391,3 +392,59 @@ def test_a_non_finite_detection_is_rejected_and_changes_nothing():
     assert mixed.rejected == clean.rejected + 2
     assert np.allclose(mixed.x, clean.x) and np.allclose(mixed.P, clean.P)
     assert ekf.intercept(Track(tuple(flight[:5] + broken + flight[5:]))) is not None
+
+
+def _circling_offset_detections(throw, rng, offset_m: float, spin_rad_s: float, std_m: float):
+    """Camera points of an elongated tumbling body: its visible middle circles the centre
+    of mass at offset_m, about a random axis through it, plus white noise."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    u = np.cross(axis, rng.normal(size=3))
+    u /= np.linalg.norm(u)
+    w, phase = np.cross(axis, u), rng.uniform(0.0, 2 * np.pi)
+    covariance = tuple((std_m**2 * np.eye(3)).ravel())
+    out = []
+    for t in TIMES:
+        p, _ = propagate(throw.position_m, throw.velocity_m_s, K, float(t))
+        angle = spin_rad_s * t + phase
+        seen = p + offset_m * (np.cos(angle) * u + np.sin(angle) * w) + rng.normal(0, std_m, 3)
+        out.append(Detection(float(t), tuple(map(float, seen)), Sensor.CAMERA, covariance))
+    return out
+
+
+def test_the_centre_spread_covers_a_visible_middle_that_circles_the_centre_of_mass():
+    # The bottle's numbers: its body's middle 4.8 cm from its centre of mass, the median
+    # spin of 10 rad/s, 1 cm camera noise. Without the spread the filter believes each
+    # point to 1 cm and takes the circling for motion.
+    offset_m = 0.048
+    results = {}
+    for spread_m in (0.0, offset_m / math.sqrt(3)):
+        ekf = DragEkf(EkfConfig(camera_surface_offset_m=0.0, camera_centre_spread_m=spread_m), K)
+        nees, velocity_errors = [], []
+        for seed in range(40):
+            rng = np.random.default_rng(200 + seed)
+            throw = _flight(seed, distance_m=(5.12, 6.70)[seed % 2])
+            track = Track(tuple(_circling_offset_detections(throw, rng, offset_m, 10.0, 0.01)))
+            result = ekf.run(track)
+            p, v = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+            error = result.x[:6] - np.concatenate([p, v])
+            nees.append(error @ np.linalg.solve(result.P[:6, :6], error))
+            velocity_errors.append(np.linalg.norm(error[3:]))
+        results[spread_m] = (np.mean(nees), np.median(velocity_errors))
+    (nees_without, velocity_without), (nees_with, velocity_with) = results.values()
+    # Measured: a mean NEES of 100 without the spread and 14 with it (6 would be honest:
+    # the offset is not white), velocity errors of 0.43 and 0.29 m/s.
+    assert nees_without > 5 * nees_with
+    assert nees_with < 20
+    assert velocity_with < 0.8 * velocity_without
+
+
+def test_the_centre_spread_widens_camera_points_only():
+    spread_m = 0.03
+    camera = Detection(0.0, (0.0, 1.0, 4.0), Sensor.CAMERA, tuple((1e-4 * np.eye(3)).ravel()))
+    radar = dataclasses.replace(camera, sensor=Sensor.RADAR)
+    plain = DragEkf(EkfConfig(), K)
+    spread = DragEkf(EkfConfig(camera_centre_spread_m=spread_m), K)
+    np.testing.assert_allclose(spread._covariance(camera) - plain._covariance(camera),
+                               spread_m**2 * np.eye(3))
+    np.testing.assert_allclose(spread._covariance(radar), plain._covariance(radar))

@@ -195,6 +195,8 @@ class DragEkf:
             covariance = DEFAULT_POSITION_STD_M ** 2 * np.eye(3)
         if d.sensor == Sensor.RADAR:
             covariance = covariance * self._config.radar_covariance_scale
+        elif d.sensor in CAMERA_SENSORS and self._config.camera_centre_spread_m > 0:
+            covariance = covariance + self._config.camera_centre_spread_m ** 2 * np.eye(3)
         return covariance
 
     def _fit_variances(self, track: Track, inliers: np.ndarray, t0: float) -> np.ndarray:
