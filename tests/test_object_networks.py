@@ -211,3 +211,28 @@ def test_the_piglet_trained_segmenter_does_not_find_another_object(name):
     assert report["results"][0]["frames_with_piglet"] >= 10
     # Measured on 200 fresh frames (seed 31): 0 % of either ball.
     assert report["results"][0]["localizers"]["cnn_mask"]["detection_rate"] <= 0.1
+
+
+# The paper's localiser retrained for an object (fine-tuned from the Piglet-trained
+# weights) and its own error on these 40 frames, median [m]; the Piglet-trained one found
+# the foam ball in 3 of its 32 frames, 144 cm off.
+OBJECT_LOCALIZERS = {"foam_ball": ("cnn_localizer_foam_ball.pt", 0.075)}
+
+
+@pytest.mark.parametrize("name", OBJECT_LOCALIZERS)
+def test_the_paper_localiser_retrained_for_an_object_finds_it(name, record_property):
+    weights, measured_m = OBJECT_LOCALIZERS[name]
+    found = {}
+    for chosen in (weights, "cnn_localizer.pt"):
+        scenario = Scenario.for_object(name)
+        scenario.perception.cnn_weights = str(MODELS_DIR / chosen)
+        report = compare_localizers(scenario, ComparisonConfig(
+            localizers=["cnn"], samples=40, seed=5))
+        assert report["config"]["weights"]["cnn"] == f"models/{chosen}"
+        assert report["results"][0]["frames_with_piglet"] >= 25
+        found[chosen] = report["results"][0]["localizers"]["cnn"]
+    retrained, piglet = found[weights], found["cnn_localizer.pt"]
+    record_property("own_error_m", retrained["own_error"]["median_m"])
+    assert retrained["detection_rate"] >= 0.95 and retrained["false_detection_rate"] <= 0.1
+    assert retrained["own_error"]["median_m"] <= 1.25 * measured_m
+    assert piglet["detection_rate"] <= 0.2

@@ -141,10 +141,25 @@ def summarise(rows: list[dict], config: ComparisonConfig, exposure_s: float) -> 
     return result
 
 
+def _weights(scenario: Scenario, config: ComparisonConfig) -> dict[str, str]:
+    """The weights file of each compared network, as a path within the checkout if it is."""
+    from drake_catch.networks.weights import MODELS_DIR, weights_path  # torch: only here
+    chosen = {"cnn": (scenario.perception.cnn_weights, "localizer"),
+              "cnn_mask": (scenario.perception.cnn_mask_weights, "segmenter")}
+    out = {}
+    for name, (text, network) in chosen.items():
+        if name in config.localizers:
+            path = weights_path(text, network).resolve()
+            inside = path.is_relative_to(MODELS_DIR.parent)
+            out[name] = str(path.relative_to(MODELS_DIR.parent) if inside else path)
+    return out
+
+
 def compare_localizers(scenario: Scenario, config: ComparisonConfig,
                        show_progress: bool = False) -> dict:
     exposures = config.exposures_s or [scenario.camera.exposure_s]
-    return {"config": {**config.__dict__, "exposures_s": exposures},
+    return {"config": {**config.__dict__, "exposures_s": exposures,
+                       "object": scenario.throw.object, "weights": _weights(scenario, config)},
             "results": [compare_at_exposure(scenario, config, e, show_progress)
                         for e in exposures]}
 

@@ -141,19 +141,19 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
     return "\n".join(lines)
 
 
-def _localizer_table(t: dict) -> list[str]:
+def _localizer_table(t: dict, thrown: str = "Piglet") -> list[str]:
     return [
         "| metric | CNN | colour filter | training mean |",
         "|---|---|---|---|",
-        f"| frames (with Piglet) | {t['frames']} ({t['frames_with_piglet']}) | same | same |",
+        f"| frames (with {thrown}) | {t['frames']} ({t['frames_with_piglet']}) | same | same |",
         f"| median 3D error | {cm(t['cnn_median_error_m'])} | "
         f"{cm(t['colour_filter_median_error_m'])} | {cm(t['trivial_median_error_m'])} |",
         f"| median 3D error, frames both detect ({t['frames_both_detect']}) | "
         f"{cm(t['cnn_median_error_both_m'])} | {cm(t['colour_filter_median_error_both_m'])} | |",
         f"| 95th percentile error | {cm(t['cnn_p95_error_m'])} | | |",
-        f"| detection rate (Piglet in view) | {pct(t['cnn_detection_rate'])} | "
+        f"| detection rate ({thrown} in view) | {pct(t['cnn_detection_rate'])} | "
         f"{pct(t['colour_filter_detection_rate'])} | |",
-        f"| false detections (Piglet not in view) | {pct(t['cnn_false_detection_rate'])} | | |",
+        f"| false detections ({thrown} not in view) | {pct(t['cnn_false_detection_rate'])} | | |",
         f"| presence accuracy | {pct(t['presence_accuracy'])} | | |",
     ]
 
@@ -236,9 +236,10 @@ def _comparison_section(comparison: dict) -> list[str]:
     c = comparison["config"]
     scene = ("the plain cell, as the closed loop renders it" if c["environments"] == 0
              else f"{c['environments']} random lab conditions not seen in training")
+    weights = "; ".join(f"{name}: `{path}`" for name, path in c.get("weights", {}).items())
     return [
         f"On fresh frames (`drake-catch evaluate-localizers`, seed {c['seed']}, {c['samples']}"
-        f" frames per exposure, {scene}):",
+        f" frames per exposure, {scene}" + (f"; weights {weights}" if weights else "") + "):",
         "",
         *markdown_table(comparison).splitlines(),
     ]
@@ -362,6 +363,89 @@ def segmenter_card(report: dict, comparisons: list[dict],
         "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
         "- Its depth is the D435's: where the depth image has none (motion smear, edges, out"
         " of range) it has none either, like the colour filter.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+# The paper's localiser retrained for another thrown object: weights -> (the object's name
+# in a sentence, the scenario of its frames and of its use, what shared the cores).
+OBJECT_LOCALIZERS = {
+    "cnn_localizer_foam_ball.pt": (
+        "the foam ball", "examples/results/foam_ball.yaml",
+        "examples/results/foam_ball_cnn_localizer.yaml",
+        "for all of its 25 minutes it shared the 2 cores: with a predictor's training for its"
+        " first 6, a localisation dataset's worker and, from its tenth minute, a closed-loop"
+        " comparison's worker, both at a lower priority (nice 10 against its 5)"),
+}
+
+
+def object_localizer_card(report: dict, weights: str) -> str:
+    """The card of the paper's localiser fine-tuned on another object's frames."""
+    s, t = report["summary"], report["test"]
+    thrown, data_scenario, use_scenario, shared = OBJECT_LOCALIZERS[weights]
+    stem = weights.removesuffix(".pt")
+    obj = s.get("object", "piglet")
+    segmenter = f"cnn_mask_localizer_{obj}.md"
+    lines = [
+        f"# Model card: the paper's CNN localiser retrained on {thrown} (`{weights}`)",
+        "",
+        "The paper's localiser, its network unchanged (`cnn_localizer.md`: four (3x3"
+        " convolution, PReLU, 2x2 max-pool) blocks and two dense layers on 120x160 RGB-D; out"
+        f" (x, y, z) in the camera frame and a presence logit), trained on frames of {thrown}."
+        f" The Piglet-trained weights do not find {thrown} (below). Select it with"
+        f" `perception.cnn_weights: models/{weights}` (`{use_scenario}`).",
+        "",
+        "## Data",
+        "",
+        f"The frames of {thrown}'s segmenter (`{segmenter}`): `drake-catch dataset"
+        f" localization --out DIR --samples 4000 --seed 11 --scenario {data_scenario}`"
+        " (ground-truth labels; a quarter of the frames in the plain cell as the closed loop"
+        f" renders it, the rest in 64 random lab conditions): {s['train_samples']} /"
+        f" {s['validation_samples']} / {t['frames']} frames.",
+        "",
+        "## Training",
+        "",
+        f"`drake-catch train localizer --data DIR --out models/{weights} --augment"
+        f" --learning-rate {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
+        f" {s['time_limit_min']:g} --patience {s['patience']} --init-from"
+        " models/cnn_localizer.pt`",
+        "",
+        "- Fine-tuned (ours): it starts from the Piglet-trained weights, not from random ones,"
+        " and otherwise follows their recipe (the same augmentation, learning rate, batch and"
+        " patience), with a shorter time limit.",
+        *_training_lines(s),
+        f"- Shared cores: {shared}.",
+        f"- The learning curve: `{stem}.png`; everything measured: `{stem}.json`.",
+        "",
+        "## Test metrics (its test split: unseen throws, the training's lab conditions)",
+        "",
+        *_localizer_table(t, thrown),
+    ]
+    comparison = MODELS / f"localizer_comparison_{obj}.json"
+    if comparison.is_file():
+        lines += ["", "## Next to the colour filter and the segmenter"
+                  f" (`{comparison.name}`)", "", *_comparison_section(
+                      json.loads(comparison.read_text()))]
+    piglet_networks = MODELS / f"localizer_comparison_{obj}_piglet_networks.json"
+    if piglet_networks.is_file():
+        lines += ["", f"The networks trained on Piglet, on the same frames"
+                  f" (`{piglet_networks.name}`):", "",
+                  *markdown_table(json.loads(piglet_networks.read_text())).splitlines()]
+    lines += [
+        "",
+        "Errors are 3D distances in the paper frame to the object's true centre, through the"
+        " believed camera pose (calibration error 1.2/-0.8/1.5 cm, 0.6/-0.8/0.4 deg) unless"
+        " \"own\"; the CNN runs on the 120x160 frame, the others on the full 640x480 one.",
+        "",
+        "## Limits",
+        "",
+        f"- Trained on {thrown} only: for Piglet the shipped `cnn_localizer.pt`.",
+        "- Trained for the default camera (640x480, f = 610 px) at its default mounting;"
+        " another camera is refused at load, another mounting is not checked.",
+        "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
+        "- Most of its error is depth, regressed from a 120x160 image, as for the Piglet-trained"
+        " one.",
         "",
     ]
     return "\n".join(lines)
@@ -645,6 +729,12 @@ def main() -> None:
             on_its_frames = MODELS / f"localizer_comparison_{trained['summary']['object']}.json"
             own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
             card.write_text(segmenter_card(trained, own, weights))
+            object_cards.append(card.name)
+    for weights in OBJECT_LOCALIZERS:
+        report = MODELS / weights.replace(".pt", ".json")
+        if report.is_file():
+            card = MODELS / weights.replace(".pt", ".md")
+            card.write_text(object_localizer_card(json.loads(report.read_text()), weights))
             object_cards.append(card.name)
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
