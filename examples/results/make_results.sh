@@ -281,3 +281,20 @@ $DC experiment compare --out foam_ball_cnn_0.14 --throws 50 \
     --entry cnn_mask+ekf cnn_mask+ekf foam_ball.yaml \
     --entry cnn_mask+cnn_long cnn_mask+cnn foam_ball_long_cnn.yaml \
     --reuse foam_ball_cnn_mask_0.14 --workers 2
+# The foam ball's paper-recipe CNN predictor (models/cnn_predictor_foam_ball.md; the same
+# tracks, all 800 epochs) and the paper's CNN localiser retrained on the foam ball
+# (models/cnn_localizer_foam_ball.md; fine-tuned on the segmenter's frames:
+#   drake-catch train localizer --data DIR --out models/cnn_localizer_foam_ball.pt --augment \
+#       --learning-rate 0.0003 --threads 2 --time-limit-min 25 --patience 10 \
+#       --init-from models/cnn_localizer.pt
+# and next to the colour filter and the segmenter on fresh frames:
+#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball.json \
+#       --scenario examples/results/foam_ball_cnn_localizer.yaml --localizers colour cnn cnn_mask \
+#       --samples 200 --seed 31),
+# so cnn+cnn is the paper's learned pipeline with both networks the foam ball's own.
+$DC experiment compare --out foam_ball_paper_cnns_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf foam_ball.yaml \
+    --entry cnn_mask+cnn_long cnn_mask+cnn foam_ball_long_cnn.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn foam_ball_cnn.yaml \
+    --entry cnn+cnn cnn+cnn foam_ball_cnn_localizer.yaml \
+    --reuse foam_ball_cnn_0.14 --workers 2

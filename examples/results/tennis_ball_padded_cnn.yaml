@@ -1,7 +1,8 @@
 # tennis_ball_padded.yaml (the tennis ball, its segmenter, the padded cup) with the paper's
 # CNN predictor retrained on tennis-ball tracks (models/cnn_predictor_tennis_ball.md): the
 # Piglet-trained one does not carry over to the ball's lower drag. With
-# `--pipeline cnn_mask+cnn` both of the paper's networks are the tennis ball's own.
+# `--pipeline cnn_mask+cnn` both networks are the tennis ball's own (the segmenter is
+# ours); tennis_ball_padded_cnn_localizer.yaml has the paper's two for `cnn+cnn`.
 throw:
   object: tennis_ball
 perception:
