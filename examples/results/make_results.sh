@@ -236,9 +236,11 @@ $DC experiment compare --out tennis_ball_cnn_0.14 --throws 50 \
 # The foam ball's segmenter (models/cnn_mask_localizer_foam_ball.md; its frames from
 #   drake-catch dataset localization --out DIR --samples 4000 --seed 11 \
 #       --scenario examples/results/foam_ball.yaml)
-# in the bare cup, beside the colour filter on the same throws. Its offline comparison:
+# in the bare cup, beside the colour filter on the same throws. Its offline comparison was
 #   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball.json \
 #       --scenario examples/results/foam_ball.yaml --localizers colour cnn_mask --samples 200 --seed 31
+# (replaced by the one below foam_ball_cnn_0.14, which adds the retrained CNN localiser on
+# the same frames; the colour filter's and the segmenter's rows came out the same)
 # and the Piglet-trained networks on the same frames (a scenario of `throw: {object: foam_ball}`):
 #   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball_piglet_networks.json \
 #       --scenario FOAM_ONLY.yaml --localizers cnn_mask cnn --samples 200 --seed 31
@@ -298,3 +300,9 @@ $DC experiment compare --out foam_ball_paper_cnns_0.14 --throws 50 \
     --entry cnn_mask+cnn cnn_mask+cnn foam_ball_cnn.yaml \
     --entry cnn+cnn cnn+cnn foam_ball_cnn_localizer.yaml \
     --reuse foam_ball_cnn_0.14 --workers 2
+# The bottle with the EKF told that each camera point is 4.8 cm from the centre of mass
+# (predictor.ekf.camera_centre_spread_m 2.8 cm), against cnn_mask + EKF (reused).
+$DC experiment compare --out bottle_spread_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
+    --entry cnn_mask+ekf_spread cnn_mask+ekf bottle_padded_offset_spread.yaml \
+    --reuse bottle_padded_cnn_mask_0.14 --workers 1
