@@ -215,8 +215,9 @@ def test_the_piglet_trained_segmenter_does_not_find_another_object(name):
 
 # The paper's localiser retrained for an object (fine-tuned from the Piglet-trained
 # weights) and its own error on these 40 frames, median [m]; the Piglet-trained one found
-# the foam ball in 3 of its 32 frames, 144 cm off.
-OBJECT_LOCALIZERS = {"foam_ball": ("cnn_localizer_foam_ball.pt", 0.075)}
+# the foam ball in 3 of its 32 frames, 144 cm off, and the tennis ball in 1 of 31, 182 cm.
+OBJECT_LOCALIZERS = {"foam_ball": ("cnn_localizer_foam_ball.pt", 0.075),
+                     "tennis_ball": ("cnn_localizer_tennis_ball.pt", 0.088)}
 
 
 @pytest.mark.parametrize("name", OBJECT_LOCALIZERS)

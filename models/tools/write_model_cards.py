@@ -369,21 +369,34 @@ def segmenter_card(report: dict, comparisons: list[dict],
 
 
 # The paper's localiser retrained for another thrown object: weights -> (the object's name
-# in a sentence, the scenario of its frames and of its use, what shared the cores).
+# in a sentence, the scenario of its frames and of its use, what shared the cores, where
+# its frames came from).
 OBJECT_LOCALIZERS = {
+    "cnn_localizer_tennis_ball.pt": (
+        "the tennis ball", "examples/results/tennis_ball.yaml",
+        "examples/results/tennis_ball_padded_cnn_localizer.yaml",
+        "its first 25 minutes (16 epochs, best validation loss 0.0296) shared the 2 cores"
+        " with a closed-loop comparison's worker at a lower priority (nice 10 against its 5)."
+        " It was still improving, so it was resumed from its checkpoint alone: the same"
+        " command with `--time-limit-min 37`, stopped by hand after 15 minutes at epoch 44,"
+        " then with `--time-limit-min 0.2` for one more epoch, which wrote the weights of"
+        " its best epoch and this card's numbers",
+        "made again with the same command (18 minutes with 1 worker at a low"
+        " priority, sharing the cores with a training and a comparison)"),
     "cnn_localizer_foam_ball.pt": (
         "the foam ball", "examples/results/foam_ball.yaml",
         "examples/results/foam_ball_cnn_localizer.yaml",
         "for all of its 25 minutes it shared the 2 cores: with a predictor's training for its"
         " first 6, a localisation dataset's worker and, from its tenth minute, a closed-loop"
-        " comparison's worker, both at a lower priority (nice 10 against its 5)"),
+        " comparison's worker, both at a lower priority (nice 10 against its 5)",
+        "the same folder"),
 }
 
 
 def object_localizer_card(report: dict, weights: str) -> str:
     """The card of the paper's localiser fine-tuned on another object's frames."""
     s, t = report["summary"], report["test"]
-    thrown, data_scenario, use_scenario, shared = OBJECT_LOCALIZERS[weights]
+    thrown, data_scenario, use_scenario, shared, frames = OBJECT_LOCALIZERS[weights]
     stem = weights.removesuffix(".pt")
     obj = s.get("object", "piglet")
     segmenter = f"cnn_mask_localizer_{obj}.md"
@@ -398,24 +411,23 @@ def object_localizer_card(report: dict, weights: str) -> str:
         "",
         "## Data",
         "",
-        f"The frames of {thrown}'s segmenter (`{segmenter}`): `drake-catch dataset"
-        f" localization --out DIR --samples 4000 --seed 11 --scenario {data_scenario}`"
-        " (ground-truth labels; a quarter of the frames in the plain cell as the closed loop"
-        f" renders it, the rest in 64 random lab conditions): {s['train_samples']} /"
-        f" {s['validation_samples']} / {t['frames']} frames.",
+        f"The frames of {thrown}'s segmenter (`{segmenter}`), {frames}:"
+        f" `drake-catch dataset localization --out DIR --samples 4000 --seed 11 --scenario"
+        f" {data_scenario}` (ground-truth labels; a quarter of the frames in the plain cell as"
+        " the closed loop renders it, the rest in 64 random lab conditions):"
+        f" {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames.",
         "",
         "## Training",
         "",
         f"`drake-catch train localizer --data DIR --out models/{weights} --augment"
         f" --learning-rate {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
-        f" {s['time_limit_min']:g} --patience {s['patience']} --init-from"
-        " models/cnn_localizer.pt`",
+        f" 25 --patience {s['patience']} --init-from models/cnn_localizer.pt`",
         "",
         "- Fine-tuned (ours): it starts from the Piglet-trained weights, not from random ones,"
         " and otherwise follows their recipe (the same augmentation, learning rate, batch and"
-        " patience), with a shorter time limit.",
+        " patience), with a shorter time limit (theirs: 55 minutes).",
         *_training_lines(s),
-        f"- Shared cores: {shared}.",
+        f"- Runs: {shared}.",
         f"- The learning curve: `{stem}.png`; everything measured: `{stem}.json`.",
         "",
         "## Test metrics (its test split: unseen throws, the training's lab conditions)",
