@@ -306,3 +306,15 @@ $DC experiment compare --out bottle_spread_0.14 --throws 50 \
     --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
     --entry cnn_mask+ekf_spread cnn_mask+ekf bottle_padded_offset_spread.yaml \
     --reuse bottle_padded_cnn_mask_0.14 --workers 1
+# The paper's CNN localiser retrained on the tennis ball (models/cnn_localizer_tennis_ball.md;
+# fine-tuned on its segmenter's frames, the command as for the foam ball's), next to the
+# colour filter and the segmenter on fresh frames:
+#   drake-catch evaluate-localizers --out models/localizer_comparison_tennis_ball.json \
+#       --scenario examples/results/tennis_ball_padded_cnn_localizer.yaml \
+#       --localizers colour cnn cnn_mask --samples 200 --seed 31
+# and cnn+cnn, the paper's learned pipeline with both networks the tennis ball's own.
+$DC experiment compare --out tennis_ball_paper_cnns_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf tennis_ball_padded.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn tennis_ball_padded_cnn.yaml \
+    --entry cnn+cnn cnn+cnn tennis_ball_padded_cnn_localizer.yaml \
+    --reuse tennis_ball_cnn_0.14 --workers 2
