@@ -69,6 +69,18 @@ def _errors(weights: str, tracks: dict):
     return errors, late, samples.targets, metadata
 
 
+def _against_piglet_trained(weights: str, piglet_weights: str, tracks: dict,
+                            record_property):
+    """Both predictors' errors on the same tracks, and their medians 0.2-0.5 s before."""
+    retrained, late, _, _ = _errors(weights, tracks)
+    piglet, piglet_late, _, _ = _errors(piglet_weights, tracks)
+    retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
+    piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
+    record_property("retrained_median_m", retrained_m)
+    record_property("piglet_trained_median_m", piglet_m)
+    return retrained, late, piglet, piglet_late, retrained_m, piglet_m
+
+
 def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_tracks):
     assert len(tennis_tracks["length"]) == THROWS
     for state, xy in zip(tennis_tracks["release_state"], tennis_tracks["intercept_xy_m"]):
@@ -81,12 +93,8 @@ def test_the_tracks_true_crossings_are_the_tennis_balls_drag_flight(tennis_track
 def test_a_retrained_predictor_beats_the_piglet_trained_one_on_tennis_balls(
         tennis_tracks, weights, record_property):
     piglet_weights, measured_m = PAIRS[weights]
-    retrained, late, _, _ = _errors(weights, tennis_tracks)
-    piglet, piglet_late, _, _ = _errors(piglet_weights, tennis_tracks)
-    retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
-    piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
-    record_property("retrained_median_m", retrained_m)
-    record_property("piglet_trained_median_m", piglet_m)
+    retrained, late, piglet, piglet_late, retrained_m, piglet_m = _against_piglet_trained(
+        weights, piglet_weights, tennis_tracks, record_property)
     assert late.sum() >= 10 * THROWS
     assert retrained_m <= 1.25 * measured_m
     assert retrained_m < 0.5 * piglet_m
@@ -161,12 +169,8 @@ def test_the_foam_balls_true_crossings_are_its_drag_flight(foam_tracks):
 def test_a_foam_ball_predictor_beats_the_piglet_trained_one_on_foam_balls(
         foam_tracks, weights, record_property):
     piglet_weights, measured_m = FOAM_PAIRS[weights]
-    retrained, late, _, _ = _errors(weights, foam_tracks)
-    piglet, piglet_late, _, _ = _errors(piglet_weights, foam_tracks)
-    retrained_m = float(np.median(np.linalg.norm(retrained[late], axis=1)))
-    piglet_m = float(np.median(np.linalg.norm(piglet[piglet_late], axis=1)))
-    record_property("retrained_median_m", retrained_m)
-    record_property("piglet_trained_median_m", piglet_m)
+    retrained, late, piglet, piglet_late, retrained_m, piglet_m = _against_piglet_trained(
+        weights, piglet_weights, foam_tracks, record_property)
     assert late.sum() >= 6 * FOAM_THROWS
     assert retrained_m <= 1.25 * measured_m
     assert retrained_m < 0.5 * piglet_m

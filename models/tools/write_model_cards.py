@@ -372,6 +372,13 @@ def segmenter_card(report: dict, comparisons: list[dict],
 # in a sentence, the scenario of its frames and of its use, what shared the cores, where
 # its frames came from).
 OBJECT_LOCALIZERS = {
+    "cnn_localizer_bottle.pt": (
+        "the bottle", "examples/results/bottle_padded.yaml",
+        "examples/results/bottle_padded_cnn_localizer.yaml",
+        "BOTTLE_RUNS",
+        "Frames made for it with the command of the balls' segmenters' frames (9.7 minutes"
+        " with 2 workers, sharing the cores with a closed-loop comparison for the first 6.5;"
+        " the bottle has no segmenter of its own: the Piglet-trained one finds it)"),
     "cnn_localizer_tennis_ball.pt": (
         "the tennis ball", "examples/results/tennis_ball.yaml",
         "examples/results/tennis_ball_padded_cnn_localizer.yaml",
@@ -381,7 +388,8 @@ OBJECT_LOCALIZERS = {
         " command with `--time-limit-min 37`, stopped by hand after 15 minutes at epoch 44,"
         " then with `--time-limit-min 0.2` for one more epoch, which wrote the weights of"
         " its best epoch and this card's numbers",
-        "made again with the same command (18 minutes with 1 worker at a low"
+        "The frames of the tennis ball's segmenter (`cnn_mask_localizer_tennis_ball.md`),"
+        " made again with the same command (18 minutes with 1 worker at a low"
         " priority, sharing the cores with a training and a comparison)"),
     "cnn_localizer_foam_ball.pt": (
         "the foam ball", "examples/results/foam_ball.yaml",
@@ -389,7 +397,8 @@ OBJECT_LOCALIZERS = {
         "for all of its 25 minutes it shared the 2 cores: with a predictor's training for its"
         " first 6, a localisation dataset's worker and, from its tenth minute, a closed-loop"
         " comparison's worker, both at a lower priority (nice 10 against its 5)",
-        "the same folder"),
+        "The frames of the foam ball's segmenter (`cnn_mask_localizer_foam_ball.md`), the"
+        " same folder"),
 }
 
 
@@ -399,20 +408,26 @@ def object_localizer_card(report: dict, weights: str) -> str:
     thrown, data_scenario, use_scenario, shared, frames = OBJECT_LOCALIZERS[weights]
     stem = weights.removesuffix(".pt")
     obj = s.get("object", "piglet")
-    segmenter = f"cnn_mask_localizer_{obj}.md"
+    piglet_networks = MODELS / f"localizer_comparison_{obj}_piglet_networks.json"
+    piglet_cnn = json.loads(piglet_networks.read_text())["results"][0]["localizers"]["cnn"]
+    if piglet_cnn["detection_rate"] >= 0.5:
+        piglet_finds = (f" The Piglet-trained weights find {thrown} in"
+                        f" {pct(piglet_cnn['detection_rate'])} of fresh frames, but"
+                        f" {cm(piglet_cnn['own_error']['median_m'])} off (below).")
+    else:
+        piglet_finds = f" The Piglet-trained weights do not find {thrown} (below)."
     lines = [
         f"# Model card: the paper's CNN localiser retrained on {thrown} (`{weights}`)",
         "",
         "The paper's localiser, its network unchanged (`cnn_localizer.md`: four (3x3"
         " convolution, PReLU, 2x2 max-pool) blocks and two dense layers on 120x160 RGB-D; out"
         f" (x, y, z) in the camera frame and a presence logit), trained on frames of {thrown}."
-        f" The Piglet-trained weights do not find {thrown} (below). Select it with"
+        + piglet_finds + " Select it with"
         f" `perception.cnn_weights: models/{weights}` (`{use_scenario}`).",
         "",
         "## Data",
         "",
-        f"The frames of {thrown}'s segmenter (`{segmenter}`), {frames}:"
-        f" `drake-catch dataset localization --out DIR --samples 4000 --seed 11 --scenario"
+        f"{frames}: `drake-catch dataset localization --out DIR --samples 4000 --seed 11 --scenario"
         f" {data_scenario}` (ground-truth labels; a quarter of the frames in the plain cell as"
         " the closed loop renders it, the rest in 64 random lab conditions):"
         f" {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames.",
@@ -439,7 +454,6 @@ def object_localizer_card(report: dict, weights: str) -> str:
         lines += ["", "## Next to the colour filter and the segmenter"
                   f" (`{comparison.name}`)", "", *_comparison_section(
                       json.loads(comparison.read_text()))]
-    piglet_networks = MODELS / f"localizer_comparison_{obj}_piglet_networks.json"
     if piglet_networks.is_file():
         lines += ["", f"The networks trained on Piglet, on the same frames"
                   f" (`{piglet_networks.name}`):", "",
@@ -717,6 +731,14 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
     return "\n".join(lines)
 
 
+def _trained(weights_files):
+    """(weights, its training report, its card's path) for each file that has a report."""
+    for weights in weights_files:
+        report = MODELS / weights.replace(".pt", ".json")
+        if report.is_file():
+            yield weights, json.loads(report.read_text()), MODELS / weights.replace(".pt", ".md")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
@@ -742,22 +764,16 @@ def main() -> None:
             own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
             card.write_text(segmenter_card(trained, own, weights))
             object_cards.append(card.name)
-    for weights in OBJECT_LOCALIZERS:
-        report = MODELS / weights.replace(".pt", ".json")
-        if report.is_file():
-            card = MODELS / weights.replace(".pt", ".md")
-            card.write_text(object_localizer_card(json.loads(report.read_text()), weights))
-            object_cards.append(card.name)
+    for weights, report, card in _trained(OBJECT_LOCALIZERS):
+        card.write_text(object_localizer_card(report, weights))
+        object_cards.append(card.name)
     long = json.loads((MODELS / "cnn_predictor_long.json").read_text())
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
     written = ["cnn_localizer.md", "cnn_mask_localizer.md", *object_cards, "cnn_predictor.md",
                "cnn_predictor_long.md"]
-    for weights in TRACKS_PREDICTORS:
-        report = MODELS / weights.replace(".pt", ".json")
-        if report.is_file():
-            card = MODELS / weights.replace(".pt", ".md")
-            card.write_text(tracks_predictor_card(json.loads(report.read_text()), weights))
-            written.append(card.name)
+    for weights, report, card in _trained(TRACKS_PREDICTORS):
+        card.write_text(tracks_predictor_card(report, weights))
+        written.append(card.name)
     print("wrote models/" + ", ".join(written))
 
 
