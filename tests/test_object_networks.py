@@ -219,14 +219,17 @@ def test_the_piglet_trained_segmenter_does_not_find_another_object(name):
 
 # The paper's localiser retrained for an object (fine-tuned from the Piglet-trained
 # weights) and its own error on these 40 frames, median [m]; the Piglet-trained one found
-# the foam ball in 3 of its 32 frames, 144 cm off, and the tennis ball in 1 of 31, 182 cm.
-OBJECT_LOCALIZERS = {"foam_ball": ("cnn_localizer_foam_ball.pt", 0.075),
-                     "tennis_ball": ("cnn_localizer_tennis_ball.pt", 0.088)}
+# the foam ball in 3 of its 32 frames, 144 cm off, the tennis ball in 1 of 31, 182 cm, and
+# the bottle in all 31, 23.2 cm off (the retrained one: 8.7 cm).
+# Last: whether the Piglet-trained one finds the object.
+OBJECT_LOCALIZERS = {"foam_ball": ("cnn_localizer_foam_ball.pt", 0.075, False),
+                     "tennis_ball": ("cnn_localizer_tennis_ball.pt", 0.088, False),
+                     "bottle": ("cnn_localizer_bottle.pt", 0.087, True)}
 
 
 @pytest.mark.parametrize("name", OBJECT_LOCALIZERS)
 def test_the_paper_localiser_retrained_for_an_object_finds_it(name, record_property):
-    weights, measured_m = OBJECT_LOCALIZERS[name]
+    weights, measured_m, piglet_trained_finds_it = OBJECT_LOCALIZERS[name]
     found = {}
     for chosen in (weights, "cnn_localizer.pt"):
         scenario = Scenario.for_object(name)
@@ -240,4 +243,8 @@ def test_the_paper_localiser_retrained_for_an_object_finds_it(name, record_prope
     record_property("own_error_m", retrained["own_error"]["median_m"])
     assert retrained["detection_rate"] >= 0.95 and retrained["false_detection_rate"] <= 0.1
     assert retrained["own_error"]["median_m"] <= 1.25 * measured_m
-    assert piglet["detection_rate"] <= 0.2
+    if piglet_trained_finds_it:
+        assert piglet["detection_rate"] >= 0.8
+        assert retrained["own_error"]["median_m"] < 0.6 * piglet["own_error"]["median_m"]
+    else:
+        assert piglet["detection_rate"] <= 0.2

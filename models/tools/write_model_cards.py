@@ -375,7 +375,8 @@ OBJECT_LOCALIZERS = {
     "cnn_localizer_bottle.pt": (
         "the bottle", "examples/results/bottle_padded.yaml",
         "examples/results/bottle_padded_cnn_localizer.yaml",
-        "BOTTLE_RUNS",
+        "alone on the 2 cores, with a time limit of 20 minutes to leave time for the rest"
+        " of this stop; patience 10 stopped it first, at epoch 33 (best 23), after 19.6",
         "Frames made for it with the command of the balls' segmenters' frames (9.7 minutes"
         " with 2 workers, sharing the cores with a closed-loop comparison for the first 6.5;"
         " the bottle has no segmenter of its own: the Piglet-trained one finds it)"),
@@ -400,6 +401,10 @@ OBJECT_LOCALIZERS = {
         "The frames of the foam ball's segmenter (`cnn_mask_localizer_foam_ball.md`), the"
         " same folder"),
 }
+
+
+# The time limit of a training's first run, where it was resumed with others.
+FIRST_TIME_LIMIT_MIN = {"cnn_localizer_tennis_ball.pt": 25}
 
 
 def object_localizer_card(report: dict, weights: str) -> str:
@@ -436,7 +441,8 @@ def object_localizer_card(report: dict, weights: str) -> str:
         "",
         f"`drake-catch train localizer --data DIR --out models/{weights} --augment"
         f" --learning-rate {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
-        f" 25 --patience {s['patience']} --init-from models/cnn_localizer.pt`",
+        f" {FIRST_TIME_LIMIT_MIN.get(weights, s['time_limit_min']):g} --patience"
+        f" {s['patience']} --init-from models/cnn_localizer.pt`",
         "",
         "- Fine-tuned (ours): it starts from the Piglet-trained weights, not from random ones,"
         " and otherwise follows their recipe (the same augmentation, learning rate, batch and"
