@@ -318,3 +318,16 @@ $DC experiment compare --out tennis_ball_paper_cnns_0.14 --throws 50 \
     --entry cnn_mask+cnn cnn_mask+cnn tennis_ball_padded_cnn.yaml \
     --entry cnn+cnn cnn+cnn tennis_ball_padded_cnn_localizer.yaml \
     --reuse tennis_ball_cnn_0.14 --workers 2
+# The paper's CNN localiser retrained on the bottle (models/cnn_localizer_bottle.md; its
+# frames from `drake-catch dataset localization --out DIR --samples 4000 --seed 11
+# --scenario examples/results/bottle_padded.yaml --workers 2`, trained as the balls' with
+# --time-limit-min 20), next to the colour filter and the Piglet-trained segmenter:
+#   drake-catch evaluate-localizers --out models/localizer_comparison_bottle.json \
+#       --scenario examples/results/bottle_padded_cnn_localizer.yaml \
+#       --localizers colour cnn cnn_mask --samples 200 --seed 31
+# and cnn+cnn with both networks the bottle's own.
+$DC experiment compare --out bottle_paper_cnns_0.14 --throws 50 \
+    --entry cnn_mask+ekf cnn_mask+ekf bottle_padded.yaml \
+    --entry cnn_mask+cnn cnn_mask+cnn bottle_padded_cnn.yaml \
+    --entry cnn+cnn cnn+cnn bottle_padded_cnn_localizer.yaml \
+    --reuse bottle_cnn_0.14 --workers 2
