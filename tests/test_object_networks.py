@@ -139,11 +139,10 @@ def test_a_bottle_predictor_learnt_more_than_its_training_mean(bottle_tracks, we
     assert median_m < 0.8 * trivial_m
 
 
-
 FOAM_SCENARIO = SCENARIO.parent / "foam_ball.yaml"
 FOAM_THROWS = 6
 # The foam ball's published numbers (docs/sources.md: a 7 cm sphere of 35 kg/m^3 foam,
-# 6.3 g, Cd 0.5): k = rho Cd A / (2 m), about twice Piglet's.
+# 6.3 g, Cd 0.5): k = rho Cd A / (2 m), about three times Piglet's.
 FOAM_K_PER_M = 1.2 * 0.5 * np.pi * 0.035**2 / (2 * 0.0063)
 # The foam ball's retrained predictors beside the Piglet-trained ones of the same design,
 # and what they measured on these 6 throws (colour tracks, bare cup; trained on cnn_mask

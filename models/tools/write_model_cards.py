@@ -414,7 +414,8 @@ def object_localizer_card(report: dict, weights: str) -> str:
     stem = weights.removesuffix(".pt")
     obj = s.get("object", "piglet")
     piglet_networks = MODELS / f"localizer_comparison_{obj}_piglet_networks.json"
-    piglet_cnn = json.loads(piglet_networks.read_text())["results"][0]["localizers"]["cnn"]
+    piglet_comparison = json.loads(piglet_networks.read_text())
+    piglet_cnn = piglet_comparison["results"][0]["localizers"]["cnn"]
     if piglet_cnn["detection_rate"] >= 0.5:
         piglet_finds = (f" The Piglet-trained weights find {thrown} in"
                         f" {pct(piglet_cnn['detection_rate'])} of fresh frames, but"
@@ -460,10 +461,8 @@ def object_localizer_card(report: dict, weights: str) -> str:
         lines += ["", "## Next to the colour filter and the segmenter"
                   f" (`{comparison.name}`)", "", *_comparison_section(
                       json.loads(comparison.read_text()))]
-    if piglet_networks.is_file():
-        lines += ["", f"The networks trained on Piglet, on the same frames"
-                  f" (`{piglet_networks.name}`):", "",
-                  *markdown_table(json.loads(piglet_networks.read_text())).splitlines()]
+    lines += ["", "The networks trained on Piglet, on the same frames"
+              f" (`{piglet_networks.name}`):", "", *markdown_table(piglet_comparison).splitlines()]
     lines += [
         "",
         "Errors are 3D distances in the paper frame to the object's true centre, through the"
@@ -721,8 +720,6 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
                   "", *cross.read_text().strip().splitlines()]
     scenario = DATASET_SCENARIOS.get(datasets[0]["seed"], "") if datasets else ""
     cup = "padded" if "padded" in scenario else "bare"
-    scenario = DATASET_SCENARIOS.get(datasets[0]["seed"], "") if datasets else ""
-    cup = "padded" if "padded" in scenario else "bare"
     lines += [
         "",
         "## Limits",
@@ -761,15 +758,11 @@ def main() -> None:
     comparisons = [json.loads(path.read_text()) for path in args.comparison if path.is_file()]
     (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
     object_cards = []
-    for weights in OBJECT_SEGMENTERS:
-        report = MODELS / weights.replace(".pt", ".json")
-        if report.is_file():
-            card = MODELS / weights.replace(".pt", ".md")
-            trained = json.loads(report.read_text())
-            on_its_frames = MODELS / f"localizer_comparison_{trained['summary']['object']}.json"
-            own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
-            card.write_text(segmenter_card(trained, own, weights))
-            object_cards.append(card.name)
+    for weights, trained, card in _trained(OBJECT_SEGMENTERS):
+        on_its_frames = MODELS / f"localizer_comparison_{trained['summary']['object']}.json"
+        own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
+        card.write_text(segmenter_card(trained, own, weights))
+        object_cards.append(card.name)
     for weights, report, card in _trained(OBJECT_LOCALIZERS):
         card.write_text(object_localizer_card(report, weights))
         object_cards.append(card.name)
