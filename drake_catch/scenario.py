@@ -325,7 +325,7 @@ class EkfConfig:
     # its centre of mass along its axis and turns with it: over attitudes uniform on the
     # sphere the offset's per-axis variance is d^2 / 3. The bottle: d = 4.8 cm, the centre
     # of its body's cylinder (models/bottle.sdf), so 2.8 cm
-    # (examples/results/bottle_padded_offset_spread.yaml). Modelled as white: the offset
+    # (examples/scenarios/bottle_padded_offset_spread.yaml). Modelled as white: the offset
     # turns at the body's spin, 1.6 Hz at its median 10 rad/s, so successive frames share
     # much of it.
     camera_centre_spread_m: float = 0.0

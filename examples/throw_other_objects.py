@@ -6,7 +6,7 @@ For each of piglet, tennis_ball, foam_ball and bottle: the scenario for that obj
 (`Scenario.for_object`, as `throw: object:` does in a file), the sensors' pipeline
 (colour filter, radar, EKF), one seeded throw; prints the outcome, the detections and
 how far the last estimate was from where the object crossed the plane. `--padded`
-catches them in the padded cup of examples/results/padded_basket.yaml (a memory-foam pad
+catches them in the padded cup of examples/scenarios/padded_basket.yaml (a memory-foam pad
 on the cup's bottom, drake_catch/world/foam_pad.py), which keeps the tennis ball.
 """
 
@@ -18,7 +18,7 @@ from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario, load_scenario
 from drake_catch.world.objects import OBJECTS
 
-PADDED_BASKET = Path(__file__).parent / "results" / "padded_basket.yaml"
+PADDED_BASKET = Path(__file__).parent / "scenarios" / "padded_basket.yaml"
 
 
 def main() -> None:

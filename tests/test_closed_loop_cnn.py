@@ -28,7 +28,7 @@ MEASURED = {"cnn+cnn": (8, 0.0797)}
 
 
 # Ours with the long-window predictor trained on cnn_mask tracks (0.10.0): 10, 0.0480 m.
-LONG_PREDICTOR = Path(__file__).parents[1] / "examples/results/cnn_mask_long_predictor.yaml"
+LONG_PREDICTOR = Path(__file__).parents[1] / "examples/scenarios/cnn_mask_long_predictor.yaml"
 # The paper's two networks with our long-window predictor trained on the colour filter's
 # and the paper's CNN localiser's tracks together (0.13.0): 9 catches, 0.0498 m (trained
 # on the CNN localiser's tracks alone: 9, 0.0467 m; the paper's predictor trained on them,

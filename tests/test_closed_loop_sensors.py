@@ -10,7 +10,7 @@ from drake_catch.scenario import Scenario, load_scenario
 
 from conftest import SENSOR_SEEDS, simulate_seed, without_robot_safety
 
-RESULTS = Path(__file__).resolve().parent.parent / "examples" / "results"
+SCENARIOS = Path(__file__).resolve().parent.parent / "examples" / "scenarios"
 
 
 # The ballistic fit on the first half of the EKF's seeds: it catches 1 of these 10 (2 of
@@ -71,7 +71,7 @@ def test_the_ekf_with_the_identified_flight_catches_near_its_measured_rate():
     """The flight model `identify-flight` measured (identified_flight.yaml) in the closed
     loop on fixed test seeds: catches and the final estimate's median error near what
     they were measured to be."""
-    scenario = without_robot_safety(load_scenario(RESULTS / "identified_flight.yaml"))
+    scenario = without_robot_safety(load_scenario(SCENARIOS / "identified_flight.yaml"))
     scenario.predictor.name = "ekf"
     cell = build_cell(scenario)
     results = [simulate_seed(cell, seed) for seed in IDENTIFIED_SEEDS]

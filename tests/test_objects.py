@@ -128,7 +128,7 @@ def test_the_colour_filter_tracks_each_object_and_the_oracle_reaches_it(name, ou
     assert result.miss_distance_m < 0.03 and result.outcome == outcome
 
 
-PADDED_BASKET = Path(__file__).resolve().parents[1] / "examples/results/padded_basket.yaml"
+PADDED_BASKET = Path(__file__).resolve().parents[1] / "examples/scenarios/padded_basket.yaml"
 
 
 def test_the_padded_cup_keeps_the_tennis_ball_the_bare_cup_returns():

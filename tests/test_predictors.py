@@ -13,7 +13,7 @@ from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig, loa
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
 
-RESULTS = Path(__file__).resolve().parent.parent / "examples" / "results"
+SCENARIOS = Path(__file__).resolve().parent.parent / "examples" / "scenarios"
 
 K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
 
@@ -153,7 +153,7 @@ def test_the_identified_flight_model_beats_the_generic_prior_on_the_same_tracks(
     recorded tracks of the default scenario: the estimate from all of a throw's
     detections against its true crossing, and the one 300 ms before the crossing."""
     cell, runs = ekf_runs
-    identified = load_scenario(RESULTS / "identified_flight.yaml").predictor.ekf
+    identified = load_scenario(SCENARIOS / "identified_flight.yaml").predictor.ekf
     default_final, default_early = _final_and_early_errors(
         DragEkf(cell.scenario.predictor.ekf, cell.drag_constant_per_m), runs)
     final, early = _final_and_early_errors(DragEkf(identified, cell.drag_constant_per_m), runs)

@@ -13,10 +13,10 @@ from drake_catch.networks.track_features import FEATURES
 from drake_catch.networks.weights import MODELS_DIR, check_camera, load_weights, weights_path
 from drake_catch.scenario import load_scenario
 
-SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "examples" / "results").glob("*.yaml"))
+SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "examples" / "scenarios").glob("*.yaml"))
 
 
-def test_the_results_folder_has_scenarios():
+def test_the_scenarios_folder_has_scenarios():
     assert len(SCENARIOS) >= 10
 
 

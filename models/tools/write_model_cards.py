@@ -250,13 +250,13 @@ def _comparison_section(comparison: dict) -> list[str]:
 # cores while it trained).
 OBJECT_SEGMENTERS = {
     "cnn_mask_localizer_tennis_ball.pt": (
-        "the tennis ball", "examples/results/tennis_ball.yaml",
+        "the tennis ball", "examples/scenarios/tennis_ball.yaml",
         "13 minutes with 1 worker, sharing the cores with an experiment",
         "it shared the 2 cores with an experiment, then with the test suite, for all of its"
         " 40 minutes, so the time limit stopped it at about half the epochs it would have"
         " had alone"),
     "cnn_mask_localizer_foam_ball.pt": (
-        "the foam ball", "examples/results/foam_ball.yaml",
+        "the foam ball", "examples/scenarios/foam_ball.yaml",
         "12.5 minutes with 1 worker, sharing the cores with a trajectory dataset's two",
         "for its first 55 minutes it ran at the lowest priority beside a trajectory"
         " dataset's two workers, two predictor trainings and a 200-throw experiment; run"
@@ -373,16 +373,16 @@ def segmenter_card(report: dict, comparisons: list[dict],
 # its frames came from).
 OBJECT_LOCALIZERS = {
     "cnn_localizer_bottle.pt": (
-        "the bottle", "examples/results/bottle_padded.yaml",
-        "examples/results/bottle_padded_cnn_localizer.yaml",
+        "the bottle", "examples/scenarios/bottle_padded.yaml",
+        "examples/scenarios/bottle_padded_cnn_localizer.yaml",
         "alone on the 2 cores, with a time limit of 20 minutes to leave time for the rest"
         " of this stop; patience 10 stopped it first, at epoch 33 (best 23), after 19.6",
         "Frames made for it with the command of the balls' segmenters' frames (9.7 minutes"
         " with 2 workers, sharing the cores with a closed-loop comparison for the first 6.5;"
         " the bottle has no segmenter of its own: the Piglet-trained one finds it)"),
     "cnn_localizer_tennis_ball.pt": (
-        "the tennis ball", "examples/results/tennis_ball.yaml",
-        "examples/results/tennis_ball_padded_cnn_localizer.yaml",
+        "the tennis ball", "examples/scenarios/tennis_ball.yaml",
+        "examples/scenarios/tennis_ball_padded_cnn_localizer.yaml",
         "its first 25 minutes (16 epochs, best validation loss 0.0296) shared the 2 cores"
         " with a closed-loop comparison's worker at a lower priority (nice 10 against its 5)."
         " It was still improving, so it was resumed from its checkpoint alone: the same"
@@ -393,8 +393,8 @@ OBJECT_LOCALIZERS = {
         " made again with the same command (18 minutes with 1 worker at a low"
         " priority, sharing the cores with a training and a comparison)"),
     "cnn_localizer_foam_ball.pt": (
-        "the foam ball", "examples/results/foam_ball.yaml",
-        "examples/results/foam_ball_cnn_localizer.yaml",
+        "the foam ball", "examples/scenarios/foam_ball.yaml",
+        "examples/scenarios/foam_ball_cnn_localizer.yaml",
         "for all of its 25 minutes it shared the 2 cores: with a predictor's training for its"
         " first 6, a localisation dataset's worker and, from its tenth minute, a closed-loop"
         " comparison's worker, both at a lower priority (nice 10 against its 5)",
@@ -495,7 +495,7 @@ def long_predictor_card(report: dict) -> str:
         " where Z spans 7 m and time a fraction of a second). Trained on the tracks that our"
         " cnn_mask localiser produces in the loop, so that it learns that localiser's errors."
         " Select it with `predictor.cnn_weights: models/cnn_predictor_long.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/cnn_mask_long_predictor.yaml`).",
+        " `predictor.cnn_window: 30` (`examples/scenarios/cnn_mask_long_predictor.yaml`).",
         "",
         "## Data",
         "",
@@ -541,7 +541,7 @@ TRACKS_PREDICTORS = {
         " on the tracks that the paper's CNN localiser (`cnn_localizer.pt`) produces in the"
         " loop instead of the colour filter's, so that it learns that localiser's errors, as"
         " the paper's hypothesis says it can. Select it with `predictor.cnn_weights:"
-        " models/cnn_predictor_cnn_tracks.pt` (`examples/results/cnn_tracks_predictor.yaml`)."),
+        " models/cnn_predictor_cnn_tracks.pt` (`examples/scenarios/cnn_tracks_predictor.yaml`)."),
     "cnn_predictor_long_cnn_tracks.pt": (
         "our long-window predictor trained on the paper's CNN localiser's tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
@@ -549,7 +549,7 @@ TRACKS_PREDICTORS = {
         " that the paper's CNN localiser (`cnn_localizer.pt`) produces in the loop: the"
         " predictor of ours behind the paper's localiser. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_cnn_tracks.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/cnn_tracks_long_predictor.yaml`)."),
+        " `predictor.cnn_window: 30` (`examples/scenarios/cnn_tracks_long_predictor.yaml`)."),
     "cnn_predictor_mix.pt": (
         "the paper's predictor trained on the colour filter's and the CNN localiser's tracks",
         "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
@@ -565,7 +565,7 @@ TRACKS_PREDICTORS = {
         " both of the paper's localisers together: the colour filter's and the paper's CNN"
         " localiser's (`cnn_localizer.pt`), so that one network serves behind either. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_mix.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/mix_long_predictor.yaml`)."),
+        " `predictor.cnn_window: 30` (`examples/scenarios/mix_long_predictor.yaml`)."),
     "cnn_predictor_tennis_ball.pt": (
         "the paper's predictor retrained on tennis-ball tracks",
         "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
@@ -575,7 +575,7 @@ TRACKS_PREDICTORS = {
         " 0.060 1/m; colour + CNN caught 27 of 100 held-out tennis balls in the padded cup,"
         " `examples/results/tennis_ball_padded_0.14`). With the segmenter it makes the paper's"
         " two-network pipeline for the tennis ball. Select it with `predictor.cnn_weights:"
-        " models/cnn_predictor_tennis_ball.pt` (`examples/results/tennis_ball_padded_cnn.yaml`)."),
+        " models/cnn_predictor_tennis_ball.pt` (`examples/scenarios/tennis_ball_padded_cnn.yaml`)."),
     "cnn_predictor_long_tennis_ball.pt": (
         "our long-window predictor retrained on tennis-ball tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
@@ -583,7 +583,7 @@ TRACKS_PREDICTORS = {
         " tennis balls that our cnn_mask localiser with the tennis-ball segmenter"
         " (`cnn_mask_localizer_tennis_ball.pt`) produces in the loop. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_tennis_ball.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/tennis_ball_padded_long_cnn.yaml`)."),
+        " `predictor.cnn_window: 30` (`examples/scenarios/tennis_ball_padded_long_cnn.yaml`)."),
     "cnn_predictor_bottle.pt": (
         "the paper's predictor retrained on bottle tracks",
         "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
@@ -594,7 +594,7 @@ TRACKS_PREDICTORS = {
         " Piglet-trained predictor learnt Piglet's flight (colour + CNN caught 11/40 held-out"
         " bottles, 16-43 %, in the bare cup, `examples/results/objects_cnn`). Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_bottle.pt`"
-        " (`examples/results/bottle_padded_cnn.yaml`)."),
+        " (`examples/scenarios/bottle_padded_cnn.yaml`)."),
     "cnn_predictor_long_bottle.pt": (
         "our long-window predictor retrained on bottle tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
@@ -602,7 +602,7 @@ TRACKS_PREDICTORS = {
         " tumbling bottle that our cnn_mask localiser (the Piglet-trained segmenter) produces"
         " in the loop, labelled with the crossings of the bottle's simulated flights. Select"
         " it with `predictor.cnn_weights: models/cnn_predictor_long_bottle.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/bottle_padded_long_cnn.yaml`)."),
+        " `predictor.cnn_window: 30` (`examples/scenarios/bottle_padded_long_cnn.yaml`)."),
     "cnn_predictor_foam_ball.pt": (
         "the paper's predictor retrained on foam-ball tracks",
         "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`) but for"
@@ -610,7 +610,7 @@ TRACKS_PREDICTORS = {
         " localiser with the foam-ball segmenter (`cnn_mask_localizer_foam_ball.pt`) produces"
         " in the loop: the Piglet-trained predictor does not carry over to the ball's higher"
         " drag (k = 0.18 against Piglet's 0.060 1/m). Select it with `predictor.cnn_weights:"
-        " models/cnn_predictor_foam_ball.pt` (`examples/results/foam_ball_cnn.yaml`)."),
+        " models/cnn_predictor_foam_ball.pt` (`examples/scenarios/foam_ball_cnn.yaml`)."),
     "cnn_predictor_long_foam_ball.pt": (
         "our long-window predictor retrained on foam-ball tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
@@ -618,7 +618,7 @@ TRACKS_PREDICTORS = {
         " foam balls that our cnn_mask localiser with the foam-ball segmenter"
         " (`cnn_mask_localizer_foam_ball.pt`) produces in the loop. Select it with"
         " `predictor.cnn_weights: models/cnn_predictor_long_foam_ball.pt` and"
-        " `predictor.cnn_window: 30` (`examples/results/foam_ball_long_cnn.yaml`)."),
+        " `predictor.cnn_window: 30` (`examples/scenarios/foam_ball_long_cnn.yaml`)."),
 }
 
 
@@ -656,9 +656,9 @@ DATASET_MINUTES = {
     61: "30 minutes with 2 workers",
 }
 # The scenario a dataset was made with, where it was not the default one (by seed).
-DATASET_SCENARIOS = {41: "examples/results/tennis_ball_padded.yaml",
-                     51: "examples/results/bottle_padded.yaml",
-                     61: "examples/results/foam_ball.yaml"}
+DATASET_SCENARIOS = {41: "examples/scenarios/tennis_ball_padded.yaml",
+                     51: "examples/scenarios/bottle_padded.yaml",
+                     61: "examples/scenarios/foam_ball.yaml"}
 
 
 def tracks_predictor_card(report: dict, weights: str) -> str:

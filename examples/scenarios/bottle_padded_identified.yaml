@@ -1,6 +1,6 @@
 # The bottle in the padded cup (bottle_padded.yaml) with its flight model measured first,
 # as a lab measures its object: `drake-catch identify-flight --scenario
-# examples/results/bottle_padded.yaml --out identified.yaml --throws 40 --seed 1000`
+# examples/scenarios/bottle_padded.yaml --out identified.yaml --throws 40 --seed 1000`
 # (tuning block; colour filter and radar). The drag k = 0.0400 1/m +- 0.0056, against the
 # 0.0242 of its drag averaged over attitudes drawn uniformly (world/objects.py; spinning
 # at 0-20 rad/s leaves that average at 0.0241-0.0246), so the attitudes its flights pass

@@ -2,7 +2,7 @@
 # offset follow from the object (Scenario.for_object). The cnn_mask localiser uses the
 # segmenter trained on foam-ball frames (models/cnn_mask_localizer_foam_ball.md). The bare
 # cup: the padded one loses plush catches (objects_padded_0.14).
-# Select with `--scenario examples/results/foam_ball.yaml`.
+# Select with `--scenario examples/scenarios/foam_ball.yaml`.
 throw:
   object: foam_ball
 perception:
