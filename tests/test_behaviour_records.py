@@ -9,6 +9,7 @@ import json
 import math
 
 import pytest
+
 from behaviour_records import CASES, RECORDS_FILE, simulate_case
 
 RECORDED = json.loads(RECORDS_FILE.read_text())

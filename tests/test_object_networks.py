@@ -29,7 +29,8 @@ from drake_catch.learning.trajectory_data import prefix_samples
 from drake_catch.networks.weights import MODELS_DIR, load_weights
 from drake_catch.scenario import PredictorConfig, Scenario
 
-SCENARIO = Path(__file__).resolve().parents[1] / "examples" / "scenarios" / "tennis_ball_padded.yaml"
+SCENARIO = (Path(__file__).resolve().parents[1] / "examples" / "scenarios"
+            / "tennis_ball_padded.yaml")
 THROWS = 6
 # The tennis ball's published numbers (docs/sources.md: ITF 57 g and 6.7 cm, Cd 0.55 from
 # Mehta and Pallis), air at 1.2 kg/m^3: k = rho Cd A / (2 m).

@@ -575,7 +575,8 @@ TRACKS_PREDICTORS = {
         " 0.060 1/m; colour + CNN caught 27 of 100 held-out tennis balls in the padded cup,"
         " `examples/results/tennis_ball_padded_0.14`). With the segmenter it makes the paper's"
         " two-network pipeline for the tennis ball. Select it with `predictor.cnn_weights:"
-        " models/cnn_predictor_tennis_ball.pt` (`examples/scenarios/tennis_ball_padded_cnn.yaml`)."),
+        " models/cnn_predictor_tennis_ball.pt`"
+        " (`examples/scenarios/tennis_ball_padded_cnn.yaml`)."),
     "cnn_predictor_long_tennis_ball.pt": (
         "our long-window predictor retrained on tennis-ball tracks",
         "Our long-window predictor's design and recipe (`cnn_predictor_long.md`: the paper's"
