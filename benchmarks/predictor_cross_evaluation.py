@@ -2,7 +2,8 @@
 errors of the localiser whose tracks it was trained on?
 
     python benchmarks/predictor_cross_evaluation.py --data DIR [DIR ...]
-        [--weights F ...] [--out models/predictor_cross_evaluation]
+        [--weights F ...]
+        [--out examples/results/predictor_cross_evaluation/predictor_cross_evaluation]
 
 For each dataset (its manifest names the localiser that made the tracks) and each
 predictor's weights, the intercept error on the dataset's test throws, all prefixes and
@@ -16,13 +17,16 @@ import argparse
 import json
 from pathlib import Path
 
+from drake_catch.assets import MODELS_DIR
 from drake_catch.learning.evaluation import predictor_metrics
 from drake_catch.learning.shards import load_split
 from drake_catch.learning.trajectory_data import KIND, dataset_summary, prefix_samples
 from drake_catch.networks.weights import load_weights
 from drake_catch.scenario import PredictorConfig
 
-MODELS = Path(__file__).resolve().parents[1] / "models"
+MODELS = MODELS_DIR
+REPORTS = (Path(__file__).resolve().parents[1] / "examples" / "results"
+           / "predictor_cross_evaluation")
 # Shipped weights made before 0.12.0 do not name their datasets; their model cards do.
 CARDS_DATASETS = {"cnn_predictor.pt": "colour tracks (seed 1)",
                   "cnn_predictor_long.pt": "cnn_mask tracks (seed 21)"}
@@ -91,7 +95,7 @@ def main() -> None:
                         default=sorted(p for p in MODELS.glob("cnn_predictor*.pt")
                                        if not p.name.endswith(".checkpoint.pt")),
                         help="predictor weights (default: every models/cnn_predictor*.pt)")
-    parser.add_argument("--out", type=Path, default=MODELS / "predictor_cross_evaluation",
+    parser.add_argument("--out", type=Path, default=REPORTS / "predictor_cross_evaluation",
                         help="writes <out>.json and <out>.md")
     args = parser.parse_args()
     report = evaluate(args.data, args.weights)

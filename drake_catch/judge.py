@@ -42,7 +42,7 @@ from drake_catch.robot_safety import (
 from drake_catch.scenario import JudgeConfig
 from drake_catch.world.aerodynamics import propagate_to_plane
 
-# Basket interior (models/basket.sdf, from models/tools/make_models.py) [m].
+# Basket interior (models/basket.sdf, from drake_catch/world/model_files.py) [m].
 BASKET_INNER_RADIUS_M = 0.075
 BASKET_DEPTH_M = 0.10
 # The centre of mass may sit this far out of the opening while Piglet's body is in.

@@ -1,7 +1,6 @@
 """The basket, Piglet and cell model files."""
 
 import colorsys
-import importlib.util
 import re
 
 import numpy as np
@@ -12,18 +11,8 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_catch import judge
 from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
+from drake_catch.world import model_files as make_models
 from drake_catch.world import models
-
-
-def _load_generator():
-    spec = importlib.util.spec_from_file_location(
-        "make_models", models.MODELS_DIR / "tools" / "make_models.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-make_models = _load_generator()
 
 
 @pytest.fixture(scope="module")

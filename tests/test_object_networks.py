@@ -116,8 +116,9 @@ BOTTLE_THROWS = 4
 # tracks; trained on cnn_mask ones), 0.2-0.5 s before the crossing, median [m]; their
 # training mean, the answer of a predictor that learnt nothing, was 0.198 m off there.
 # Over the dataset's 40 test throws they beat the Piglet-trained ones by 3.4 and 5.5 cm
-# 300 ms before the crossing (models/predictor_cross_evaluation_bottle.md); on these 4 the
-# Piglet-trained long window is ahead (8.3 cm), so no ranking is asserted here.
+# 300 ms before the crossing
+# (examples/results/predictor_cross_evaluation/predictor_cross_evaluation_bottle.md); on
+# these 4 the Piglet-trained long window is ahead (8.3 cm), so no ranking is asserted here.
 BOTTLE_PREDICTORS = {"cnn_predictor_bottle.pt": 0.140, "cnn_predictor_long_bottle.pt": 0.111}
 
 

@@ -10,7 +10,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_catch.world.models import PANDA_JOINTS, PANDA_URDF, add_robot
 
-# Franka's datasheet, written out here independently of models/tools/make_models.py.
+# Franka's datasheet, written out here independently of drake_catch/world/model_files.py.
 DH_A = [0, 0, 0, 0.0825, -0.0825, 0, 0.088]
 DH_D = [0.333, 0, 0.316, 0, 0.384, 0, 0]
 DH_ALPHA = [0, -math.pi / 2, math.pi / 2, math.pi / 2, -math.pi / 2, math.pi / 2, math.pi / 2]

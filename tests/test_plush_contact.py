@@ -13,7 +13,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from scipy.integrate import solve_ivp
 
-from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDF, MODELS_DIR, PIGLET_SDF
+from drake_catch.assets import MODELS_DIR
+from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDF, PIGLET_SDF
 from drake_catch.world.plush_contact import (
     PlushContactModel,
     combined_pair,

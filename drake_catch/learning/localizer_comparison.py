@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from drake_catch.assets import MODELS_DIR
 from drake_catch.contracts import Detection
 from drake_catch.learning.localization_data import LocalizationDataConfig, LocalizationSampler
 from drake_catch.perception.localizers import make_camera_localizer
@@ -143,7 +144,7 @@ def summarise(rows: list[dict], config: ComparisonConfig, exposure_s: float) -> 
 
 def _weights(scenario: Scenario, config: ComparisonConfig) -> dict[str, str]:
     """The weights file of each compared network, as a path within the checkout if it is."""
-    from drake_catch.networks.weights import MODELS_DIR, weights_path  # torch: only here
+    from drake_catch.networks.weights import weights_path  # torch: only here
     chosen = {"cnn": (scenario.perception.cnn_weights, "localizer"),
               "cnn_mask": (scenario.perception.cnn_mask_weights, "segmenter")}
     out = {}

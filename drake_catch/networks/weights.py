@@ -15,12 +15,12 @@ from pathlib import Path
 
 import torch
 
+from drake_catch.assets import MODELS_DIR, resolve_shipped_path
 from drake_catch.networks.architectures import LocalizerNet, PredictorNet, SegmenterNet
 from drake_catch.networks.errors import WeightsError
 
 FORMAT = "drake-catch-weights"
 VERSION = 1
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 DEFAULT_WEIGHTS = {"localizer": MODELS_DIR / "cnn_localizer.pt",
                    "segmenter": MODELS_DIR / "cnn_mask_localizer.pt",
                    "predictor": MODELS_DIR / "cnn_predictor.pt"}
@@ -30,16 +30,12 @@ NETWORKS = tuple(DEFAULT_WEIGHTS)
 def weights_path(text: str, network: str) -> Path:
     """A scenario's weights file: empty names the shipped one.
 
-    A relative path is taken from the working directory, else from the drake-catch
-    checkout, so that a scenario can name `models/<file>.pt` and run from any folder.
+    Otherwise a path from the working directory, `models/<file>.pt` or a package:// URL
+    (drake_catch.assets.resolve_shipped_path).
     """
     if not text:
         return DEFAULT_WEIGHTS[network]
-    path = Path(text)
-    if path.is_absolute() or path.exists():
-        return path
-    in_checkout = MODELS_DIR.parent / path
-    return in_checkout if in_checkout.exists() else path
+    return resolve_shipped_path(text)
 
 
 def build_network(network: str, input_shape: list[int]) -> torch.nn.Module:

@@ -48,7 +48,7 @@ class FoamPadModel:
     thickness_m: float = 0.06
     # Memory foam for toppers and comfort layers: 48-72 kg/m^3 (3-4.5 lb/ft^3).
     density_kg_m3: float = 64.0
-    radius_m: float = 0.075  # it fills the cup's bottom (models/tools/make_models.py)
+    radius_m: float = 0.075  # it fills the cup's bottom (drake_catch/world/model_files.py)
     reference_radius_m: float = 0.0335  # the tennis ball (models/tennis_ball.sdf)
     ball_rebound: float = 0.20  # ASTM D3574 test H: rebound height / drop height
     test_drop_height_m: float = 0.5  # test H's drop

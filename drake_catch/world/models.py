@@ -3,29 +3,28 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pydrake.math import RigidTransform
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 
+from drake_catch.assets import make_parser, package_url, shipped_file
 from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
 
 if TYPE_CHECKING:  # scenario imports this module (through world.objects)
     from drake_catch.scenario import BasketMountConfig
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
-PANDA_URDF = MODELS_DIR / "panda_arm.urdf"
-BASKET_SDF = MODELS_DIR / "basket.sdf"
-SPRUNG_BASKET_SDF = MODELS_DIR / "basket_sprung.sdf"
+# The shipped files (drake_catch.assets), loaded by their package:// URLs.
+PANDA_URDF = shipped_file("panda_arm.urdf")
+BASKET_SDF = shipped_file("basket.sdf")
+SPRUNG_BASKET_SDF = shipped_file("basket_sprung.sdf")
 # The same cups with a memory-foam pad (world/foam_pad.py), by (mount kind, padded).
 BASKET_SDFS = {("rigid", False): BASKET_SDF, ("sprung", False): SPRUNG_BASKET_SDF,
-               ("rigid", True): MODELS_DIR / "basket_padded.sdf",
-               ("sprung", True): MODELS_DIR / "basket_sprung_padded.sdf"}
-PIGLET_SDF = MODELS_DIR / "piglet.sdf"
-CELL_SDF = MODELS_DIR / "cell.sdf"
+               ("rigid", True): shipped_file("basket_padded.sdf"),
+               ("sprung", True): shipped_file("basket_sprung_padded.sdf")}
+PIGLET_SDF = shipped_file("piglet.sdf")
+CELL_SDF = shipped_file("cell.sdf")
 
 PANDA_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 BASKET_CENTER_FRAME = "basket_center"
@@ -44,11 +43,12 @@ def add_robot(plant: MultibodyPlant, mount: BasketMountConfig | None = None) -> 
     unless `mount.pad` names a pad (world/foam_pad.py); the controller's own model of
     the arm is always the rigid cup, padded like the real one.
     """
-    parser = Parser(plant)
-    panda = parser.AddModels(str(PANDA_URDF))[0]
+    parser = make_parser(plant)
+    panda = parser.AddModels(url=package_url(PANDA_URDF.name))[0]
     sprung = mount is not None and mount.kind == "sprung"
     padded = mount is not None and mount.pad != "none"
-    basket = parser.AddModels(str(BASKET_SDFS["sprung" if sprung else "rigid", padded]))[0]
+    basket = parser.AddModels(
+        url=package_url(BASKET_SDFS["sprung" if sprung else "rigid", padded].name))[0]
     if sprung:
         from drake_catch.world.basket_mount import add_sprung_mount
 
@@ -67,7 +67,7 @@ def add_piglet(plant: MultibodyPlant) -> ModelInstanceIndex:
 
 def add_thrown_object(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
     """The thrown object models/<name>.sdf (one free body, also named `name`)."""
-    return Parser(plant).AddModels(str(MODELS_DIR / f"{name}.sdf"))[0]
+    return make_parser(plant).AddModels(url=package_url(f"{name}.sdf"))[0]
 
 
 def thrown_object_mass_kg(name: str) -> float:
@@ -79,7 +79,7 @@ def thrown_object_mass_kg(name: str) -> float:
 
 def add_cell(plant: MultibodyPlant) -> ModelInstanceIndex:
     """Floor, walls and pedestal (a static model)."""
-    return Parser(plant).AddModels(str(CELL_SDF))[0]
+    return make_parser(plant).AddModels(url=package_url(CELL_SDF.name))[0]
 
 
 @dataclass(frozen=True)

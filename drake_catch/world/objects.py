@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from drake_catch.world.models import MODELS_DIR
+from drake_catch.assets import shipped_file
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ class ThrownObject:
 
     @property
     def sdf(self):
-        return MODELS_DIR / f"{self.name}.sdf"
+        return shipped_file(f"{self.name}.sdf")
 
     @property
     def radar_snr_offset_db(self) -> float:

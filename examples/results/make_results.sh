@@ -130,9 +130,9 @@ done
 # throws, with the paper's CNN predictor and with the long-window predictor trained on
 # cnn_mask tracks; safety layer off. The localisers side by side on fresh frames (the
 # blur sweep) are written to models/ by:
-#   drake-catch evaluate-localizers --out models/localizer_comparison.json --samples 300 \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison.json --samples 300 \
 #       --seed 31 --exposures-ms 0 10 20 30
-#   drake-catch evaluate-localizers --out models/localizer_comparison_lab_conditions.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_lab_conditions.json \
 #       --samples 300 --seed 31 --environments 64
 $DC experiment catch-rate --out cnn_mask_0.10 --scenario ../scenarios/robot_safety_off.yaml \
     --throws 200 --pipelines cnn_mask+cnn --playbacks 0
@@ -237,19 +237,19 @@ $DC experiment compare --out tennis_ball_cnn_0.14 --throws 50 \
 #   drake-catch dataset localization --out DIR --samples 4000 --seed 11 \
 #       --scenario examples/scenarios/foam_ball.yaml)
 # in the bare cup, beside the colour filter on the same throws. Its offline comparison was
-#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_foam_ball.json \
 #       --scenario examples/scenarios/foam_ball.yaml --localizers colour cnn_mask --samples 200 --seed 31
 # (replaced by the one below foam_ball_cnn_0.14, which adds the retrained CNN localiser on
 # the same frames; the colour filter's and the segmenter's rows came out the same)
 # and the Piglet-trained networks on the same frames (a scenario of `throw: {object: foam_ball}`):
-#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball_piglet_networks.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_foam_ball_piglet_networks.json \
 #       --scenario FOAM_ONLY.yaml --localizers cnn_mask cnn --samples 200 --seed 31
 $DC experiment compare --out foam_ball_cnn_mask_0.14 --throws 50 \
     --entry colour+ekf colour+ekf ../scenarios/foam_ball.yaml \
     --entry cnn_mask+ekf cnn_mask+ekf ../scenarios/foam_ball.yaml --workers 2
 # The bottle: no network trained on it. The Piglet-trained networks on fresh bottle frames
 # (a scenario of `throw: {object: bottle}`):
-#   drake-catch evaluate-localizers --out models/localizer_comparison_bottle_piglet_networks.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_bottle_piglet_networks.json \
 #       --scenario BOTTLE_ONLY.yaml --localizers colour cnn cnn_mask --samples 200 --seed 31
 # and the Piglet-trained segmenter in the loop, in the padded cup; the oracle's and colour +
 # EKF's records of the same seeds and scenario are objects_padded_0.14's.
@@ -290,7 +290,7 @@ $DC experiment compare --out foam_ball_cnn_0.14 --throws 50 \
 #       --learning-rate 0.0003 --threads 2 --time-limit-min 25 --patience 10 \
 #       --init-from models/cnn_localizer.pt
 # and next to the colour filter and the segmenter on fresh frames:
-#   drake-catch evaluate-localizers --out models/localizer_comparison_foam_ball.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_foam_ball.json \
 #       --scenario examples/scenarios/foam_ball_cnn_localizer.yaml --localizers colour cnn cnn_mask \
 #       --samples 200 --seed 31),
 # so cnn+cnn is the paper's learned pipeline with both networks the foam ball's own.
@@ -309,7 +309,7 @@ $DC experiment compare --out bottle_spread_0.14 --throws 50 \
 # The paper's CNN localiser retrained on the tennis ball (models/cnn_localizer_tennis_ball.md;
 # fine-tuned on its segmenter's frames, the command as for the foam ball's), next to the
 # colour filter and the segmenter on fresh frames:
-#   drake-catch evaluate-localizers --out models/localizer_comparison_tennis_ball.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_tennis_ball.json \
 #       --scenario examples/scenarios/tennis_ball_padded_cnn_localizer.yaml \
 #       --localizers colour cnn cnn_mask --samples 200 --seed 31
 # and cnn+cnn, the paper's learned pipeline with both networks the tennis ball's own.
@@ -322,7 +322,7 @@ $DC experiment compare --out tennis_ball_paper_cnns_0.14 --throws 50 \
 # frames from `drake-catch dataset localization --out DIR --samples 4000 --seed 11
 # --scenario examples/scenarios/bottle_padded.yaml --workers 2`, trained as the balls' with
 # --time-limit-min 20), next to the colour filter and the Piglet-trained segmenter:
-#   drake-catch evaluate-localizers --out models/localizer_comparison_bottle.json \
+#   drake-catch evaluate-localizers --out examples/results/localizer_comparison/localizer_comparison_bottle.json \
 #       --scenario examples/scenarios/bottle_padded_cnn_localizer.yaml \
 #       --localizers colour cnn cnn_mask --samples 200 --seed 31
 # and cnn+cnn with both networks the bottle's own.

@@ -2,7 +2,7 @@
 # with the paper's CNN predictor retrained on bottle tracks (models/cnn_predictor_bottle.md):
 # the Piglet-trained one learnt Piglet's flight. With `--pipeline cnn_mask+cnn` the
 # localiser is the Piglet-trained segmenter, which generalises to the bottle
-# (models/localizer_comparison_bottle_piglet_networks.md).
+# (examples/results/localizer_comparison/localizer_comparison_bottle_piglet_networks.md).
 throw:
   object: bottle
 predictor:

@@ -1,11 +1,11 @@
 """Writes the model cards in models/ (cnn_*.md) from the training reports.
 
-    python models/tools/write_model_cards.py [--accuracy FILE] [--comparison FILE]
+    python -m drake_catch.learning.model_cards [--accuracy FILE] [--comparison FILE]
 
 Reads models/cnn_*.json (written by `drake-catch train`, beside the weights), if given
-the JSON printed by benchmarks/cnn_accuracy.py (fresh data), and the report of
-`drake-catch evaluate-localizers` (default: models/localizer_comparison.json), so that
-every number in a card is one that a command measured.
+the JSON printed by benchmarks/cnn_accuracy.py (fresh data), and the reports of
+`drake-catch evaluate-localizers` and benchmarks/predictor_cross_evaluation.py in
+examples/results/, so that every number in a card is one that a command measured.
 """
 
 from __future__ import annotations
@@ -14,9 +14,20 @@ import argparse
 import json
 from pathlib import Path
 
+from drake_catch.assets import MODELS_DIR, checkout_folder
 from drake_catch.learning.localizer_comparison import markdown_table
 
-MODELS = Path(__file__).resolve().parents[1]
+MODELS = MODELS_DIR
+
+
+def _comparison(name: str) -> Path:
+    """An `evaluate-localizers` report beside the results."""
+    return checkout_folder("examples/results") / "localizer_comparison" / name
+
+
+def _cross_evaluation(name: str) -> Path:
+    """A `benchmarks/predictor_cross_evaluation.py` report beside the results."""
+    return checkout_folder("examples/results") / "predictor_cross_evaluation" / name
 
 
 def cm(value) -> str:
@@ -347,7 +358,7 @@ def segmenter_card(report: dict, comparisons: list[dict],
             " pose, the localiser's own error. Strong blur: at least"
             f" {blur:g} px of {thrown}'s motion during the colour exposure.",
         ]
-    piglet_networks = MODELS / on_frames.replace(".json", "_piglet_networks.json")
+    piglet_networks = _comparison(on_frames.replace(".json", "_piglet_networks.json"))
     if scenario and piglet_networks.is_file():
         lines += ["", "The networks trained on Piglet, on the same frames"
                   f" (`{piglet_networks.name}`):", "",
@@ -413,7 +424,7 @@ def object_localizer_card(report: dict, weights: str) -> str:
     thrown, data_scenario, use_scenario, shared, frames = OBJECT_LOCALIZERS[weights]
     stem = weights.removesuffix(".pt")
     obj = s.get("object", "piglet")
-    piglet_networks = MODELS / f"localizer_comparison_{obj}_piglet_networks.json"
+    piglet_networks = _comparison(f"localizer_comparison_{obj}_piglet_networks.json")
     piglet_comparison = json.loads(piglet_networks.read_text())
     piglet_cnn = piglet_comparison["results"][0]["localizers"]["cnn"]
     if piglet_cnn["detection_rate"] >= 0.5:
@@ -456,7 +467,7 @@ def object_localizer_card(report: dict, weights: str) -> str:
         "",
         *_localizer_table(t, thrown),
     ]
-    comparison = MODELS / f"localizer_comparison_{obj}.json"
+    comparison = _comparison(f"localizer_comparison_{obj}.json")
     if comparison.is_file():
         lines += ["", "## Next to the colour filter and the segmenter"
                   f" (`{comparison.name}`)", "", *_comparison_section(
@@ -711,8 +722,8 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         *_predictor_table(t),
     ]
     thrown = s.get("object", "piglet")
-    cross = MODELS / ("predictor_cross_evaluation.md" if thrown == "piglet"
-                      else f"predictor_cross_evaluation_{thrown}.md")
+    cross = _cross_evaluation("predictor_cross_evaluation.md" if thrown == "piglet"
+                              else f"predictor_cross_evaluation_{thrown}.md")
     if cross.is_file():
         where = ("every dataset's test throws" if thrown == "piglet"
                  else f"the {thrown.replace('_', ' ')} dataset's test throws")
@@ -747,7 +758,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--accuracy", type=Path, help="JSON from benchmarks/cnn_accuracy.py")
     parser.add_argument("--comparison", type=Path, nargs="*", default=[
-        MODELS / "localizer_comparison.json", MODELS / "localizer_comparison_lab_conditions.json"],
+        _comparison("localizer_comparison.json"),
+        _comparison("localizer_comparison_lab_conditions.json")],
                         help="JSON reports of drake-catch evaluate-localizers")
     args = parser.parse_args()
     fresh = json.loads(args.accuracy.read_text()) if args.accuracy else {}
@@ -760,7 +772,7 @@ def main() -> None:
     (MODELS / "cnn_mask_localizer.md").write_text(segmenter_card(segmenter, comparisons))
     object_cards = []
     for weights, trained, card in _trained(OBJECT_SEGMENTERS):
-        on_its_frames = MODELS / f"localizer_comparison_{trained['summary']['object']}.json"
+        on_its_frames = _comparison(f"localizer_comparison_{trained['summary']['object']}.json")
         own = [json.loads(on_its_frames.read_text())] if on_its_frames.is_file() else []
         card.write_text(segmenter_card(trained, own, weights))
         object_cards.append(card.name)
