@@ -28,7 +28,7 @@ from drake_catch.networks.track_features import array_to_track
 from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import Scenario
-from drake_catch.world.aerodynamics import drag_constant_per_m
+from drake_catch.world.aerodynamics import nominal_drag_per_m
 
 SPLITS = ("train", "validation", "test")
 
@@ -77,7 +77,7 @@ def main() -> None:
         model, metadata = load_weights(args.predictor_weights, "predictor")
         metrics = predictor_metrics(model, metadata, tracks["points"], samples,
                                     np.asarray(metadata["target_mean"]))
-        ekf = DragEkf(scenario.predictor.ekf, drag_constant_per_m(scenario.aerodynamics, 0.15))
+        ekf = DragEkf(scenario.predictor.ekf, nominal_drag_per_m(scenario))
         errors = []
         for i, n, target in zip(samples.track_index, samples.prefix_length, samples.targets):
             result = ekf.intercept(array_to_track(tracks["points"][i, :n]))

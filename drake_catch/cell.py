@@ -80,7 +80,7 @@ from drake_catch.sensors.camera_model import CameraModel
 from drake_catch.sensors.mounting import believed_pose, camera_mount, radar_pose_in_paper
 from drake_catch.sensors.radar import RadarModel
 from drake_catch.sensors.render_scene import RenderScene, add_render_scene
-from drake_catch.world.aerodynamics import drag_constant_per_m
+from drake_catch.world.aerodynamics import nominal_drag_per_m
 from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.basket_mount import MountReactionTorque, RailReboundDamper
 from drake_catch.world.contact import ContactSensor
@@ -277,7 +277,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     R_WC_home = basket_pose_at(robot_plant, q_home).rotation()
 
     # Air drag on Piglet.
-    k_drag = drag_constant_per_m(scenario.aerodynamics, piglet.default_mass())
+    k_drag = nominal_drag_per_m(scenario)
     thrown = OBJECTS[scenario.throw.object]
     if thrown.strips:  # an elongated body: drag by attitude, with its moment
         drag = builder.AddNamedSystem("air_drag", StripDrag(

@@ -44,8 +44,7 @@ from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera_model import CameraFrame
 from drake_catch.sensors.mounting import believed_pose, camera_mount
-from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
-from drake_catch.world.models import thrown_object_mass_kg
+from drake_catch.world.aerodynamics import nominal_drag_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
 from drake_catch.world.thrower_figure import ReleaseState
 
@@ -120,8 +119,7 @@ class LocalizationSampler:
                                                     self.X_PC_believed)
         # A point mass's drag flight: exact for a round object, the attitude-averaged
         # drag for the bottle (its frames need plausible poses, not its true flight).
-        self._k = drag_constant_per_m(scenario.aerodynamics,
-                                      thrown_object_mass_kg(scenario.throw.object))
+        self._k = nominal_drag_per_m(scenario)
 
     def rig(self, environment: int) -> FrameRig:
         """The rig of one environment, built when first needed."""

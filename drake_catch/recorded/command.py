@@ -78,11 +78,10 @@ def recording_paths(path: Path) -> list[Path]:
 
 def piglet_drag_per_m() -> float:
     """Our Piglet's k from its model file's mass and the default aerodynamics."""
-    from drake_catch.scenario import AerodynamicsConfig
-    from drake_catch.world.aerodynamics import drag_constant_per_m
-    from drake_catch.world.models import thrown_object_mass_kg
+    from drake_catch.scenario import Scenario
+    from drake_catch.world.aerodynamics import nominal_drag_per_m
 
-    return drag_constant_per_m(AerodynamicsConfig(), thrown_object_mass_kg("piglet"))
+    return nominal_drag_per_m(Scenario())
 
 
 def run_evaluate_predictors(args) -> int:

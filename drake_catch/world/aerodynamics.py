@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from drake_catch.frames import GRAVITY_M_S2
-from drake_catch.scenario import AerodynamicsConfig
+from drake_catch.scenario import AerodynamicsConfig, Scenario
+from drake_catch.world.models import thrown_object_mass_kg
 
 
 def drag_force_N(velocity_m_s: np.ndarray, config: AerodynamicsConfig) -> np.ndarray:
@@ -30,6 +31,16 @@ def drag_constant_per_m(config: AerodynamicsConfig, mass_kg: float) -> float:
         0.5 * config.air_density_kg_m3 * config.drag_coefficient
         * config.reference_area_m2 / mass_kg
     )
+
+
+def nominal_drag_per_m(scenario: Scenario) -> float:
+    """The scenario's drag k for its thrown object [1/m].
+
+    Its aerodynamics over the mass that the object's model file gives: the plant, the
+    thrower, the oracle, the judge and every learning or recorded-throw tool use it.
+    """
+    mass_kg = thrown_object_mass_kg(scenario.throw.object)
+    return drag_constant_per_m(scenario.aerodynamics, mass_kg)
 
 
 State = tuple[float, float, float, float, float, float]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -70,6 +71,7 @@ def add_thrown_object(plant: MultibodyPlant, name: str) -> ModelInstanceIndex:
     return make_parser(plant).AddModels(url=package_url(f"{name}.sdf"))[0]
 
 
+@functools.cache
 def thrown_object_mass_kg(name: str) -> float:
     """The mass of models/<name>.sdf [kg], read from the model file itself."""
     plant = MultibodyPlant(0.0)
