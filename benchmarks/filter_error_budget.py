@@ -25,8 +25,8 @@ from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, wor
 from drake_catch.learning.trajectory_data import TrajectoryDataConfig, TrajectorySampler
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import Scenario
+from drake_catch.scenario.objects import OBJECTS
 from drake_catch.world.aerodynamics import propagate_to_plane
-from drake_catch.world.objects import OBJECTS
 
 LEADS_S = (0.4, 0.3, 0.2, 0.1)
 FILTER_LEADS_S = (0.3, 0.2)

@@ -69,11 +69,12 @@ from drake_catch.results import ThrowResult, summarise_perception
 from drake_catch.robot_safety import EndEffectorWrenchEstimator
 from drake_catch.scenario import (
     CAMERA_LOCALIZERS,
-    CameraConfig,
+    DepthCameraConfig,
     Scenario,
     ScenarioError,
     resolve_localizer,
 )
+from drake_catch.scenario.objects import OBJECTS
 from drake_catch.seeding import seed_all
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
@@ -85,7 +86,6 @@ from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.basket_mount import MountReactionTorque, RailReboundDamper
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
-from drake_catch.world.objects import OBJECTS
 from drake_catch.world.strip_drag import StripDrag
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
@@ -222,7 +222,7 @@ def _connect_kinematics(builder: DiagramBuilder, plant: MultibodyPlant, system) 
 
 
 def _add_camera(builder: DiagramBuilder, render: RenderScene, plant: MultibodyPlant, piglet,
-                config: CameraConfig, prefix: str, render_every_frame: bool) -> CameraModel:
+                config: DepthCameraConfig, prefix: str, render_every_frame: bool) -> CameraModel:
     """An RgbdSensor on the render scene and its CameraModel, at the configured mount."""
     rgbd = add_rgbd_sensor(builder, render.scene_graph, config, name=f"{prefix}rgbd_sensor")
     camera_model = builder.AddNamedSystem(f"{prefix}camera_model", CameraModel(

@@ -16,7 +16,7 @@ from pathlib import Path
 from drake_catch.cell import build_cell
 from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario, load_scenario
-from drake_catch.world.objects import OBJECTS
+from drake_catch.scenario.objects import OBJECTS
 
 PADDED_BASKET = Path(__file__).parent / "scenarios" / "padded_basket.yaml"
 

@@ -12,7 +12,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_catch.frames import X_WP
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
 from drake_catch.sensors.mounting import camera_mount
@@ -46,9 +46,9 @@ class CameraRig:
         return self.localizer.locate(frame), frame
 
 
-def make_camera_rig(camera: CameraConfig | None = None, latency: bool = False) -> CameraRig:
+def make_camera_rig(camera: DepthCameraConfig | None = None, latency: bool = False) -> CameraRig:
     """The rig; without `latency`, a frame is available at its capture time."""
-    camera = camera or CameraConfig()
+    camera = camera or DepthCameraConfig()
     camera.latency = latency
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(

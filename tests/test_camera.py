@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drake_catch.contracts import Detection, NoDetection
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import (
     CameraFrame,
     OutOfViewFrame,
@@ -28,13 +28,13 @@ def _on_axis(rig, distance_m):
 
 
 def test_depth_rms_model_matches_the_d435_datasheet_table():
-    config = CameraConfig()
+    config = DepthCameraConfig()
     for z, rms in DATASHEET_RMS_M.items():
         assert float(depth_rms_m(np.array(z), config)) == pytest.approx(rms, abs=0.001)
 
 
 def test_depth_noise_has_the_rms_models_spread_at_each_depth():
-    config = CameraConfig()
+    config = DepthCameraConfig()
     depth = np.where(np.arange(480)[:, None] < 240, 2.0, 4.0) * np.ones((480, 640), np.float32)
     noise = depth_noise_field(np.random.default_rng(3), depth.astype(np.float32), config)
     for z in (2.0, 4.0):
@@ -75,7 +75,7 @@ def test_colour_filter_error_within_twice_rms_plus_2cm(rig, distance_m):
         detection, _ = rig.detect(target, seed=seed)
         assert isinstance(detection, Detection)
         errors.append(math.dist(detection.position_m, target))
-    bound = 2 * float(depth_rms_m(np.array(distance_m), CameraConfig())) + 0.02
+    bound = 2 * float(depth_rms_m(np.array(distance_m), DepthCameraConfig())) + 0.02
     assert np.median(errors) <= bound
 
 
@@ -98,7 +98,7 @@ _NO_BLUR = {}
 
 def rig_no_blur_detect(target, seed):
     if "rig" not in _NO_BLUR:
-        config = CameraConfig()
+        config = DepthCameraConfig()
         config.motion_blur = False
         _NO_BLUR["rig"] = make_camera_rig(config)
     detection, _ = _NO_BLUR["rig"].detect(target, VELOCITY, seed=seed)
@@ -111,7 +111,7 @@ def test_out_of_view_and_out_of_range_give_no_detection(rig):
     assert isinstance(frame, OutOfViewFrame) and frame.capture_time_s == 0.0
     assert isinstance(behind, NoDetection) and behind.reason == "Piglet out of view"
     # Rendered anyway, the image has no pink pixel: the same answer, for another reason.
-    config = CameraConfig()
+    config = DepthCameraConfig()
     config.render_every_frame = True
     rendered, frame = make_camera_rig(config).detect(np.array([0.0, 0.2, -3.0]))
     assert isinstance(frame, CameraFrame)
@@ -168,7 +168,7 @@ def test_the_colour_filter_finds_piglet_beside_the_throwers_skin(rig):
     # A synthetic frame: Piglet's pink disc right of centre at 3 m, a skin-coloured hand
     # of the same size left of centre at 2 m. The detection is the pink disc's
     # back-projected centre (computed here with the pinhole model), the hand ignored.
-    config = CameraConfig()
+    config = DepthCameraConfig()
     colour = np.full((480, 640, 3), (90, 90, 90), np.uint8)
     depth = np.full((480, 640), 6.0, np.float32)
     rows, cols = np.mgrid[0:480, 0:640]

@@ -17,7 +17,7 @@ from drake_catch.perception.cnn_mask_localizer import (
     front_cluster,
     strongest_blob,
 )
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame
 from drake_catch.sensors.mounting import believed_pose, camera_mount
 
@@ -40,7 +40,7 @@ def test_the_strongest_blob_wins_and_an_empty_map_gives_none():
 
 
 def test_the_front_cluster_drops_the_background_behind_the_toy():
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     rng = np.random.default_rng(0)
     toy = np.column_stack([rng.normal(0, 0.03, (60, 2)), rng.normal(5.0, 0.05, 60)])
     wall = np.column_stack([rng.normal(0, 0.03, (30, 2)), np.full(30, 8.2)])
@@ -49,7 +49,7 @@ def test_the_front_cluster_drops_the_background_behind_the_toy():
 
 
 def _localizer(perception=None):
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     X_PC = believed_pose(camera_mount(camera), camera.calibration_error)
     return CnnMaskLocalizer(perception or PerceptionConfig(), camera, X_PC), camera, X_PC
 
@@ -124,7 +124,7 @@ def test_a_short_training_finds_piglet_better_than_the_constant_answer(plain_fra
     model, metadata = load_weights(out, "segmenter", [4, 120, 160])
     assert metadata["output"] == "piglet_logit_per_pixel"
     assert metadata["object"] == summary["object"] == "piglet"
-    assert metadata["camera"]["focal_px"] == CameraConfig().focal_px
+    assert metadata["camera"]["focal_px"] == DepthCameraConfig().focal_px
 
 
 def test_a_dataset_without_masks_is_refused_by_name(plain_frames, tmp_path, capsys):

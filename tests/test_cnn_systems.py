@@ -11,14 +11,14 @@ from drake_catch.networks.errors import WeightsError
 from drake_catch.networks.weights import save_weights
 from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.prediction.cnn import CnnEstimator, arrival_time_from_window, make_cnn_predictor
-from drake_catch.scenario import CameraConfig, PerceptionConfig, PredictorConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig, PredictorConfig
 from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 CAMERA_KEYS = ("width", "height", "focal_px", "cx_px", "cy_px")
 
 
 def _camera_metadata():
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     return {k: getattr(camera, k) for k in CAMERA_KEYS}
 
 
@@ -45,7 +45,7 @@ def _frame(t=0.5):
 
 def test_localizer_ports_and_camera_frame_output(localizer_weights):
     X_PC = RigidTransform([0.0, 0.0, 0.1])
-    system = CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights)), CameraConfig(),
+    system = CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights)), DepthCameraConfig(),
                           X_PC)
     assert system.num_input_ports() == 1 and system.get_input_port(0).get_name() == "frame"
     assert system.GetOutputPort("detection") is not None
@@ -60,7 +60,7 @@ def test_localizer_ports_and_camera_frame_output(localizer_weights):
 
 
 def test_localizer_answers_no_detection_without_a_usable_frame(localizer_weights):
-    system = CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights)), CameraConfig(),
+    system = CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights)), DepthCameraConfig(),
                           RigidTransform())
     assert isinstance(system.locate(NoFrame()), NoDetection)
     broken = CameraFrame(0.2, 6, np.zeros((480, 640, 3), np.uint8),
@@ -74,7 +74,7 @@ def test_localizer_answers_no_detection_without_a_usable_frame(localizer_weights
 def test_localizer_below_presence_threshold_gives_no_detection(localizer_weights):
     # The fixture's presence logit is 5 (p = 0.993); a threshold above it says "absent".
     system = CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights),
-                                           cnn_presence_threshold=0.999), CameraConfig(),
+                                           cnn_presence_threshold=0.999), DepthCameraConfig(),
                           RigidTransform())
     result = system.locate(_frame())
     assert isinstance(result, NoDetection) and "presence 0.99" in result.reason
@@ -84,10 +84,10 @@ def test_localizer_refuses_weights_for_another_resolution_or_camera(localizer_we
     with pytest.raises(WeightsError, match=r"loc\.pt: trained for input 4x120x160; expected "
                                            r"input 4x96x128"):
         CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights), cnn_input_height=96,
-                                      cnn_input_width=128), CameraConfig(), RigidTransform())
+                                      cnn_input_width=128), DepthCameraConfig(), RigidTransform())
     with pytest.raises(WeightsError, match=r"loc\.pt: trained for camera"):
         CnnLocalizer(PerceptionConfig(cnn_weights=str(localizer_weights)),
-                     CameraConfig(focal_px=380.0), RigidTransform())
+                     DepthCameraConfig(focal_px=380.0), RigidTransform())
 
 
 def test_arrival_time_of_a_straight_line_in_depth():

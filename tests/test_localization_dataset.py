@@ -13,7 +13,7 @@ from pydrake.math import RigidTransform
 
 from drake_catch.cli import main
 from drake_catch.learning.shards import load_split, read_manifest
-from drake_catch.scenario import CameraConfig
+from drake_catch.scenario import DepthCameraConfig
 
 SPLITS = ("train", "validation", "test")
 SEED = 5
@@ -49,7 +49,7 @@ def test_truth_labels_match_the_geometry(small_dataset):
     manifest = read_manifest(small_dataset)
     data = _all(small_dataset)
     X_PC = RigidTransform(np.array(manifest["config"]["X_PC_true"]))
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     scale = 160 / camera.width
     present = data["truth_present"]
     np.testing.assert_array_equal(present, data["label_present"])
@@ -170,7 +170,7 @@ def test_panels_keep_out_of_each_objects_hue_range_under_every_lamp():
         _lamp_rgb,
         sample_environment,
     )
-    from drake_catch.world.objects import OBJECTS
+    from drake_catch.scenario.objects import OBJECTS
 
     tints = [np.array(_lamp_rgb(k)) for k in (2700.0, 6500.0)] + [np.ones(3)]
     for thrown in OBJECTS.values():
@@ -195,7 +195,7 @@ def test_panels_keep_out_of_each_objects_hue_range_under_every_lamp():
 
 
 def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
-    from drake_catch.world.objects import OBJECTS
+    from drake_catch.scenario.objects import OBJECTS
 
     scenario = tmp_path / "tennis_ball.yaml"
     scenario.write_text("throw:\n  object: tennis_ball\n")
@@ -206,7 +206,7 @@ def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
     assert manifest["config"]["object"] == "tennis_ball"
     data = _all(out)
     X_PC = RigidTransform(np.array(manifest["config"]["X_PC_true"]))
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     radius_m = 0.0335  # the ITF ball's, models/tennis_ball.sdf
     seen = 0
     for i in np.nonzero(data["truth_present"])[0]:

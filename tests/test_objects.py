@@ -12,9 +12,9 @@ from pydrake.multibody.plant import MultibodyPlant
 from drake_catch.cell import build_cell
 from drake_catch.experiments.overrides import set_parameter
 from drake_catch.scenario import Scenario, ScenarioError, load_scenario, validate_scenario
+from drake_catch.scenario.objects import OBJECTS
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.models import add_thrown_object
-from drake_catch.world.objects import OBJECTS
 from tests.conftest import throw_for_seed, without_robot_safety
 
 # (mass [kg], radius [m]) from their sources: ITF Appendix I (56.0-59.4 g, 6.54-6.86 cm);

@@ -9,7 +9,7 @@ from drake_catch.experiments.engine import simulate_job
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.pipelines import apply_pipeline
 from drake_catch.experiments.seeds import distance_for_seed
-from drake_catch.scenario import CameraConfig, Scenario, dump_scenario
+from drake_catch.scenario import DepthCameraConfig, Scenario, dump_scenario
 from drake_catch.sensors.camera_model import sphere_outside_view
 from drake_catch.world.contact import body_in_contact
 from tests.conftest import without_robot_safety
@@ -18,7 +18,7 @@ YAML = dump_scenario(Scenario())
 
 
 def test_sphere_outside_view_agrees_with_projecting_its_surface():
-    config = CameraConfig()
+    config = DepthCameraConfig()
     rng = np.random.default_rng(7)
     directions = rng.standard_normal((400, 3))
     directions /= np.linalg.norm(directions, axis=1, keepdims=True)

@@ -7,7 +7,7 @@ from pydrake.systems.analysis import Simulator
 
 from drake_catch.contracts import Detection, NoDetection, Sensor, Track
 from drake_catch.perception.track import TrackCollector, insert_in_time_order
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.world.thrower_figure import (
     ARM_LENGTH_M,
     FOLLOW_THROUGH_S,
@@ -84,7 +84,7 @@ def test_figure_outputs_poses_and_reflectors():
 
 
 def test_camera_frames_arrive_after_the_capture_latency():
-    rig = make_camera_rig(CameraConfig(), latency=True)  # 30 ms by default
+    rig = make_camera_rig(DepthCameraConfig(), latency=True)  # 30 ms by default
     context = rig.simulator.get_mutable_context()
     rig.simulator.Initialize()
     rig.simulator.AdvanceTo(0.02)

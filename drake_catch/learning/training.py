@@ -51,7 +51,7 @@ from drake_catch.networks.track_features import (
     normalise_windows,
 )
 from drake_catch.networks.weights import build_network, load_weights, save_weights
-from drake_catch.scenario import CameraConfig, PredictorConfig
+from drake_catch.scenario import DepthCameraConfig, PredictorConfig
 from drake_catch.sensors.mounting import camera_mount
 
 AUGMENT_COPIES = 5
@@ -264,7 +264,7 @@ def localizer_covariance_P(weights: Path) -> np.ndarray:
     _, metadata = load_weights(weights, "localizer")
     if "residual_covariance_C" not in metadata:
         raise DatasetError(f"{weights}: records no residual covariance to augment with")
-    camera = CameraConfig()
+    camera = DepthCameraConfig()
     R = camera_mount(camera).rotation().matrix()
     return R @ np.asarray(metadata["residual_covariance_C"]) @ R.T
 

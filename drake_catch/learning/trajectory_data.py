@@ -27,8 +27,8 @@ from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import ShardPlan, load_splits, read_manifest, sample_seed
 from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
 from drake_catch.scenario import Scenario
+from drake_catch.scenario.objects import OBJECTS
 from drake_catch.world.aerodynamics import propagate_to_plane
-from drake_catch.world.objects import OBJECTS
 
 KIND = "trajectories"
 MAX_POINTS = 256  # per stored track; 30 fps camera + 30 fps radar over 1.3 s < 100

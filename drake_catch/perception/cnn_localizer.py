@@ -21,7 +21,7 @@ from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame
 
 
@@ -36,7 +36,7 @@ class CnnLocalizer(FrameLocalizer):
     whether Piglet is there is part of its job.
     """
 
-    def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
+    def __init__(self, perception: PerceptionConfig, camera: DepthCameraConfig,
                  X_PC_believed: RigidTransform):
         super().__init__()
         path = localizer_weights_path(perception)

@@ -24,7 +24,7 @@ from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.colour_filter import back_project, surface_detection
 from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
 # Depths more than this plus three D435 RMS errors behind the blob's front belong to
@@ -48,7 +48,7 @@ def strongest_blob(probability: np.ndarray, threshold: float) -> np.ndarray | No
     return labels == int(np.argmax(mass))
 
 
-def front_cluster(points_C: np.ndarray, camera: CameraConfig) -> np.ndarray:
+def front_cluster(points_C: np.ndarray, camera: DepthCameraConfig) -> np.ndarray:
     """The points whose depth lies near the blob's front (drops background behind it)."""
     z = points_C[:, 2]
     front = float(np.percentile(z, _FRONT_QUANTILE))
@@ -59,7 +59,7 @@ def front_cluster(points_C: np.ndarray, camera: CameraConfig) -> np.ndarray:
 class CnnMaskLocalizer(FrameLocalizer):
     """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`."""
 
-    def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
+    def __init__(self, perception: PerceptionConfig, camera: DepthCameraConfig,
                  X_PC_believed: RigidTransform, min_pixels: int = 3):
         super().__init__()
         path = mask_weights_path(perception)

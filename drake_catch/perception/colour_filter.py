@@ -17,7 +17,7 @@ from pydrake.math import RigidTransform
 
 from drake_catch.contracts import Detection, NoDetection, Sensor
 from drake_catch.perception.frame_localizer import FrameLocalizer
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
 # The median of N pixel depths is not N times better: neighbouring stereo pixels are
@@ -34,7 +34,7 @@ class ColourMaskResult:
 
 
 def colour_mask(frame: CameraFrame, perception: PerceptionConfig,
-                camera: CameraConfig) -> ColourMaskResult | None:
+                camera: DepthCameraConfig) -> ColourMaskResult | None:
     """The in-range mask and its back-projected 3D points; None for a broken image."""
     colour, depth = frame.colour, frame.depth_m
     if (colour is None or depth is None or colour.ndim != 3 or colour.shape[2] != 3
@@ -46,7 +46,7 @@ def colour_mask(frame: CameraFrame, perception: PerceptionConfig,
     return ColourMaskResult(mask=mask, points_C=back_project(mask, depth, camera))
 
 
-def back_project(mask: np.ndarray, depth_m: np.ndarray, camera: CameraConfig) -> np.ndarray:
+def back_project(mask: np.ndarray, depth_m: np.ndarray, camera: DepthCameraConfig) -> np.ndarray:
     """(N, 3) camera-frame points of the mask's pixels that have valid depth."""
     rows, cols = np.nonzero(mask)
     z = depth_m[rows, cols].astype(float)
@@ -57,7 +57,7 @@ def back_project(mask: np.ndarray, depth_m: np.ndarray, camera: CameraConfig) ->
 
 
 def surface_detection(capture_time_s: float, points_C: np.ndarray, mask: np.ndarray,
-                      X_PC_believed: RigidTransform, camera: CameraConfig,
+                      X_PC_believed: RigidTransform, camera: DepthCameraConfig,
                       sensor: Sensor) -> Detection:
     """The median of a blob's back-projected points, in the paper frame, with its covariance.
 
@@ -74,7 +74,7 @@ def surface_detection(capture_time_s: float, points_C: np.ndarray, mask: np.ndar
                      sensor_position_m=tuple(float(v) for v in X_PC_believed.translation()))
 
 
-def surface_covariance(X_PC: RigidTransform, camera: CameraConfig, depth_m: float,
+def surface_covariance(X_PC: RigidTransform, camera: DepthCameraConfig, depth_m: float,
                        pixels: int, depth_spread_m: float, at_border: bool
                        ) -> tuple[float, ...]:
     """A blob's uncertainty in the paper frame, for filters that use one (not the paper's).
@@ -104,7 +104,7 @@ def touches_border(mask: np.ndarray, margin_px: int = 2) -> bool:
 class ColourFilterLocalizer(FrameLocalizer):
     """Input `frame` (CameraFrame | OutOfViewFrame | NoFrame); output `detection`."""
 
-    def __init__(self, perception: PerceptionConfig, camera: CameraConfig,
+    def __init__(self, perception: PerceptionConfig, camera: DepthCameraConfig,
                  X_PC_believed: RigidTransform, min_pixels: int = 3,
                  sensor: Sensor = Sensor.CAMERA):
         super().__init__(sensor)

@@ -17,7 +17,7 @@ from pydrake.common.value import AbstractValue
 
 from drake_catch.contracts import Detection
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
-from drake_catch.scenario import CameraConfig
+from drake_catch.scenario import DepthCameraConfig
 from drake_catch.seeding import SeededSystem
 from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
@@ -36,7 +36,7 @@ class FrameWriter(SeededSystem):
     It draws no random numbers: the per-throw seed parameter names the folder.
     """
 
-    def __init__(self, folder: Path, camera: CameraConfig, localizer: ColourFilterLocalizer):
+    def __init__(self, folder: Path, camera: DepthCameraConfig, localizer: ColourFilterLocalizer):
         super().__init__(salt="frames")
         self._folder = Path(folder)
         self._camera = camera

@@ -16,7 +16,7 @@ from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.perception.cnn_mask_localizer import CnnMaskLocalizer
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.perception.frame_localizer import FrameLocalizer
-from drake_catch.scenario import CameraConfig, PerceptionConfig
+from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class CameraLocalizerKind:
     """
 
     system_name: str
-    build: Callable[[PerceptionConfig, CameraConfig, RigidTransform], FrameLocalizer]
+    build: Callable[[PerceptionConfig, DepthCameraConfig, RigidTransform], FrameLocalizer]
     sees_every_frame: bool
 
 
@@ -40,7 +40,7 @@ CAMERA_LOCALIZER_KINDS: dict[str, CameraLocalizerKind] = {
 }
 
 
-def make_camera_localizer(name: str, perception: PerceptionConfig, camera: CameraConfig,
+def make_camera_localizer(name: str, perception: PerceptionConfig, camera: DepthCameraConfig,
                           X_PC_believed: RigidTransform) -> FrameLocalizer:
     """The localiser `name` for this camera, seeing through the believed camera pose."""
     return CAMERA_LOCALIZER_KINDS[name].build(perception, camera, X_PC_believed)

@@ -17,20 +17,20 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from drake_catch.frames import X_WP
-from drake_catch.scenario import CameraConfig
+from drake_catch.scenario import DepthCameraConfig
 from drake_catch.sensors.mounting import camera_mount
 
 RENDERER = "vtk"
 
 
-def camera_info(config: CameraConfig) -> CameraInfo:
+def camera_info(config: DepthCameraConfig) -> CameraInfo:
     """Pinhole intrinsics of the colour stream (depth is aligned to it)."""
     return CameraInfo(config.width, config.height, config.focal_px, config.focal_px,
                       config.cx_px, config.cy_px)
 
 
 def add_rgbd_sensor(builder: DiagramBuilder, scene_graph: SceneGraph,
-                    config: CameraConfig, name: str = "rgbd_sensor") -> RgbdSensor:
+                    config: DepthCameraConfig, name: str = "rgbd_sensor") -> RgbdSensor:
     """Adds the renderer (once) and an RgbdSensor at the camera's true mounting."""
     if not scene_graph.HasRenderer(RENDERER):
         scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))

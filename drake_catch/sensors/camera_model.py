@@ -1,7 +1,7 @@
 """CameraModel: the D435's imperfections on top of RgbdSensor's ideal render.
 
 At each frame (default 30 fps) it captures the rendered colour, depth and label images
-and applies, each switchable in CameraConfig:
+and applies, each switchable in DepthCameraConfig:
 - motion blur: Piglet's image-plane velocity (from its true motion) times the colour
   exposure gives a line kernel; Piglet is smeared over the background behind it
   (inpainted), I = K * (M I) + (1 - K * M) B. Where the depth imagers' shorter
@@ -34,7 +34,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.sensors import ImageDepth32F, ImageLabel16I, ImageRgba8U
 
-from drake_catch.scenario import CameraConfig
+from drake_catch.scenario import DepthCameraConfig
 from drake_catch.seeding import SeededSystem
 
 
@@ -82,7 +82,7 @@ PIGLET_BOUNDING_RADIUS_M = 0.15
 _NEAR_CLIP_M = 0.05
 
 
-def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) -> bool:
+def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: DepthCameraConfig) -> bool:
     """Whether a sphere lies wholly outside the camera's view frustum (no pixel sees it).
 
     p_C is the centre in the camera frame: x right, y down, z forward.
@@ -103,7 +103,7 @@ def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: CameraConfig) 
     return False
 
 
-def depth_rms_m(depth_m: np.ndarray, config: CameraConfig) -> np.ndarray:
+def depth_rms_m(depth_m: np.ndarray, config: DepthCameraConfig) -> np.ndarray:
     """The D435's RMS depth error at each depth (docs/sources.md)."""
     return depth_m**2 * config.depth_subpixel / (config.depth_focal_px * config.baseline_m)
 
@@ -114,7 +114,7 @@ def seed_opencv_rng(rng: np.random.Generator) -> None:
 
 
 def depth_noise_field(rng: np.random.Generator, depth_m: np.ndarray,
-                      config: CameraConfig) -> np.ndarray:
+                      config: DepthCameraConfig) -> np.ndarray:
     """Zero-mean Gaussian depth errors with the D435's RMS at each pixel's depth [m]."""
     noise = np.empty(depth_m.shape, np.float32)
     seed_opencv_rng(rng)
@@ -180,7 +180,7 @@ def apply_motion_blur(colour: np.ndarray, depth: np.ndarray, mask: np.ndarray,
     return colour, depth
 
 
-def invalidate_depth(depth: np.ndarray, config: CameraConfig) -> np.ndarray:
+def invalidate_depth(depth: np.ndarray, config: DepthCameraConfig) -> np.ndarray:
     """0 outside the range and at depth discontinuities (the D435 drops both)."""
     depth = np.where(np.isfinite(depth), depth, 0.0).astype(np.float32)
     depth[(depth < config.min_depth_m) | (depth > config.max_depth_m)] = 0.0
@@ -194,7 +194,7 @@ def invalidate_depth(depth: np.ndarray, config: CameraConfig) -> np.ndarray:
 class CameraModel(SeededSystem):
     """Rendered images in; `frame` (CameraFrame | NoFrame) out, at the camera's rate."""
 
-    def __init__(self, config: CameraConfig, X_WC: RigidTransform, piglet_body_index,
+    def __init__(self, config: DepthCameraConfig, X_WC: RigidTransform, piglet_body_index,
                  piglet_label: int, render_every_frame: bool | None = None,
                  salt: str = "camera"):
         # A second camera takes another salt, so its noise is not the first one's.

@@ -30,7 +30,7 @@ def camera_pose_in_paper(position_m, pitch_deg: float, yaw_deg: float = 0.0) -> 
 
 
 def camera_mount(config) -> RigidTransform:
-    """X_PC of a configured camera (a CameraConfig: position_m, pitch_deg, yaw_deg)."""
+    """X_PC of a configured camera (a DepthCameraConfig: position_m, pitch_deg, yaw_deg)."""
     return camera_pose_in_paper(config.position_m, config.pitch_deg, config.yaw_deg)
 
 

@@ -75,7 +75,7 @@ class RadarModel(SeededSystem):
                  target_snr_offset_db: float = 0.0):
         super().__init__(salt="radar")
         self._config = config
-        # The thrown object's echo against Piglet's (world/objects.py) [dB].
+        # The thrown object's echo against Piglet's (scenario/objects.py) [dB].
         self._target_snr_offset_db = float(target_snr_offset_db)
         self._X_RW = X_WR.inverse()
         self._body = int(piglet_body_index)

@@ -34,6 +34,7 @@ import math
 from dataclasses import dataclass
 
 from drake_catch.frames import GRAVITY_M_S2
+from drake_catch.scenario.robot import FoamPadSpec
 from drake_catch.world.plush_contact import (
     dissipation_for_restitution,
     ifd_secant_modulus_pa,
@@ -41,14 +42,13 @@ from drake_catch.world.plush_contact import (
 
 
 @dataclass(frozen=True)
-class FoamPadModel:
-    """The memory-foam pad's stated model; every number is in docs/sources.md."""
+class FoamPadModel(FoamPadSpec):
+    """The memory-foam pad's stated model: its size, density and contact physics.
+
+    Every number is in docs/sources.md; the size and density are FoamPadSpec's.
+    """
 
     ifd_25_lbf: float = 12.0  # memory foams: 10 (super soft) to 16 lbf
-    thickness_m: float = 0.06
-    # Memory foam for toppers and comfort layers: 48-72 kg/m^3 (3-4.5 lb/ft^3).
-    density_kg_m3: float = 64.0
-    radius_m: float = 0.075  # it fills the cup's bottom (drake_catch/world/model_files.py)
     reference_radius_m: float = 0.0335  # the tennis ball (models/tennis_ball.sdf)
     ball_rebound: float = 0.20  # ASTM D3574 test H: rebound height / drop height
     test_drop_height_m: float = 0.5  # test H's drop
@@ -79,9 +79,6 @@ class FoamPadModel:
         return dissipation_for_restitution(self.stiffness_n_m, self.test_ball_mass_kg,
                                            self.test_speed_m_s, self.restitution)
 
-    @property
-    def mass_kg(self) -> float:
-        return self.density_kg_m3 * math.pi * self.radius_m ** 2 * self.thickness_m
 
 
 # The pad `robot.basket_mount.pad: memory_foam` names: the model files' and the mount's.

@@ -2,7 +2,7 @@
 # as a lab measures its object: `drake-catch identify-flight --scenario
 # examples/scenarios/bottle_padded.yaml --out identified.yaml --throws 40 --seed 1000`
 # (tuning block; colour filter and radar). The drag k = 0.0400 1/m +- 0.0056, against the
-# 0.0242 of its drag averaged over attitudes drawn uniformly (world/objects.py; spinning
+# 0.0242 of its drag averaged over attitudes drawn uniformly (scenario/objects.py; spinning
 # at 0-20 rad/s leaves that average at 0.0241-0.0246), so the attitudes its flights pass
 # through are not uniform, and the cross-flow force of a tilted body also pushes across
 # the path, which no drag constant holds (which of the two raises k was not isolated);

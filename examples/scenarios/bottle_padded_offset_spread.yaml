@@ -2,7 +2,7 @@
 # point is not the bottle's centre of mass: the middle of its body's cylinder, 4.8 cm from
 # it along the axis (models/bottle.sdf), turns with the tumbling bottle, a spread of
 # 4.8 / sqrt(3) = 2.8 cm per axis over attitudes uniform on the sphere
-# (predictor.ekf.camera_centre_spread_m; drake_catch/scenario.py).
+# (predictor.ekf.camera_centre_spread_m; drake_catch/scenario/).
 throw:
   object: bottle
 robot:

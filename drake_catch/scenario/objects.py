@@ -1,4 +1,4 @@
-"""The objects a scenario can throw (`throw.object`), with their sources.
+"""The objects a scenario can throw (`throw.object`): their catalogue, with sources.
 
 Each has a model file (models/<name>.sdf) and here the properties a model file cannot
 hold. Drag is quadratic, F = -1/2 rho Cd A |v| v, with the object's Cd and reference
