@@ -17,14 +17,13 @@ import time
 import numpy as np
 
 from drake_catch.cell import build_cell
-from drake_catch.contracts import Track
+from drake_catch.contracts import CameraFrame, Track
 from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.prediction.ballistic import ballistic_intercept
 from drake_catch.prediction.cnn import CnnEstimator
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import Scenario
-from drake_catch.sensors.camera_model import CameraFrame
-from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper
+from drake_catch.world.mounting import believed_pose, camera_pose_in_paper
 
 
 def percentiles_ms(samples: list[float]) -> str:

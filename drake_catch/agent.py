@@ -28,14 +28,13 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_catch.contracts import InterceptEstimate, Sensor, Track
+from drake_catch.contracts import CameraFrame, InterceptEstimate, NoFrame, Sensor, Track
 from drake_catch.control.velocity_controller import VelocityController, clip_norm
 from drake_catch.frames import (
     INTERCEPTION_PLANE_Z_M,
     world_to_paper_point,
     world_to_paper_vector,
 )
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 ACTIONS = ("goal", "velocity")
 OBSERVATIONS = ("track", "state", "image")

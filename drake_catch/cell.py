@@ -51,7 +51,7 @@ from drake_catch.agent import AgentConfig, AgentGoal, AgentObservation, AgentVel
 from drake_catch.contracts import Sensor, Track
 from drake_catch.control.diff_ik import DifferentialIkCommander
 from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solve_home_posture
-from drake_catch.control.velocity_controller import VelocityController
+from drake_catch.control.velocity_controller import VelocityController, travel_time_model
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
@@ -78,7 +78,6 @@ from drake_catch.scenario.objects import OBJECTS
 from drake_catch.seeding import seed_all
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import believed_pose, camera_mount, radar_pose_in_paper
 from drake_catch.sensors.radar import RadarModel
 from drake_catch.sensors.render_scene import RenderScene, add_render_scene
 from drake_catch.world.aerodynamics import nominal_drag_per_m
@@ -86,6 +85,7 @@ from drake_catch.world.air_drag import AirDrag
 from drake_catch.world.basket_mount import MountReactionTorque, RailReboundDamper
 from drake_catch.world.contact import ContactSensor
 from drake_catch.world.models import BASKET_CENTER_FRAME, add_catching_cell_models
+from drake_catch.world.mounting import believed_pose, camera_mount, radar_pose_in_paper
 from drake_catch.world.strip_drag import StripDrag
 from drake_catch.world.thrower import Throw, sample_throw
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
@@ -379,7 +379,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
                                 "perception.localizer = 'none' gives it no track")
         factory = {"ballistic": lambda: make_ballistic_predictor(scenario.predictor),
                    "ekf": lambda: make_ekf_predictor(scenario.predictor, k_drag, PublishPolicy(
-                       scenario.predictor.ekf, scenario.controller,
+                       scenario.predictor.ekf, travel_time_model(scenario.controller),
                        tuple(scenario.robot.home_xy_m),
                        scenario.predictor.latency.bounds_s()[1])),
                    "cnn": lambda: make_cnn_predictor(scenario.predictor)}[name]

@@ -28,6 +28,8 @@ from drake_catch.experiments.commands import add_commands as add_experiment_comm
 from drake_catch.experiments.commands import run_experiment, run_report
 from drake_catch.experiments.records import throw_record
 from drake_catch.files import write_text_atomically
+from drake_catch.lab.identify_command import add_command as add_identify_flight_command
+from drake_catch.lab.identify_command import run_identify_flight
 from drake_catch.learning.commands import add_commands as add_learning_commands
 from drake_catch.learning.commands import (
     add_evaluate_localizers_command,
@@ -36,8 +38,6 @@ from drake_catch.learning.commands import (
     run_train,
 )
 from drake_catch.networks.errors import WeightsError
-from drake_catch.prediction.identify_command import add_command as add_identify_flight_command
-from drake_catch.prediction.identify_command import run_identify_flight
 from drake_catch.recorded.command import add_command as add_evaluate_predictors_command
 from drake_catch.recorded.command import run_evaluate_predictors
 from drake_catch.scenario import (
@@ -158,7 +158,7 @@ def _pose_error_text(error) -> str:
 def run_calibrate(args) -> int:
     scenario = _scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
-    from drake_catch.sensors.calibration import calibrate_camera, calibrate_radar
+    from drake_catch.lab.calibration import calibrate_camera, calibrate_radar
 
     before = scenario.camera.calibration_error
     result = calibrate_camera(scenario, stations=args.stations, seed=args.seed)

@@ -1,9 +1,11 @@
 """The values that cross between systems, each defined once.
 
-A localiser outputs `Detection | NoDetection`; the track collects detections into a
-`Track`; a predictor outputs `InterceptEstimate | NoEstimate`. "Nothing yet" is an
-explicit value, never a NaN or a zero position. All positions are in the paper frame
-(drake_catch.frames), all times are simulation times in seconds.
+A camera model outputs `CameraFrame | OutOfViewFrame | NoFrame`, the radar model a
+`RadarFrame` of `RadarPoint`s; a localiser outputs `Detection | NoDetection`; the track
+collects detections into a `Track`; a predictor outputs `InterceptEstimate |
+NoEstimate`. "Nothing yet" is an explicit value, never a NaN or a zero position. All
+positions are in the paper frame (drake_catch.frames), all times are simulation times
+in seconds.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+import numpy as np
 from pydrake.common.value import AbstractValue
 
 
@@ -97,6 +100,60 @@ class NoEstimate:
 
 
 InterceptPortValue = InterceptEstimate | NoEstimate
+
+
+# Sensor outputs: what a camera or the radar delivers to the localisers.
+@dataclass(frozen=True)
+class CameraFrame:
+    """One processed frame: RGB uint8 (H, W, 3), depth float32 metres (0 = invalid)."""
+
+    capture_time_s: float
+    index: int
+    colour: np.ndarray
+    depth_m: np.ndarray
+
+    def __deepcopy__(self, memo) -> CameraFrame:
+        # Read-only arrays in a frozen record: Drake's state copies can share it.
+        return self
+
+
+@dataclass(frozen=True)
+class OutOfViewFrame:
+    """A frame captured while Piglet could not be in view; not rendered."""
+
+    capture_time_s: float
+    index: int
+
+
+@dataclass(frozen=True)
+class NoFrame:
+    """Nothing captured yet (or still in transit)."""
+
+    reason: str = "no frame yet"
+
+
+@dataclass(frozen=True)
+class RadarPoint:
+    x_m: float
+    y_m: float
+    z_m: float
+    radial_velocity_m_s: float
+    snr_db: float
+    # Ground truth of what made the point (piglet, thrower, clutter, ghost), for tests
+    # and analysis only; the radar itself does not report it.
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class RadarFrame:
+    """One frame of detected points, in the radar frame."""
+
+    capture_time_s: float
+    index: int
+    points: tuple[RadarPoint, ...] = ()
+
+    def __deepcopy__(self, memo) -> RadarFrame:
+        return self
 
 
 def intercept_model_value() -> AbstractValue:

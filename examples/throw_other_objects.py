@@ -14,9 +14,9 @@ import argparse
 from pathlib import Path
 
 from drake_catch.cell import build_cell
-from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario, load_scenario
 from drake_catch.scenario.objects import OBJECTS
+from drake_catch.seeds import distance_for_seed
 
 PADDED_BASKET = Path(__file__).parent / "scenarios" / "padded_basket.yaml"
 

@@ -57,7 +57,7 @@ def simulate_case(case: Case) -> dict:
     """The throw record `simulate --json` would print for the case's seed."""
     from drake_catch.cell import build_cell
     from drake_catch.experiments.records import throw_record
-    from drake_catch.experiments.seeds import distance_for_seed
+    from drake_catch.seeds import distance_for_seed
 
     scenario = case_scenario(case)
     cell = build_cell(scenario)

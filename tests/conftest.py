@@ -4,8 +4,8 @@
 import pytest
 
 from drake_catch.cell import build_cell
-from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario
+from drake_catch.seeds import distance_for_seed
 
 
 def without_robot_safety(scenario: Scenario) -> Scenario:

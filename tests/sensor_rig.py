@@ -15,8 +15,8 @@ from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera import add_rgbd_sensor
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import camera_mount
 from drake_catch.world.models import add_cell, add_piglet
+from drake_catch.world.mounting import camera_mount
 
 
 @dataclass

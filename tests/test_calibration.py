@@ -8,16 +8,16 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_catch.contracts import Detection, Sensor, Track
-from drake_catch.scenario import CalibrationErrorConfig, Scenario, load_scenario
-from drake_catch.sensors.calibration import (
+from drake_catch.lab.calibration import (
     calibrate_camera,
     calibration_error_between,
     fit_radar_pose,
     kabsch,
     radar_to_camera_pairs,
 )
-from drake_catch.sensors.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
+from drake_catch.scenario import CalibrationErrorConfig, Scenario, load_scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
+from drake_catch.world.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
 
 from cli_runner import run_cli
 

@@ -5,11 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from drake_catch.contracts import Detection, NoDetection
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, OutOfViewFrame
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.sensors.camera_model import (
-    CameraFrame,
-    OutOfViewFrame,
     add_colour_noise,
     apply_motion_blur,
     blur_kernel,

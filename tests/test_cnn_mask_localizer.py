@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from drake_catch.cli import main
-from drake_catch.contracts import Detection, NoDetection
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, OutOfViewFrame
 from drake_catch.learning.shards import read_manifest, sha256
 from drake_catch.learning.training import TrainingOptions, train_network
 from drake_catch.networks.architectures import SegmenterNet
@@ -18,8 +18,7 @@ from drake_catch.perception.cnn_mask_localizer import (
     strongest_blob,
 )
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame
-from drake_catch.sensors.mounting import believed_pose, camera_mount
+from drake_catch.world.mounting import believed_pose, camera_mount
 
 
 def test_segmenter_keeps_the_input_resolution_and_refuses_odd_sizes():

@@ -5,14 +5,13 @@ import pytest
 import torch
 from pydrake.math import RigidTransform
 
-from drake_catch.contracts import Detection, NoDetection, Sensor, Track
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, NoFrame, Sensor, Track
 from drake_catch.networks.architectures import LocalizerNet, PredictorNet
 from drake_catch.networks.errors import WeightsError
 from drake_catch.networks.weights import save_weights
 from drake_catch.perception.cnn_localizer import CnnLocalizer
 from drake_catch.prediction.cnn import CnnEstimator, arrival_time_from_window, make_cnn_predictor
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig, PredictorConfig
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 CAMERA_KEYS = ("width", "height", "focal_px", "cx_px", "cy_px")
 

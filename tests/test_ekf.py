@@ -9,7 +9,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_catch.contracts import Detection, RadialVelocity, Sensor, Track
-from drake_catch.control.velocity_controller import time_to_reach_s
+from drake_catch.control.velocity_controller import time_to_reach_s, travel_time_model
 from drake_catch.frames import GRAVITY_P_M_S2
 from drake_catch.perception.track import insert_in_time_order
 from drake_catch.prediction.ekf import DragEkf, FilterHistory, _flow, _jacobian
@@ -259,7 +259,8 @@ def test_an_aliased_doppler_reading_gives_the_same_estimate():
     assert np.allclose(ekf.run(direct).x, ekf.run(aliased).x)
 
 
-POLICY = PublishPolicy(EkfConfig(), ControllerConfig(), (0.0, 0.3), latency_s=0.176)
+POLICY = PublishPolicy(EkfConfig(), travel_time_model(ControllerConfig()), (0.0, 0.3),
+                      latency_s=0.176)
 
 
 @pytest.mark.parametrize("std_m, arrival_s, published, expected", [

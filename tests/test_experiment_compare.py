@@ -5,10 +5,10 @@ import json
 import pytest
 import yaml
 
-from drake_catch.experiments.compare import same_throw
 from drake_catch.experiments.journal import Journal
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.statistics import paired_comparisons, sign_test
+from drake_catch.experiments.verification import same_throw
 
 from cli_runner import assert_one_line_error, run_cli
 

@@ -10,9 +10,9 @@ from drake_catch.experiments.journal import Journal
 from drake_catch.experiments.overrides import NAMED_PARAMETERS, set_parameter
 from drake_catch.experiments.pipelines import PIPELINES, apply_pipeline, pipeline_of
 from drake_catch.experiments.plans import plan_jobs
-from drake_catch.experiments.seeds import HELD_OUT_START, block_name, seeds_per_distance
 from drake_catch.experiments.statistics import summarise, wilson_interval
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+from drake_catch.seeds import HELD_OUT_START, block_name, seeds_per_distance
 
 import engine_faults
 

@@ -8,8 +8,8 @@ import pytest
 from drake_catch.experiments.engine import run_jobs
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal
-from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import Scenario, dump_scenario
+from drake_catch.seeds import distance_for_seed
 
 import engine_faults
 

@@ -9,14 +9,14 @@ from scipy.integrate import solve_ivp
 from scipy.stats import multivariate_normal
 
 from drake_catch.contracts import Detection, Sensor, Track
-from drake_catch.prediction.ekf import DragEkf
-from drake_catch.prediction.flight_identification import (
+from drake_catch.lab.flight_identification import (
     fit_throw_drag,
     identify_flight,
     innovation_log_likelihood,
     on_grid_edge,
     pool_random_effects,
 )
+from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import EkfConfig
 
 from cli_runner import run_cli

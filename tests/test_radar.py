@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from drake_catch.contracts import Detection, NoDetection
+from drake_catch.contracts import Detection, NoDetection, RadarFrame, RadarPoint
 from drake_catch.perception.radar_filter import RadarFilter, select_target
 from drake_catch.scenario import RadarConfig
-from drake_catch.sensors.radar import RadarFrame, RadarPoint, quantise, wrap_velocity
+from drake_catch.sensors.radar import quantise, wrap_velocity
 
 CONFIG = RadarConfig()
 

@@ -8,8 +8,8 @@ from drake_catch.cell import build_cell
 from drake_catch.experiments.engine import simulate_job
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.pipelines import apply_pipeline
-from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.scenario import DepthCameraConfig, Scenario, dump_scenario
+from drake_catch.seeds import distance_for_seed
 from drake_catch.sensors.camera_model import sphere_outside_view
 from drake_catch.world.contact import body_in_contact
 from tests.conftest import without_robot_safety

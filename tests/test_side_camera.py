@@ -6,7 +6,7 @@ import pytest
 from drake_catch.cell import build_cell
 from drake_catch.contracts import Sensor
 from drake_catch.scenario import Scenario, ScenarioError
-from drake_catch.sensors.mounting import camera_mount
+from drake_catch.world.mounting import camera_mount
 from tests.conftest import without_robot_safety
 
 from cli_runner import run_cli

@@ -190,3 +190,10 @@ def time_to_reach_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, config: Contr
         p = p + v * step_s
         t += step_s
     return t
+
+
+def travel_time_model(config: ControllerConfig):
+    """time_to_reach_s for this controller: (start_xy_m, goal_xy_m, tolerance_m) -> s."""
+    def travel_time_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, tolerance_m: float):
+        return time_to_reach_s(start_xy_m, goal_xy_m, config, tolerance_m)
+    return travel_time_s

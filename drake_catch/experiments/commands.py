@@ -21,9 +21,9 @@ from drake_catch.experiments.overrides import (
 )
 from drake_catch.experiments.pipelines import PIPELINES, apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
-from drake_catch.experiments.seeds import HELD_OUT_START
 from drake_catch.files import write_text_atomically
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+from drake_catch.seeds import HELD_OUT_START
 
 EXIT_THROW_ERRORS = 1
 
@@ -149,7 +149,7 @@ def run_experiment(args) -> int:
     from drake_catch.experiments.engine import run_jobs
     from drake_catch.experiments.journal import Journal, JournalError
     from drake_catch.experiments.playbacks import write_playbacks
-    from drake_catch.experiments.report import build_report, load_results
+    from drake_catch.experiments.report import build_report, load_results, print_summary
 
     jobs = plan_jobs(manifest)
     try:
@@ -161,7 +161,7 @@ def run_experiment(args) -> int:
         _, records, _ = load_results(args.out)
         write_playbacks(args.out, scenario_yaml, records, pipelines, args.playbacks)
     summary = build_report(args.out)
-    _print_summary(kind, summary)
+    print_summary(kind, summary)
     errors = sum(r.get("status") == "error" for r in records)
     print(f"report: {args.out / 'report.md'}")
     if errors:
@@ -169,23 +169,6 @@ def run_experiment(args) -> int:
               f"are in {args.out / RECORDS}", file=sys.stderr)
         return EXIT_THROW_ERRORS
     return 0
-
-
-def _print_summary(kind: str, summary: dict) -> None:
-    if kind == "catch-rate":
-        for name, s in summary["pipelines"].items():
-            low, high = s["catch_rate_95"]
-            print(f"{name:17s} caught {s['caught']}/{s['throws']} "
-                  f"({100 * s['catch_rate']:.0f} %, 95 % interval {100 * low:.0f}-"
-                  f"{100 * high:.0f} %)")
-    elif kind == "tof":
-        for distance, row in summary["time_of_flight_s"].items():
-            print(f"{distance} m: time of flight min/median/max {row['min']:.3f}/"
-                  f"{row['p50']:.3f}/{row['max']:.3f} s over {row['throws']} throws")
-    elif kind == "sweep":
-        for row in summary["rows"]:
-            print(f"{summary['param']} = {row['value']!s:8s} {row['pipeline']:17s} caught "
-                  f"{row['caught']}/{row['throws']}")
 
 
 def _run_latency(args, manifest: dict) -> int:
@@ -224,11 +207,11 @@ def _run_latency(args, manifest: dict) -> int:
 
 
 def run_report(args) -> int:
-    from drake_catch.experiments.report import ReportError, build_report
+    from drake_catch.experiments.report import ReportError, build_report, print_summary
     try:
         summary = build_report(args.folder)
     except ReportError as error:
         raise UsageError(str(error)) from None
-    _print_summary(summary["kind"], summary)
+    print_summary(summary["kind"], summary)
     print(f"report: {args.folder / 'report.md'}")
     return 0

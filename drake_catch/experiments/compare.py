@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,9 +26,9 @@ from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, ne
 from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
+from drake_catch.experiments.verification import VERIFICATION, same_throw
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
-VERIFICATION = "verification.jsonl"
 DEFAULT_SCENARIO = "default"
 # Scenario sections that decide the throw itself: entries must agree on them.
 _THROW_SECTIONS = ("seed", "throw", "aerodynamics")
@@ -175,44 +174,6 @@ def _key_paths(tree, prefix: str = "") -> set[str]:
     return set().union(*(_key_paths(v, f"{prefix}{k}.") for k, v in tree.items())) or {prefix}
 
 
-def same_throw(stored: dict, simulated: dict) -> list[str]:
-    """The record keys on which two records of one throw disagree.
-
-    Compared: whether it was caught, and everything decided before the toy first touches
-    the basket (the throw, the flight, what the sensors saw and the pipeline estimated,
-    when the arm reached its goal), numbers within REPRODUCTION_REL_TOL of their size
-    plus REPRODUCTION_ABS_TOL. The same code on another CPU gives these to 1e-8 (the
-    flight) to about 2 % (the arm's timing). What happens after contact (peaks, where a
-    bouncing toy ends up, the kind of miss) is chaotic: another CPU's rounding changed
-    the peak torques of a throw that hit the rim by up to 2x, so it is not compared.
-    """
-    return [key for key in COMPARED_KEYS
-            if (key in stored) != (key in simulated)
-            or (key in stored and not _close(stored[key], simulated[key]))]
-
-
-# The keys same_throw compares: the outcome, and what precedes the first contact.
-COMPARED_KEYS = ("caught", "crossed_plane", "release_position_m", "release_speed_m_s",
-                 "release_angle_deg", "spin_rad_s", "aim_xy_m", "intended_flight_time_s",
-                 "time_of_flight_s", "crossing_xy_m", "detections_camera", "detections_radar",
-                 "detections_side_camera", "final_estimate_time_s", "final_intercept_xy_m",
-                 "final_intercept_error_m", "time_to_goal_s")
-REPRODUCTION_REL_TOL = 0.05
-REPRODUCTION_ABS_TOL = 0.005  # [m, s]: the record's units
-
-
-def _close(a, b) -> bool:
-    if isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
-        return a == b
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        if len(a) != len(b) or not all(isinstance(v, (int, float)) for v in [*a, *b]):
-            return a == b
-        size, gap = math.hypot(*a), math.dist(a, b)
-    elif isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        size, gap = abs(a), abs(a - b)
-    else:
-        return a == b
-    return gap <= REPRODUCTION_REL_TOL * size + REPRODUCTION_ABS_TOL
 
 
 def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
@@ -295,9 +256,9 @@ def run_compare(args) -> int:
     for entry in entries:  # weights or scenario errors stop the run before any throw
         build_cell(entry.scenario())
 
-    from drake_catch.experiments.commands import EXIT_THROW_ERRORS, _print_summary
+    from drake_catch.experiments.commands import EXIT_THROW_ERRORS
     from drake_catch.experiments.engine import run_jobs
-    from drake_catch.experiments.report import build_report
+    from drake_catch.experiments.report import build_report, print_summary
 
     jobs = plan_jobs(manifest)
     journal = Journal(args.out / RECORDS)
@@ -309,7 +270,7 @@ def run_compare(args) -> int:
     except JournalError as error:
         raise UsageError(str(error)) from None
     summary = build_report(args.out)
-    _print_summary("catch-rate", summary)
+    print_summary("catch-rate", summary)
     print(f"report: {args.out / 'report.md'}")
     errors = sum(r.get("status") == "error" for r in records)
     if errors:

@@ -16,8 +16,8 @@ from collections import defaultdict
 
 import numpy as np
 
+from drake_catch.contracts import CameraFrame
 from drake_catch.experiments.jobs import ThrowJob
-from drake_catch.sensors.camera_model import CameraFrame
 
 
 class StageTimer:

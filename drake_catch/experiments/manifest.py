@@ -13,8 +13,8 @@ from pathlib import Path
 
 from drake_catch import __version__
 from drake_catch.arguments import UsageError
-from drake_catch.experiments.seeds import HELD_OUT_START, block_name
 from drake_catch.files import write_text_atomically
+from drake_catch.seeds import HELD_OUT_START, block_name
 
 MANIFEST = "experiment.json"
 RECORDS = "records.jsonl"

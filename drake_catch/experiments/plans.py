@@ -7,8 +7,8 @@ resumed, from the manifest alone.
 from __future__ import annotations
 
 from drake_catch.experiments.jobs import ThrowJob
-from drake_catch.experiments.seeds import seeds_per_distance
 from drake_catch.scenario import load_scenario
+from drake_catch.seeds import seeds_per_distance
 
 KINDS = ("catch-rate", "tof", "sweep", "latency", "compare")
 

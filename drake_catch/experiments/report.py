@@ -15,15 +15,16 @@ from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, read_manifest
 from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
 from drake_catch.experiments.plans import plan_jobs
-from drake_catch.experiments.seeds import block_name
 from drake_catch.experiments.statistics import (
     group,
     paired_comparisons,
     safety_summary,
     summarise,
 )
+from drake_catch.experiments.verification import VERIFICATION, same_throw
 from drake_catch.files import write_bytes_atomically, write_text_atomically
 from drake_catch.scenario import load_scenario
+from drake_catch.seeds import block_name
 
 PAPER_TOF_S = {5.12: (0.815, 0.974, 1.062), 6.70: (1.135, 1.206, 1.292)}
 PAPER_LATENCY_MS = (128, 176)
@@ -322,7 +323,6 @@ def _p_text(p: float) -> str:
 
 def _verification(manifest, records) -> dict[str, tuple[int, int]]:
     """Per entry with reused records: re-simulated throws that reproduced them / checked."""
-    from drake_catch.experiments.compare import VERIFICATION, same_throw
     path = Path(manifest.get("folder", "")) / VERIFICATION
     if not path.is_file():
         return {}
@@ -448,3 +448,21 @@ def build_report(folder: Path) -> dict:
     write_text_atomically(folder / "summary.json", json.dumps(summary, indent=1) + "\n")
     write_text_atomically(folder / "report.md", "\n".join(lines))
     return summary
+
+
+def print_summary(kind: str, summary: dict) -> None:
+    """The summary's headline lines on stdout: catch rates, times of flight or a sweep."""
+    if kind == "catch-rate":
+        for name, s in summary["pipelines"].items():
+            low, high = s["catch_rate_95"]
+            print(f"{name:17s} caught {s['caught']}/{s['throws']} "
+                  f"({100 * s['catch_rate']:.0f} %, 95 % interval {100 * low:.0f}-"
+                  f"{100 * high:.0f} %)")
+    elif kind == "tof":
+        for distance, row in summary["time_of_flight_s"].items():
+            print(f"{distance} m: time of flight min/median/max {row['min']:.3f}/"
+                  f"{row['p50']:.3f}/{row['max']:.3f} s over {row['throws']} throws")
+    elif kind == "sweep":
+        for row in summary["rows"]:
+            print(f"{summary['param']} = {row['value']!s:8s} {row['pipeline']:17s} caught "
+                  f"{row['caught']}/{row['throws']}")

@@ -26,9 +26,9 @@ from pydrake.gym import DrakeGymEnv
 from drake_catch.agent import ACTIONS, OBSERVATIONS, STATE_SIZE, TRACK_COLUMNS, AgentConfig
 from drake_catch.cell import build_cell
 from drake_catch.contracts import InterceptEstimate
-from drake_catch.experiments.seeds import distance_for_seed
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, world_to_paper_vector
 from drake_catch.scenario import Scenario, load_scenario
+from drake_catch.seeds import distance_for_seed
 from drake_catch.world.aerodynamics import propagate_to_plane
 from drake_catch.world.models import BASKET_CENTER_FRAME
 

@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_catch.contracts import Detection
+from drake_catch.contracts import CameraFrame, Detection
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.render_rig import (
     Environment,
@@ -42,9 +42,8 @@ from drake_catch.learning.shards import ShardPlan, sample_seed
 from drake_catch.networks.preprocess import resize_frame, resize_mask
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario
-from drake_catch.sensors.camera_model import CameraFrame
-from drake_catch.sensors.mounting import believed_pose, camera_mount
 from drake_catch.world.aerodynamics import nominal_drag_per_m, propagate, propagate_to_plane
+from drake_catch.world.mounting import believed_pose, camera_mount
 from drake_catch.world.thrower import sample_throw
 from drake_catch.world.thrower_figure import ReleaseState
 

@@ -25,12 +25,11 @@ import numpy as np
 from tqdm import tqdm
 
 from drake_catch.assets import MODELS_DIR
-from drake_catch.contracts import Detection
+from drake_catch.contracts import CameraFrame, Detection
 from drake_catch.learning.localization_data import LocalizationDataConfig, LocalizationSampler
 from drake_catch.perception.localizers import make_camera_localizer
 from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario
-from drake_catch.sensors.camera_model import CameraFrame
-from drake_catch.sensors.mounting import surface_to_centre
+from drake_catch.world.mounting import surface_to_centre
 
 STRONG_BLUR_PX = 8.0
 

@@ -46,8 +46,8 @@ from drake_catch.scenario import Scenario
 from drake_catch.scenario.objects import OBJECTS
 from drake_catch.sensors.camera import camera_info
 from drake_catch.sensors.camera_model import CameraModel
-from drake_catch.sensors.mounting import camera_mount
 from drake_catch.world.models import add_cell, add_robot, add_thrown_object
+from drake_catch.world.mounting import camera_mount
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
 BACKDROP_LABEL = RenderLabel(900)

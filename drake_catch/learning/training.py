@@ -52,7 +52,7 @@ from drake_catch.networks.track_features import (
 )
 from drake_catch.networks.weights import build_network, load_weights, save_weights
 from drake_catch.scenario import DepthCameraConfig, PredictorConfig
-from drake_catch.sensors.mounting import camera_mount
+from drake_catch.world.mounting import camera_mount
 
 AUGMENT_COPIES = 5
 AUGMENT_SHIFT_STD_M = (0.15, 0.15)

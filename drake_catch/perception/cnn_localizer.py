@@ -17,12 +17,11 @@ import numpy as np
 import torch
 from pydrake.math import RigidTransform
 
-from drake_catch.contracts import Detection, NoDetection, Sensor
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame
 
 
 def localizer_weights_path(perception: PerceptionConfig) -> Path:

@@ -19,13 +19,12 @@ import numpy as np
 import torch
 from pydrake.math import RigidTransform
 
-from drake_catch.contracts import Detection, NoDetection, Sensor
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, OutOfViewFrame, Sensor
 from drake_catch.networks.preprocess import network_input, resize_frame
 from drake_catch.networks.weights import check_camera, load_weights, weights_path
 from drake_catch.perception.colour_filter import back_project, surface_detection
 from drake_catch.perception.frame_localizer import FrameLocalizer, unusable_frame
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
 # Depths more than this plus three D435 RMS errors behind the blob's front belong to
 # the background (Piglet is about 0.15 m deep).
@@ -52,7 +51,7 @@ def front_cluster(points_C: np.ndarray, camera: DepthCameraConfig) -> np.ndarray
     """The points whose depth lies near the blob's front (drops background behind it)."""
     z = points_C[:, 2]
     front = float(np.percentile(z, _FRONT_QUANTILE))
-    gate = _FRONT_GATE_M + 3.0 * float(depth_rms_m(np.array(front), camera))
+    gate = _FRONT_GATE_M + 3.0 * float(camera.depth_rms_m(np.array(front)))
     return points_C[np.abs(z - front) <= gate]
 
 

@@ -15,10 +15,9 @@ import cv2
 import numpy as np
 from pydrake.math import RigidTransform
 
-from drake_catch.contracts import Detection, NoDetection, Sensor
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, OutOfViewFrame, Sensor
 from drake_catch.perception.frame_localizer import FrameLocalizer
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
-from drake_catch.sensors.camera_model import CameraFrame, OutOfViewFrame, depth_rms_m
 
 # The median of N pixel depths is not N times better: neighbouring stereo pixels are
 # correlated. We count at most this many as independent.
@@ -86,7 +85,7 @@ def surface_covariance(X_PC: RigidTransform, camera: DepthCameraConfig, depth_m:
     """
     n = min(pixels, _MAX_INDEPENDENT_PIXELS)
     lateral = _LATERAL_STD_PX * depth_m / camera.focal_px + 0.01
-    axial = float(depth_rms_m(np.array(depth_m), camera)) / np.sqrt(n)
+    axial = float(camera.depth_rms_m(np.array(depth_m))) / np.sqrt(n)
     axial = float(np.sqrt(axial**2 + 0.03**2 + depth_spread_m**2))
     if at_border:
         lateral, axial = 5 * lateral, 5 * axial

@@ -12,8 +12,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_catch.contracts import Detection, NoDetection, Sensor
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame
+from drake_catch.contracts import CameraFrame, Detection, NoDetection, NoFrame, Sensor
 
 
 class FrameLocalizer(LeafSystem):

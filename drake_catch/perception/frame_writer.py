@@ -15,11 +15,10 @@ import cv2
 import numpy as np
 from pydrake.common.value import AbstractValue
 
-from drake_catch.contracts import Detection
+from drake_catch.contracts import CameraFrame, Detection, NoFrame
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import DepthCameraConfig
 from drake_catch.seeding import SeededSystem
-from drake_catch.sensors.camera_model import CameraFrame, NoFrame
 
 
 def false_colour_depth(depth_m: np.ndarray, max_depth_m: float) -> np.ndarray:

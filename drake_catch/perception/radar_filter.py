@@ -16,9 +16,15 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_catch.contracts import Detection, NoDetection, RadialVelocity, Sensor
+from drake_catch.contracts import (
+    Detection,
+    NoDetection,
+    RadarFrame,
+    RadarPoint,
+    RadialVelocity,
+    Sensor,
+)
 from drake_catch.scenario import RadarConfig
-from drake_catch.sensors.radar import RadarFrame, RadarPoint
 
 
 def select_target(frame: RadarFrame, config: RadarConfig) -> RadarPoint | None:

@@ -32,8 +32,8 @@ from drake_catch.prediction.track_predictor import (
     TrackPredictor,
 )
 from drake_catch.scenario import EkfConfig, PredictorConfig
-from drake_catch.sensors.mounting import surface_to_centre
 from drake_catch.world.aerodynamics import propagate_to_plane
+from drake_catch.world.mounting import surface_to_centre
 
 # Used when a detection carries no covariance: 5 cm per axis [m].
 DEFAULT_POSITION_STD_M = 0.05

@@ -14,12 +14,17 @@ threshold (the earlier behaviour). Predictions without a sigma are always publis
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_catch.control.velocity_controller import time_to_reach_s
-from drake_catch.scenario import ControllerConfig, EkfConfig
+from drake_catch.scenario import EkfConfig
+
+# The arm's travel time [s] from a start to a goal (X, Y) [m] to within a tolerance [m]:
+# the velocity controller's own law (control.velocity_controller.time_to_reach_s),
+# handed in by the cell, so that prediction does not depend on control.
+TravelTime = Callable[[np.ndarray, np.ndarray, float], float]
 
 
 @dataclass(frozen=True)
@@ -27,7 +32,7 @@ class PublishPolicy:
     """The rule, with what it needs to know about the arm and the predictor."""
 
     config: EkfConfig
-    controller: ControllerConfig
+    travel_time_s: TravelTime
     home_xy_m: tuple[float, float]
     latency_s: float  # the predictor's (worst-case) compute latency
     # The arm's travel time per point: a held prediction is asked again at every check.
@@ -47,8 +52,8 @@ class PublishPolicy:
             return True
         key = (float(point_m[0]), float(point_m[1]))
         if key not in self._travel_s:
-            self._travel_s[key] = time_to_reach_s(
-                np.asarray(self.home_xy_m, dtype=float), np.asarray(key), self.controller,
+            self._travel_s[key] = self.travel_time_s(
+                np.asarray(self.home_xy_m, dtype=float), np.asarray(key),
                 self.config.arrival_tolerance_m)
         travel = self._travel_s[key]
         slack = arrival_time_s - now_s - self.latency_s - travel

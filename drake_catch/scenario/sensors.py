@@ -91,6 +91,13 @@ class DepthCameraConfig:
     render_every_frame: bool = False
     calibration_error: CalibrationErrorConfig = field(default_factory=_camera_calibration_error)
 
+    def depth_rms_m(self, depth_m):
+        """The RMS depth error at each depth [m], z^2 subpixel / (f B) (docs/sources.md).
+
+        The localisers weigh their detections by it; the camera model draws its noise.
+        """
+        return depth_m**2 * self.depth_subpixel / (self.depth_focal_px * self.baseline_m)
+
     def validate(self, where: str, key: str = "camera") -> None:
         """Its mounting, and the image, depth range, exposure and latency it can have."""
         _validate_mounting(self, where, key)

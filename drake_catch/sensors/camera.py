@@ -18,7 +18,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from drake_catch.frames import X_WP
 from drake_catch.scenario import DepthCameraConfig
-from drake_catch.sensors.mounting import camera_mount
+from drake_catch.world.mounting import camera_mount
 
 RENDERER = "vtk"
 

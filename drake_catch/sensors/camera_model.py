@@ -34,37 +34,9 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.sensors import ImageDepth32F, ImageLabel16I, ImageRgba8U
 
+from drake_catch.contracts import CameraFrame, NoFrame, OutOfViewFrame
 from drake_catch.scenario import DepthCameraConfig
 from drake_catch.seeding import SeededSystem
-
-
-@dataclass(frozen=True)
-class CameraFrame:
-    """One processed frame: RGB uint8 (H, W, 3), depth float32 metres (0 = invalid)."""
-
-    capture_time_s: float
-    index: int
-    colour: np.ndarray
-    depth_m: np.ndarray
-
-    def __deepcopy__(self, memo) -> CameraFrame:
-        # Read-only arrays in a frozen record: Drake's state copies can share it.
-        return self
-
-
-@dataclass(frozen=True)
-class OutOfViewFrame:
-    """A frame captured while Piglet could not be in view; not rendered."""
-
-    capture_time_s: float
-    index: int
-
-
-@dataclass(frozen=True)
-class NoFrame:
-    """Nothing captured yet (or still in transit)."""
-
-    reason: str = "no frame yet"
 
 
 @dataclass(frozen=True)
@@ -105,7 +77,7 @@ def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: DepthCameraCon
 
 def depth_rms_m(depth_m: np.ndarray, config: DepthCameraConfig) -> np.ndarray:
     """The D435's RMS depth error at each depth (docs/sources.md)."""
-    return depth_m**2 * config.depth_subpixel / (config.depth_focal_px * config.baseline_m)
+    return config.depth_rms_m(depth_m)
 
 
 def seed_opencv_rng(rng: np.random.Generator) -> None:

@@ -18,13 +18,14 @@ Every draw comes from the throw's seed and the frame number.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 
+from drake_catch.contracts import RadarFrame, RadarPoint
 from drake_catch.scenario import RadarConfig
 from drake_catch.seeding import SeededSystem
 
@@ -33,30 +34,6 @@ _HUMAN_SNR_GAIN_DB = 12.0
 _FADING_STD_DB = 2.0
 # Chance that a detected part of the thrower also shows a multipath ghost.
 _PERSON_GHOST_PROBABILITY = 0.3
-
-
-@dataclass(frozen=True)
-class RadarPoint:
-    x_m: float
-    y_m: float
-    z_m: float
-    radial_velocity_m_s: float
-    snr_db: float
-    # Ground truth of what made the point (piglet, thrower, clutter, ghost), for tests
-    # and analysis only; the radar itself does not report it.
-    source: str = ""
-
-
-@dataclass(frozen=True)
-class RadarFrame:
-    """One frame of detected points, in the radar frame."""
-
-    capture_time_s: float
-    index: int
-    points: tuple[RadarPoint, ...] = ()
-
-    def __deepcopy__(self, memo) -> RadarFrame:
-        return self
 
 
 def wrap_velocity(v: float, v_max: float) -> float:

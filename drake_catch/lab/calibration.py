@@ -33,7 +33,7 @@ from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import X_WP
 from drake_catch.scenario import CalibrationErrorConfig, Scenario
 from drake_catch.seeding import seed_all
-from drake_catch.sensors.mounting import (
+from drake_catch.world.mounting import (
     believed_pose,
     camera_mount,
     radar_pose_in_paper,

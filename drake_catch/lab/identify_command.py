@@ -2,7 +2,7 @@
 
 Simulates throws through the scenario's sensors (colour filter and radar, as a lab
 records its throws), identifies the drag and the process noise from their tracks
-(prediction/flight_identification.py) and writes the scenario with the EKF set to them.
+(lab/flight_identification.py) and writes the scenario with the EKF set to them.
 """
 
 from __future__ import annotations
@@ -36,8 +36,8 @@ def add_command(commands) -> None:
 def run_identify_flight(args, scenario_from) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
-    from drake_catch.prediction.flight_identification import identify_flight, on_grid_edge
-    from drake_catch.sensors.calibration import calibration_tracks
+    from drake_catch.lab.calibration import calibration_tracks
+    from drake_catch.lab.flight_identification import identify_flight, on_grid_edge
 
     tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
     try:

@@ -29,8 +29,8 @@ from drake_catch.contracts import Sensor, Track
 from drake_catch.prediction.ballistic import drag_free_state_after, robust_ballistic_fit
 from drake_catch.prediction.ekf import DragEkf, capture_order, prior_drag_per_m
 from drake_catch.scenario import EkfConfig
-from drake_catch.sensors.mounting import surface_to_centre
 from drake_catch.world.aerodynamics import propagate
+from drake_catch.world.mounting import surface_to_centre
 
 # Camera detections a throw needs for its own fit of k (7 unknowns, 3 numbers each).
 MIN_FIT_DETECTIONS = 8
