@@ -18,7 +18,8 @@ import statistics
 import numpy as np
 
 from drake_catch.cell import build_cell
-from drake_catch.scenario import LOCALIZERS, PREDICTORS, Scenario, load_scenario
+from drake_catch.registry import PREDICTORS, localizer_choices
+from drake_catch.scenario import Scenario, load_scenario
 
 PAPER = {5.12: (0.815, 0.974, 1.062), 6.70: (1.135, 1.206, 1.292)}
 _cell = None
@@ -43,8 +44,8 @@ def main() -> None:
     parser.add_argument("--throws", type=int, default=100)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--scenario")
-    parser.add_argument("--predictor", choices=PREDICTORS)
-    parser.add_argument("--localizer", choices=LOCALIZERS)
+    parser.add_argument("--predictor", choices=PREDICTORS.names())
+    parser.add_argument("--localizer", choices=localizer_choices())
     args = parser.parse_args()
     jobs = [(args.scenario, args.predictor, args.localizer, seed)
             for seed in range(args.throws)]

@@ -26,7 +26,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 
 from drake_catch.contracts import CameraFrame, InterceptEstimate, NoFrame, Sensor, Track
 from drake_catch.control.velocity_controller import VelocityController, clip_norm
@@ -35,6 +35,8 @@ from drake_catch.frames import (
     world_to_paper_point,
     world_to_paper_vector,
 )
+from drake_catch.scenario import ScenarioError
+from drake_catch.world.cell_world import CellWorld
 
 ACTIONS = ("goal", "velocity")
 OBSERVATIONS = ("track", "state", "image")
@@ -151,3 +153,24 @@ class AgentObservation(LeafSystem):
         height, width = self._size_hw
         output.set_value(cv2.resize(frame.colour, (width, height),
                                     interpolation=cv2.INTER_AREA))
+
+
+def add_agent_observation(builder: DiagramBuilder, world: CellWorld, track, camera_frame,
+                          agent: AgentConfig) -> None:
+    """The cell's agent step: the exported output `observation` the agent sees."""
+    observation = builder.AddNamedSystem("agent_observation", AgentObservation(
+        agent.observation, world.thrown.index(), world.basket.index(), world.X_BC,
+        agent.track_length, agent.image_size_hw))
+    if agent.observation == "track":
+        if track is None:
+            raise ScenarioError("a track observation needs a localiser; "
+                                "perception.localizer = 'none' gives no track")
+        builder.Connect(track.GetOutputPort("track"), observation.GetInputPort("track"))
+    elif agent.observation == "state":
+        world.connect_kinematics(builder, observation)
+    else:
+        if camera_frame is None:
+            raise ScenarioError("an image observation needs the camera; "
+                                "perception.localizer = 'none' renders no frames")
+        builder.Connect(camera_frame, observation.GetInputPort("frame"))
+    builder.ExportOutput(observation.GetOutputPort("observation"), "observation")

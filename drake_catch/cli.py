@@ -40,12 +40,10 @@ from drake_catch.learning.commands import (
 from drake_catch.networks.errors import WeightsError
 from drake_catch.recorded.command import add_command as add_evaluate_predictors_command
 from drake_catch.recorded.command import run_evaluate_predictors
+from drake_catch.registry import PREDICTORS, localizer_choices, track_predictors
 from drake_catch.scenario import (
-    LOCALIZERS,
     MAX_DISTANCE_M,
     MIN_DISTANCE_M,
-    PREDICTORS,
-    TRACK_PREDICTORS,
     Scenario,
     ScenarioError,
     dump_scenario,
@@ -95,11 +93,11 @@ def make_parser() -> argparse.ArgumentParser:
         "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
     simulate.add_argument("--throws", type=whole_number(1), default=1,
                           help="number of throws (default 1)")
-    simulate.add_argument("--predictor", choices=PREDICTORS, help=(
+    simulate.add_argument("--predictor", choices=PREDICTORS.names(), help=(
         "interception predictor: oracle (ground truth), ballistic (the paper's "
         "least-squares fit), ekf (drag-aware Kalman filter) or cnn (the paper's learned "
         "predictor); default: the scenario's"))
-    simulate.add_argument("--localizer", choices=LOCALIZERS, help=(
+    simulate.add_argument("--localizer", choices=localizer_choices(), help=(
         "camera localiser: colour (the paper's HSV filter), cnn (the paper's learned "
         "localiser), cnn_mask (ours: a CNN marks Piglet's pixels, depth from the depth "
         "image) or none; auto picks colour for track predictors (the radar filter "
@@ -119,8 +117,8 @@ def make_parser() -> argparse.ArgumentParser:
 
     diagram = commands.add_parser("diagram", help="write the diagram as Graphviz .dot and .svg")
     diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    diagram.add_argument("--predictor", choices=PREDICTORS, help="as for simulate")
-    diagram.add_argument("--localizer", choices=LOCALIZERS, help="as for simulate")
+    diagram.add_argument("--predictor", choices=PREDICTORS.names(), help="as for simulate")
+    diagram.add_argument("--localizer", choices=localizer_choices(), help="as for simulate")
     diagram.add_argument("--localizer-weights", type=Path, help="as for simulate")
     diagram.add_argument("--predictor-weights", type=Path, help="as for simulate")
     diagram.add_argument("--out", type=Path, default=Path("diagrams"),
@@ -282,7 +280,7 @@ def _apply_pipeline_flags(scenario: Scenario, args) -> None:
         scenario.predictor.name = args.predictor
     if args.localizer:
         scenario.perception.localizer = args.localizer
-    if scenario.predictor.name in TRACK_PREDICTORS and resolve_localizer(scenario) == "none":
+    if scenario.predictor.name in track_predictors() and resolve_localizer(scenario) == "none":
         raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
                          "use --localizer colour, cnn or cnn_mask")
     if args.localizer_weights is not None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -154,6 +155,19 @@ class RadarFrame:
 
     def __deepcopy__(self, memo) -> RadarFrame:
         return self
+
+
+@dataclass(frozen=True)
+class SensorOutputs:
+    """The sensors' output ports in one cell (None: not in it), as perception reads them.
+
+    `frame` of `CameraFrame | OutOfViewFrame | NoFrame` per camera, `radar_frame` of a
+    `RadarFrame`. The cell's sensors step makes it; its perception step takes it.
+    """
+
+    camera_frame: Any = None
+    side_camera_frame: Any = None
+    radar_frame: Any = None
 
 
 def intercept_model_value() -> AbstractValue:

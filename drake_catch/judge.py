@@ -25,7 +25,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import EventStatus, LeafSystem
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import DiagramBuilder, EventStatus, LeafSystem, OutputPort
 
 from drake_catch.contracts import InterceptEstimate, intercept_model_value
 from drake_catch.frames import (
@@ -41,6 +42,8 @@ from drake_catch.robot_safety import (
 )
 from drake_catch.scenario import JudgeConfig
 from drake_catch.world.aerodynamics import propagate_to_plane
+from drake_catch.world.cell_world import CellWorld
+from drake_catch.world.models import BASKET_CENTER_FRAME
 
 # Basket interior (models/basket.sdf, from drake_catch/world/model_files.py) [m].
 BASKET_INNER_RADIUS_M = 0.075
@@ -323,3 +326,25 @@ class CatchJudge(LeafSystem):
                        previous_piglet_velocity_P=tuple(piglet_v_P.tolist()),
                        previous_basket_P=tuple(basket_P.tolist()))
         state.get_mutable_abstract_state(self._state).set_value(replace(s, **changes))
+
+
+def add_judge(builder: DiagramBuilder, world: CellWorld, robot_plant: MultibodyPlant,
+              goal_port: OutputPort, judge: JudgeConfig, time_step_s: float) -> CatchJudge:
+    """The cell's judge step: the judge reads the plant, the arm, the goal and contacts.
+
+    `robot_plant` is the controller's model of the arm: its joint velocity limits, and
+    Franka's estimate of the end-effector wrench from the external joint torques.
+    """
+    catch_judge = builder.AddNamedSystem("catch_judge", CatchJudge(
+        judge, world.thrown.index(), world.basket.index(), world.X_BC,
+        robot_plant.GetVelocityUpperLimits(), time_step_s, world.nominal_drag_per_m,
+        EndEffectorWrenchEstimator(robot_plant, BASKET_CENTER_FRAME)))
+    world.connect_kinematics(builder, catch_judge)
+    panda = world.instances.robot.panda
+    builder.Connect(world.plant.get_state_output_port(panda),
+                    catch_judge.GetInputPort("panda_state"))
+    builder.Connect(goal_port, catch_judge.GetInputPort("intercept"))
+    builder.Connect(world.thrown_contact, catch_judge.GetInputPort("piglet_contact"))
+    builder.Connect(world.panda_external_torque,
+                    catch_judge.GetInputPort("panda_external_torque"))
+    return catch_judge

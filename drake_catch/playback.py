@@ -10,13 +10,24 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import Box, Cylinder, Meshcat, Rgba, Sphere
+from pydrake.geometry import (
+    Box,
+    Cylinder,
+    Meshcat,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    Rgba,
+    Role,
+    Sphere,
+)
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
 
 from drake_catch.contracts import CAMERA_SENSORS, InterceptEstimate, Track, intercept_model_value
 from drake_catch.files import write_text_atomically
 from drake_catch.frames import X_WP, plane_point_to_world
+from drake_catch.scenario import PlaybackConfig
+from drake_catch.world.cell_world import CellWorld
 
 ROOT = "/drake_catch"
 TRACE_PATH = f"{ROOT}/piglet_trace"
@@ -98,3 +109,20 @@ def add_detections(meshcat: Meshcat, track: Track) -> None:
 def write_html_atomically(html: str, path: Path) -> None:
     """Writes `html` to `path` through a temporary file, so no half-written page remains."""
     write_text_atomically(path, html)
+
+
+def add_playback(builder: DiagramBuilder, world: CellWorld, intercept_port: OutputPort,
+                 meshcat: Meshcat, home_xy_m: np.ndarray,
+                 config: PlaybackConfig) -> MeshcatVisualizer:
+    """The cell's playback step: Drake's MeshcatVisualizer and the toy's markers."""
+    meshcat.Delete()
+    visualizer = MeshcatVisualizer.AddToBuilder(
+        builder, world.scene_graph, meshcat,
+        MeshcatVisualizerParams(publish_period=1.0 / config.frames_per_second,
+                                role=Role.kIllustration))
+    markers = builder.AddNamedSystem("playback_markers", PlaybackMarkers(
+        meshcat, world.thrown.index(), config.trace_hz))
+    builder.Connect(world.plant.get_body_poses_output_port(), markers.GetInputPort("body_poses"))
+    builder.Connect(intercept_port, markers.GetInputPort("intercept"))
+    set_up_scene(meshcat, home_xy_m)
+    return visualizer

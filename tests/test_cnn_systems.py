@@ -132,9 +132,8 @@ def test_cnn_predictor_with_bad_weights_names_the_file(tmp_path):
         make_cnn_predictor(PredictorConfig(name="cnn", cnn_weights=str(bad)))
 
 
-def test_every_camera_localiser_name_has_a_kind_and_learned_ones_see_every_frame():
-    from drake_catch.perception.localizers import CAMERA_LOCALIZER_KINDS
-    from drake_catch.scenario import CAMERA_LOCALIZERS
-    assert set(CAMERA_LOCALIZER_KINDS) == set(CAMERA_LOCALIZERS)
-    assert {name for name, kind in CAMERA_LOCALIZER_KINDS.items() if kind.sees_every_frame
+def test_every_built_in_camera_localiser_is_registered_and_learned_ones_see_every_frame():
+    from drake_catch.registry import LOCALIZERS
+    assert LOCALIZERS.names()[:3] == ("colour", "cnn", "cnn_mask")
+    assert {name for name in LOCALIZERS.names() if LOCALIZERS[name].sees_every_frame
             } == {"cnn", "cnn_mask"}

@@ -1,4 +1,4 @@
-"""The camera's render twin (sensors.render_scene) renders what the plant's own SceneGraph
+"""The camera's render twin (world.render_scene) renders what the plant's own SceneGraph
 would: the same images pixel for pixel, with Piglet in flight and the thrower mid-swing
 (a 1 cm shift of Piglet changes some 1700 colour pixels; the arm is behind the camera)."""
 
@@ -12,8 +12,8 @@ from drake_catch.cell import build_cell
 from drake_catch.frames import X_WP
 from drake_catch.scenario import Scenario
 from drake_catch.sensors.camera import add_rgbd_sensor
-from drake_catch.sensors.render_scene import add_render_scene
 from drake_catch.world.models import add_catching_cell_models, add_piglet
+from drake_catch.world.render_scene import add_render_scene
 from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
 RELEASE = ReleaseState(position_m=(0.1, 1.2, 5.9), velocity_m_s=(0.2, 4.5, -6.0))

@@ -1,12 +1,16 @@
 """The pipelines an experiment compares: a camera localiser and a predictor, by name.
 
-`colour+ballistic` is the paper's baseline, `cnn+cnn` its learned pipeline, `colour+ekf`
-ours, `cnn_mask+...` our segmenting CNN localiser (perception/cnn_mask_localizer.py),
-and `oracle` the ground truth behind the same latency: the limit of the cell.
+A pipeline is `localizer+predictor`, any registered camera localiser with any
+registered track predictor (drake_catch.registry), or `oracle`, the ground truth behind
+the same latency: the limit of the cell. `colour+ballistic` is the paper's baseline,
+`cnn+cnn` its learned pipeline, `colour+ekf` ours, `cnn_mask+...` our segmenting CNN
+localiser (perception/cnn_mask_localizer.py). PIPELINES lists the ones an experiment
+runs by default.
 """
 
 from __future__ import annotations
 
+from drake_catch.registry import LOCALIZERS, PREDICTORS
 from drake_catch.scenario import Scenario, ScenarioError, resolve_localizer
 
 # name -> (perception.localizer, predictor.name)
@@ -27,16 +31,31 @@ PAPER_CATCH_RATE_TEXT = {"cnn+cnn": "80 %", "colour+cnn": "75 %",
                          "colour+ballistic": "about 50 %", "cnn+ballistic": "about 50 %"}
 
 
+def pipeline_parts(name: str) -> tuple[str, str] | None:
+    """(perception.localizer, predictor.name) of a pipeline name, or None if it is none."""
+    if name in PIPELINES:
+        return PIPELINES[name]
+    localizer, plus, predictor = name.partition("+")
+    if (plus and localizer in LOCALIZERS and predictor in PREDICTORS
+            and PREDICTORS[predictor].needs_track):
+        return localizer, predictor
+    if not plus and name in PREDICTORS and not PREDICTORS[name].needs_track:
+        return "none", name  # a predictor that needs no sensor, as the oracle
+    return None
+
+
 def check_pipeline(name: str) -> str:
-    if name not in PIPELINES:
-        raise ScenarioError(f"unknown pipeline {name!r}; expected one of "
-                            f"{', '.join(PIPELINES)}")
+    if pipeline_parts(name) is None:
+        raise ScenarioError(
+            f"unknown pipeline {name!r}; expected one of {', '.join(PIPELINES)}, or "
+            f"LOCALIZER+PREDICTOR of the registered localisers "
+            f"({', '.join(LOCALIZERS.names())}) and track predictors")
     return name
 
 
 def apply_pipeline(scenario: Scenario, name: str) -> Scenario:
     """Sets the scenario's localiser and predictor to the pipeline's (in place)."""
-    localizer, predictor = PIPELINES[check_pipeline(name)]
+    localizer, predictor = pipeline_parts(check_pipeline(name))
     scenario.perception.localizer = localizer
     scenario.predictor.name = predictor
     return scenario
@@ -48,4 +67,4 @@ def pipeline_of(scenario: Scenario) -> str:
     for name, value in PIPELINES.items():
         if value == pair:
             return name
-    return "+".join(pair)
+    return pair[1] if pair[0] == "none" else "+".join(pair)

@@ -15,7 +15,7 @@ from drake_catch.arguments import (
 )
 from drake_catch.learning.errors import DatasetError
 from drake_catch.learning.shards import split_like_paper
-from drake_catch.scenario import CAMERA_LOCALIZERS
+from drake_catch.registry import LOCALIZERS
 
 PAPER_LOCALIZATION_SPLIT = (5437, 376, 483)
 PAPER_TRAJECTORY_SPLIT = (379, 40, 40)
@@ -70,7 +70,7 @@ def add_commands(commands) -> None:
         "tracks of simulated throws (both sensors, baseline filters) with true intercepts"))
     trajectories.add_argument("--throws", type=_count, help=(
         "throws in all, split like the paper (default: the paper's 379/40/40)"))
-    trajectories.add_argument("--localizer", choices=CAMERA_LOCALIZERS, default="colour", help=(
+    trajectories.add_argument("--localizer", choices=LOCALIZERS.names(), default="colour", help=(
         "camera localiser whose detections make the tracks (default colour, as the paper)"))
     for parser in (loc, trajectories):
         parser.add_argument("--out", type=Path, required=True, help="dataset folder")
@@ -131,8 +131,8 @@ def add_evaluate_localizers_command(commands) -> None:
     evaluate.add_argument("--out", type=Path, required=True, help=(
         "report to write (JSON); the Markdown table goes beside it (.md)"))
     evaluate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    evaluate.add_argument("--localizers", nargs="+", choices=CAMERA_LOCALIZERS,
-                          default=list(CAMERA_LOCALIZERS), help="localisers (default: all)")
+    evaluate.add_argument("--localizers", nargs="+", choices=LOCALIZERS.names(),
+                          default=list(LOCALIZERS.names()), help="localisers (default: all)")
     evaluate.add_argument("--samples", type=_positive(int), default=200,
                           help="frames per exposure (default 200)")
     evaluate.add_argument("--seed", type=whole_number(0), default=31, help=(

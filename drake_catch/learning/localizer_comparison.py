@@ -27,8 +27,8 @@ from tqdm import tqdm
 from drake_catch.assets import MODELS_DIR
 from drake_catch.contracts import CameraFrame, Detection
 from drake_catch.learning.localization_data import LocalizationDataConfig, LocalizationSampler
-from drake_catch.perception.localizers import make_camera_localizer
-from drake_catch.scenario import CAMERA_LOCALIZERS, Scenario
+from drake_catch.registry import LOCALIZERS
+from drake_catch.scenario import Scenario
 from drake_catch.world.mounting import surface_to_centre
 
 STRONG_BLUR_PX = 8.0
@@ -36,7 +36,7 @@ STRONG_BLUR_PX = 8.0
 
 @dataclass
 class ComparisonConfig:
-    localizers: list[str] = field(default_factory=lambda: list(CAMERA_LOCALIZERS))
+    localizers: list[str] = field(default_factory=lambda: list(LOCALIZERS.names()))
     samples: int = 200
     seed: int = 31
     # Lab conditions besides the plain cell (0: the loop's own scene only).
@@ -46,8 +46,8 @@ class ComparisonConfig:
 
 
 def make_localizer(name: str, scenario: Scenario, sampler: LocalizationSampler):
-    return make_camera_localizer(name, scenario.perception, scenario.camera,
-                                 sampler.X_PC_believed)
+    return LOCALIZERS[name].build(scenario.perception, scenario.camera,
+                                  sampler.X_PC_believed)
 
 
 def blur_px(sampler: LocalizationSampler, p_P: np.ndarray, v_P: np.ndarray,

@@ -77,3 +77,13 @@ def ballistic_intercept(track: Track) -> tuple[tuple[float, float], float] | Non
 def make_ballistic_predictor(config: PredictorConfig) -> TrackPredictor:
     """The paper's least-squares ballistic fit, refitted on every new detection."""
     return TrackPredictor("ballistic", config, ballistic_intercept)
+
+
+def build_ballistic_predictor(context) -> TrackPredictor:
+    """The registry's factory (drake_catch.registry)."""
+    return make_ballistic_predictor(context.scenario.predictor)
+
+
+def offline_ballistic(drag_per_m: float, min_points: int):
+    """The registry's offline estimator: the fit on a track (it knows no drag)."""
+    return ballistic_intercept

@@ -80,3 +80,13 @@ class CnnEstimator:
 def make_cnn_predictor(config: PredictorConfig) -> TrackPredictor:
     """The paper's CNN predictor on the common `track` -> `intercept` ports."""
     return TrackPredictor("cnn", config, CnnEstimator(config))
+
+
+def build_cnn_predictor(context) -> TrackPredictor:
+    """The registry's factory (drake_catch.registry)."""
+    return make_cnn_predictor(context.scenario.predictor)
+
+
+def offline_cnn(drag_per_m: float, min_points: int) -> CnnEstimator:
+    """The registry's offline estimator: the shipped network on a track."""
+    return CnnEstimator(PredictorConfig(name="cnn"))

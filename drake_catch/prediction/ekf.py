@@ -463,3 +463,18 @@ def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float,
         return ekf.prediction(history.latest().result()), history
 
     return TrackPredictor("ekf", config, RecursiveEstimator(FilterHistory(), update), policy)
+
+
+def build_ekf_predictor(context) -> TrackPredictor:
+    """The registry's factory (drake_catch.registry): publishing by the scenario's policy."""
+    scenario = context.scenario
+    policy = PublishPolicy(scenario.predictor.ekf, context.travel_time_s,
+                           tuple(scenario.robot.home_xy_m),
+                           scenario.predictor.latency.bounds_s()[1])
+    return make_ekf_predictor(scenario.predictor, context.nominal_drag_per_m, policy)
+
+
+def offline_ekf(drag_per_m: float, min_points: int):
+    """The registry's offline estimator: the default filter with this drag, on a track."""
+    ekf = DragEkf(EkfConfig(), drag_per_m)
+    return lambda track: ekf.intercept(track, min_points)

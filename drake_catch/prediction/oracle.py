@@ -62,3 +62,9 @@ class OraclePredictor(InterceptPublisher):
         self.publish(context, state,
                      (crossing.position_m[0] + bias[0], crossing.position_m[1] + bias[1]),
                      context.get_time() + crossing.time_to_cross_s, crossing.velocity_m_s)
+
+
+def make_oracle_predictor(context) -> OraclePredictor:
+    """The registry's factory (drake_catch.registry): the oracle on the thrown body."""
+    return OraclePredictor(context.scenario.predictor, context.thrown_body_index,
+                           context.nominal_drag_per_m)

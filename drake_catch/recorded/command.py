@@ -15,11 +15,11 @@ from drake_catch.arguments import (
 )
 from drake_catch.files import write_bytes_atomically, write_text_atomically
 from drake_catch.recorded.evaluation import (
-    PREDICTOR_NAMES,
     Sampling,
     evaluate_flight,
     make_estimators,
     markdown_report,
+    offline_predictor_names,
     plot_errors,
     result_dict,
     summarise,
@@ -57,8 +57,8 @@ def add_command(commands) -> None:
         "(Motive), +z (Qualisys)"))
     command.add_argument("--body", type=str, help=(
         "the rigid body or marker to use (default: the file's first)"))
-    command.add_argument("--predictors", nargs="+", choices=PREDICTOR_NAMES,
-                         default=list(PREDICTOR_NAMES), help="predictors (default: all)")
+    command.add_argument("--predictors", nargs="+", choices=offline_predictor_names(),
+                         default=list(offline_predictor_names()), help="predictors (default: all)")
     command.add_argument("--drag-per-m", type=non_negative_number, help=(
         "the EKF's nominal drag constant k = rho Cd A / 2m [1/m] (default: our Piglet's; "
         "a tennis ball is about 0.02)"))

@@ -16,12 +16,16 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from drake_catch.contracts import Detection, Sensor, Track
-from drake_catch.prediction.ballistic import ballistic_intercept
-from drake_catch.prediction.ekf import DragEkf
 from drake_catch.recorded.flights import Flight
-from drake_catch.scenario import EkfConfig, PredictorConfig
+from drake_catch.registry import PREDICTORS, resolve_factory
 
-PREDICTOR_NAMES = ("ekf", "ballistic", "cnn")
+
+def offline_predictor_names() -> tuple[str, ...]:
+    """The registered predictors that run without the diagram, ours (the EKF) first."""
+    names = [n for n in PREDICTORS.names() if PREDICTORS[n].offline_estimator is not None]
+    return tuple(sorted(names, key=lambda name: name != "ekf"))
+
+
 # A zero-noise sampling still needs a covariance for the EKF [m].
 _MIN_STD_M = 0.001
 
@@ -51,19 +55,18 @@ class FlightResult:
 
 def make_estimators(names: tuple[str, ...], drag_per_m: float,
                     min_points: int = 4) -> dict[str, object]:
-    """The closed loop's estimator function for each named predictor (Track in, answer out)."""
+    """The closed loop's estimator function for each named predictor (Track in, answer out).
+
+    Each is its registry entry's offline estimator (drake_catch.registry), built with the
+    recorded toy's drag.
+    """
     estimators = {}
     for name in names:
-        if name == "ekf":
-            ekf = DragEkf(EkfConfig(), drag_per_m)
-            estimators[name] = lambda track, ekf=ekf: ekf.intercept(track, min_points)
-        elif name == "ballistic":
-            estimators[name] = ballistic_intercept
-        elif name == "cnn":
-            from drake_catch.prediction.cnn import CnnEstimator
-            estimators[name] = CnnEstimator(PredictorConfig(name="cnn"))
-        else:
-            raise ValueError(f"unknown predictor {name!r}")
+        entry = PREDICTORS[name] if name in PREDICTORS else None
+        if entry is None or entry.offline_estimator is None:
+            raise ValueError(f"unknown predictor {name!r}; expected one of "
+                             f"{', '.join(offline_predictor_names())}")
+        estimators[name] = resolve_factory(entry.offline_estimator)(drag_per_m, min_points)
     return estimators
 
 

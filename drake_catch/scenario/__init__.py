@@ -43,11 +43,7 @@ from drake_catch.scenario.robot import (
     sprung_moving_mass_kg,
 )
 from drake_catch.scenario.schema import (
-    CAMERA_LOCALIZERS,
-    LOCALIZERS,
     OBJECT_DEPENDENT_KEYS,
-    PREDICTORS,
-    TRACK_PREDICTORS,
     Scenario,
     apply_object,
     resolve_localizer,
@@ -75,11 +71,11 @@ from drake_catch.scenario.throw import (
 )
 
 __all__ = [
-    "BASKET_MOUNTS", "BASKET_PADS", "CAMERA_LOCALIZERS", "CONTACT_APPROXIMATIONS",
-    "CONTROLLER_APPROACHES", "FRANKA_MAX_ACCELERATION_M_S2", "LATENCY_PRESETS", "LOCALIZERS",
+    "BASKET_MOUNTS", "BASKET_PADS", "CONTACT_APPROXIMATIONS",
+    "CONTROLLER_APPROACHES", "FRANKA_MAX_ACCELERATION_M_S2", "LATENCY_PRESETS",
     "MAX_CALIBRATION_ANGLE_DEG", "MAX_CALIBRATION_OFFSET_M", "MAX_CUSHION_DISTANCE_M",
     "MAX_DISTANCE_M", "MEMORY_FOAM_PAD", "MIN_DISTANCE_M", "OBJECT_DEPENDENT_KEYS",
-    "POSTURES", "PREDICTORS", "PUBLISH_POLICIES", "SPRUNG_MOVING_MASS_KG", "TRACK_PREDICTORS",
+    "POSTURES", "PUBLISH_POLICIES", "SPRUNG_MOVING_MASS_KG",
     "AerodynamicsConfig", "BasketMountConfig", "CalibrationErrorConfig", "CollisionBehaviorConfig",
     "ControllerConfig", "CushionConfig", "DepthCameraConfig", "DiffIkConfig", "EkfConfig",
     "FlightTimeQuantiles", "FoamPadSpec", "JointControlConfig", "JudgeConfig", "LatencyConfig",

@@ -8,6 +8,7 @@ names) is checked here.
 # No `from __future__ import annotations`: yaml_load_typed reads the field types.
 from dataclasses import dataclass, field
 
+from drake_catch.registry import PREDICTORS, localizer_choices
 from drake_catch.scenario.control import ControllerConfig, DiffIkConfig, JointControlConfig
 from drake_catch.scenario.errors import ScenarioError, require, require_choice
 from drake_catch.scenario.judge import JudgeConfig
@@ -50,18 +51,14 @@ class Scenario:
 
 
 
-PREDICTORS = ("oracle", "ballistic", "ekf", "cnn")
-TRACK_PREDICTORS = ("ballistic", "ekf", "cnn")
-LOCALIZERS = ("auto", "colour", "cnn", "cnn_mask", "none")
-# Localisers that read the camera (the radar filter always runs beside them).
-CAMERA_LOCALIZERS = ("colour", "cnn", "cnn_mask")
 
 
 def resolve_localizer(scenario: "Scenario") -> str:
     """perception.localizer, with "auto" resolved: colour for track predictors."""
     if scenario.perception.localizer != "auto":
         return scenario.perception.localizer
-    return "colour" if scenario.predictor.name in TRACK_PREDICTORS else "none"
+    name = scenario.predictor.name
+    return "colour" if name in PREDICTORS and PREDICTORS[name].needs_track else "none"
 
 
 # The scenario keys an object sets, and the ThrownObject field each one takes.
@@ -107,8 +104,8 @@ def validate_scenario(s: Scenario, where: str = "scenario") -> None:
     s.controller.validate(where, "controller")
     s.diff_ik.validate(where, "diff_ik")
     s.joint_control.validate(where, "joint_control")
-    s.predictor.validate(where, "predictor", PREDICTORS)
-    s.perception.validate(where, "perception", LOCALIZERS)
+    s.predictor.validate(where, "predictor", PREDICTORS.names())
+    s.perception.validate(where, "perception", localizer_choices())
     s.camera.validate(where, "camera")
     s.side_camera.validate(where, "side_camera")
     s.radar.validate(where, "radar")

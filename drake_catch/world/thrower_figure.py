@@ -142,7 +142,7 @@ class ThrowerFigure(LeafSystem):
     def __init__(self, scene_graph: SceneGraph, render_scene_graph: SceneGraph | None = None):
         """Registers the figure in `scene_graph`, and in `render_scene_graph` if given.
 
-        With a render SceneGraph (sensors.render_scene), the perception geometry goes
+        With a render SceneGraph (world.render_scene), the perception geometry goes
         there instead, posed by the `render_geometry_pose` output.
         """
         super().__init__()
