@@ -57,7 +57,7 @@ def main() -> None:
             print(f"wrote a synthetic recording: {recording}")
             args = [str(recording), "--drag-per-m", f"{TENNIS_BALL_DRAG_PER_M:.4f}", *args]
         out = Path(folder) / "report"
-        command = [sys.executable, "-m", "drake_catch.cli", "evaluate-predictors", *args,
+        command = [sys.executable, "-m", "drake_catch", "evaluate-predictors", *args,
                    "--out", str(out), "--predictors", "ekf", "ballistic"]
         result = subprocess.run(command)
         if result.returncode == 0:

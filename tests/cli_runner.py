@@ -5,7 +5,7 @@ import sys
 
 
 def run_cli(*args, cwd=None, timeout=900):
-    return subprocess.run([sys.executable, "-m", "drake_catch.cli", *args],
+    return subprocess.run([sys.executable, "-m", "drake_catch", *args],
                           capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 

@@ -63,7 +63,7 @@ def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_p
     ("cnn_mask", "ekf")])
 def test_every_localiser_and_predictor_pair_runs_from_the_cli(localizer, predictor):
     result = subprocess.run(
-        [sys.executable, "-m", "drake_catch.cli", "simulate", "--localizer", localizer,
+        [sys.executable, "-m", "drake_catch", "simulate", "--localizer", localizer,
          "--predictor", predictor, "--seed", "4", "--json"],
         capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.contracts import CameraFrame, Detection, NoDetection, OutOfViewFrame
 from drake_catch.learning.shards import read_manifest, sha256
 from drake_catch.learning.training import TrainingOptions, train_network

@@ -123,7 +123,7 @@ def test_latency_times_every_stage(tmp_path):
 
 
 def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_path):
-    args = [sys.executable, "-m", "drake_catch.cli", "experiment", "catch-rate", "--out",
+    args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
             str(tmp_path), "--throws", "3", "--pipelines", "oracle", "--first-seed", "1000",
             "--workers", "1", "--playbacks", "0"]
     process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import DepthCameraConfig
 
@@ -90,7 +90,7 @@ def test_colour_filter_labels_follow_the_colour_filter(tmp_path, small_dataset):
 
 def test_killed_generation_resumes_to_the_same_frames(tmp_path, small_dataset):
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "drake_catch.cli", "dataset", "localization", "--out",
+    command = [sys.executable, "-m", "drake_catch", "dataset", "localization", "--out",
                str(out), "--samples", "9", "--seed", str(SEED), "--shard-size", "1", "--quiet"]
     process = subprocess.Popen(command, start_new_session=True)
     deadline = time.monotonic() + 120

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from independent_flight import euler_crossing
 
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.learning.evaluation import predictor_outputs
 from drake_catch.learning.localizer_comparison import ComparisonConfig, compare_localizers
 from drake_catch.learning.shards import load_splits, read_manifest

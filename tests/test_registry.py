@@ -120,7 +120,7 @@ def test_a_registered_predictor_runs_in_the_closed_loop(plugin):
 
 
 def test_a_registered_predictor_is_a_cli_choice(plugin, capsys):
-    from drake_catch.cli import main
+    from drake_catch.commands import main
 
     assert main(["simulate", "--predictor", "two_point", "--throws", "1", "--json"]) == 0
     (record,) = json.loads(capsys.readouterr().out)["throws"]
@@ -132,7 +132,7 @@ def test_a_predictor_from_an_entry_point_runs_in_an_experiments_workers(plugin, 
     environment = {**os.environ, "PYTHONPATH": str(site)}
     out = tmp_path / "experiment"
     result = subprocess.run(
-        [sys.executable, "-m", "drake_catch.cli", "experiment", "catch-rate", "--out", str(out),
+        [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out", str(out),
          "--pipelines", "colour+two_point", "--throws", "1", "--first-seed", "0",
          "--workers", "1", "--playbacks", "0"],
         cwd=tmp_path, env=environment, capture_output=True, text=True, timeout=600)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.evaluation import localizer_metrics, predictor_metrics
 from drake_catch.learning.shards import load_split, read_manifest

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import generate, load_split
 from drake_catch.learning.training import TrainingOptions, train_network

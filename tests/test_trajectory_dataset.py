@@ -5,7 +5,7 @@ import pytest
 from independent_flight import euler_crossing
 
 from benchmarks.filter_error_budget import watched_sampler
-from drake_catch.cli import main
+from drake_catch.commands import main
 from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import Scenario

@@ -20,18 +20,35 @@ from pathlib import Path
 import yaml
 
 from drake_catch.arguments import UsageError, check_writable_folder
+from drake_catch.cell import build_cell
+from drake_catch.experiments.engine import connect_ray, run_jobs
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, new_manifest
 from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
+from drake_catch.experiments.report import ReportError, build_report, load_results
 from drake_catch.experiments.verification import VERIFICATION, same_throw
 from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
 
 DEFAULT_SCENARIO = "default"
 # Scenario sections that decide the throw itself: entries must agree on them.
 _THROW_SECTIONS = ("seed", "throw", "aerodynamics")
+
+
+@dataclass(frozen=True)
+class CompareRequest:
+    """`experiment compare`: entries on the same throws, with what may be reused."""
+
+    out: Path
+    entry: tuple[tuple[str, str, str], ...]  # (label, pipeline, scenario file or 'default')
+    throws: int
+    first_seed: int
+    workers: int | None = None
+    ray: str | None = None
+    reuse: tuple[Path, ...] = ()
+    verify: int = 3
 
 
 @dataclass(frozen=True)
@@ -105,7 +122,6 @@ def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict
 
 def _load_run(folder: Path) -> tuple[dict, list[dict]]:
     """An earlier run's manifest and records; UsageError if it is not one."""
-    from drake_catch.experiments.report import ReportError, load_results
     try:
         manifest, records, _ = load_results(folder)
     except ReportError as error:
@@ -201,9 +217,8 @@ def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
     return found
 
 
-def _verify_and_reuse(args, jobs, entries, manifest, journal: Journal) -> None:
+def _verify_and_reuse(args: CompareRequest, jobs, entries, manifest, journal: Journal) -> None:
     """Re-simulates a sample of each entry's reusable records; copies them if reproduced."""
-    from drake_catch.experiments.engine import run_jobs
     done = {record["job"] for record in journal.load()}
     candidates = _candidates(jobs, entries, manifest, args.reuse, done)
     samples = {label: found[:args.verify] for label, found in candidates.items()}
@@ -235,8 +250,11 @@ def _verify_and_reuse(args, jobs, entries, manifest, journal: Journal) -> None:
             journal.append({**stored, "job": job.key, "entry": label, "reused_from": source})
 
 
-def run_compare(args) -> int:
-    """Checks the entries, claims the folder, reuses what it may, simulates the rest."""
+def run_compare(args: CompareRequest) -> tuple[dict, list[dict]]:
+    """Checks the entries, claims the folder, reuses what it may, simulates the rest.
+
+    Returns the report's summary and every record; UsageError for bad input.
+    """
     entries = [parse_entry(values) for values in args.entry]
     labels = [entry.label for entry in entries]
     duplicated = sorted({label for label in labels if labels.count(label) > 1})
@@ -248,17 +266,11 @@ def run_compare(args) -> int:
             raise UsageError(f"--reuse {folder}: no {RECORDS}; not an experiment folder")
     check_writable_folder(args.out, "--out")
     if args.ray is not None:
-        from drake_catch.experiments.engine import connect_ray
         connect_ray(args.ray)
     manifest = compare_manifest(entries, args.throws, args.first_seed, args.verify, args.reuse)
     claim_for_this_command(args.out, manifest, args.first_seed)
-    from drake_catch.cell import build_cell
     for entry in entries:  # weights or scenario errors stop the run before any throw
         build_cell(entry.scenario())
-
-    from drake_catch.experiments.commands import EXIT_THROW_ERRORS
-    from drake_catch.experiments.engine import run_jobs
-    from drake_catch.experiments.report import build_report, print_summary
 
     jobs = plan_jobs(manifest)
     journal = Journal(args.out / RECORDS)
@@ -269,12 +281,4 @@ def run_compare(args) -> int:
                            description="compare")
     except JournalError as error:
         raise UsageError(str(error)) from None
-    summary = build_report(args.out)
-    print_summary("catch-rate", summary)
-    print(f"report: {args.out / 'report.md'}")
-    errors = sum(r.get("status") == "error" for r in records)
-    if errors:
-        print(f"drake-catch: {errors} throws could not be simulated; their error records "
-              f"are in {args.out / RECORDS}", file=sys.stderr)
-        return EXIT_THROW_ERRORS
-    return 0
+    return build_report(args.out), records

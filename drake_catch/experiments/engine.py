@@ -21,6 +21,7 @@ from multiprocessing.connection import wait
 from tqdm import tqdm
 
 from drake_catch.arguments import UsageError
+from drake_catch.cell import build_cell
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal
 from drake_catch.experiments.records import error_record, experiment_record, scenario_sha256
@@ -37,8 +38,7 @@ def default_workers() -> int:
 
 
 def build_job_cell(job: ThrowJob):
-    """The diagram a job runs on (imported here: workers pay for pydrake, not the CLI)."""
-    from drake_catch.cell import build_cell
+    """The diagram a job runs on."""
     return build_cell(job.scenario())
 
 

@@ -16,6 +16,7 @@ from collections import defaultdict
 
 import numpy as np
 
+from drake_catch.cell import build_cell
 from drake_catch.contracts import CameraFrame
 from drake_catch.experiments.jobs import ThrowJob
 
@@ -80,7 +81,6 @@ def instrument(cell) -> StageTimer:
 
 def time_pipeline(job_list: list[ThrowJob]) -> dict[str, dict]:
     """Median and 95th percentile per stage [s] over the jobs (one pipeline), in-process."""
-    from drake_catch.cell import build_cell
     cell = build_cell(job_list[0].scenario())
     warm_up = job_list[0]
     cell.simulate(cell.sample_throw(warm_up.distance_m, warm_up.seed))  # caches, first render

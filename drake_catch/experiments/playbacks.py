@@ -10,8 +10,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from drake_catch.cell import build_cell
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.report import PLAYBACKS
+from drake_catch.playback import write_html_atomically
 
 
 def choose_throws(records: list[dict], pipelines: list[str], per_outcome: int) -> list[dict]:
@@ -42,8 +44,6 @@ def write_playbacks(folder: Path, scenario_yaml: str, records: list[dict], pipel
         return []
     from pydrake.geometry import Meshcat
 
-    from drake_catch.cell import build_cell
-    from drake_catch.playback import write_html_atomically
 
     out = Path(folder) / PLAYBACKS
     out.mkdir(exist_ok=True)

@@ -29,6 +29,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 
+from drake_catch.cell import build_cell
 from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import X_WP
 from drake_catch.scenario import CalibrationErrorConfig, Scenario
@@ -98,8 +99,6 @@ def survey_stations(X_PC: RigidTransform, count: int, rng: np.random.Generator,
 def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station: int = 5,
                      survey_noise_m: float = 0.002, seed: int = 0) -> CameraCalibration:
     """Locates a surveyed Piglet at `stations` points and fits the camera's pose."""
-    from drake_catch.cell import build_cell
-
     cell_scenario = copy.deepcopy(scenario)  # the caller's scenario keeps its pipeline
     cell_scenario.perception.localizer = "colour"
     cell_scenario.predictor.name = "ekf"
@@ -215,8 +214,6 @@ def calibration_tracks(scenario: Scenario, throws: int, seed: int = 0) -> Calibr
     Seeds SEED, SEED+1, ..., the distances in turn, through the colour filter and the
     radar, as a lab records its throws.
     """
-    from drake_catch.cell import build_cell
-
     cell_scenario = copy.deepcopy(scenario)
     cell_scenario.perception.localizer = "colour"
     cell_scenario.perception.radar = True

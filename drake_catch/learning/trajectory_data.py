@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_catch.cell import build_cell
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import ShardPlan, load_splits, read_manifest, sample_seed
 from drake_catch.networks.track_features import FEATURES, WINDOW, track_to_array, window_features
@@ -126,7 +127,6 @@ class TrajectorySampler:
     """Simulates the throws of one dataset; build once per process, then call per shard."""
 
     def __init__(self, scenario: Scenario, config: TrajectoryDataConfig):
-        from drake_catch.cell import build_cell
 
         scenario = tracking_scenario(scenario, config.localizer)
         self.scenario = scenario

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
@@ -12,9 +11,8 @@ from pydrake.multibody.tree import ModelInstanceIndex
 
 from drake_catch.assets import make_parser, package_url, shipped_file
 from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
-
-if TYPE_CHECKING:  # scenario imports this module (through world.objects)
-    from drake_catch.scenario import BasketMountConfig
+from drake_catch.scenario import BasketMountConfig
+from drake_catch.world.basket_mount import add_sprung_mount
 
 # The shipped files (drake_catch.assets), loaded by their package:// URLs.
 PANDA_URDF = shipped_file("panda_arm.urdf")
@@ -51,8 +49,6 @@ def add_robot(plant: MultibodyPlant, mount: BasketMountConfig | None = None) -> 
     basket = parser.AddModels(
         url=package_url(BASKET_SDFS["sprung" if sprung else "rigid", padded].name))[0]
     if sprung:
-        from drake_catch.world.basket_mount import add_sprung_mount
-
         add_sprung_mount(plant, basket, mount)
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("panda_link0", panda),
                      RigidTransform(ROBOT_BASE_IN_WORLD_M))

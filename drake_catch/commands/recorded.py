@@ -26,6 +26,8 @@ from drake_catch.recorded.evaluation import (
 )
 from drake_catch.recorded.flights import Plane, find_flights
 from drake_catch.recorded.formats import RecordingError, Up, read_recording
+from drake_catch.scenario import Scenario
+from drake_catch.world.aerodynamics import nominal_drag_per_m
 
 SUFFIXES = (".csv", ".tsv")
 
@@ -78,9 +80,6 @@ def recording_paths(path: Path) -> list[Path]:
 
 def piglet_drag_per_m() -> float:
     """Our Piglet's k from its model file's mass and the default aerodynamics."""
-    from drake_catch.scenario import Scenario
-    from drake_catch.world.aerodynamics import nominal_drag_per_m
-
     return nominal_drag_per_m(Scenario())
 
 

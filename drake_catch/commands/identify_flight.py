@@ -11,7 +11,10 @@ import argparse
 from pathlib import Path
 
 from drake_catch.arguments import UsageError, check_writable_file, whole_number
+from drake_catch.commands.parsing import scenario_from
 from drake_catch.files import write_text_atomically
+from drake_catch.lab.calibration import calibration_tracks
+from drake_catch.lab.flight_identification import identify_flight, on_grid_edge
 from drake_catch.scenario import dump_scenario
 
 DEFAULT_THROWS = 40
@@ -33,11 +36,9 @@ def add_command(commands) -> None:
                          "held-out block)")
 
 
-def run_identify_flight(args, scenario_from) -> int:
+def run_identify_flight(args) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
-    from drake_catch.lab.calibration import calibration_tracks
-    from drake_catch.lab.flight_identification import identify_flight, on_grid_edge
 
     tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
     try:

@@ -13,8 +13,20 @@ from drake_catch.arguments import (
     finite_number,
     whole_number,
 )
+from drake_catch.commands.parsing import scenario_from
 from drake_catch.learning.errors import DatasetError
+from drake_catch.learning.generate import generate_dataset
+from drake_catch.learning.localization_data import KIND as LOCALIZATION
+from drake_catch.learning.localization_data import LocalizationDataConfig
+from drake_catch.learning.localizer_comparison import (
+    ComparisonConfig,
+    compare_localizers,
+    markdown_table,
+    write_report,
+)
 from drake_catch.learning.shards import split_like_paper
+from drake_catch.learning.trajectory_data import KIND as TRAJECTORIES
+from drake_catch.learning.trajectory_data import TrajectoryDataConfig
 from drake_catch.registry import LOCALIZERS
 
 PAPER_LOCALIZATION_SPLIT = (5437, 376, 483)
@@ -147,15 +159,8 @@ def add_evaluate_localizers_command(commands) -> None:
     evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
-def run_evaluate_localizers(args, load_scenario) -> int:
-    from drake_catch.learning.localizer_comparison import (
-        ComparisonConfig,
-        compare_localizers,
-        markdown_table,
-        write_report,
-    )
-
-    scenario = load_scenario(args.scenario)
+def run_evaluate_localizers(args) -> int:
+    scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
     frame_ms = 1000.0 / scenario.camera.fps
     for value in args.exposures_ms or []:
@@ -172,14 +177,8 @@ def run_evaluate_localizers(args, load_scenario) -> int:
     return 0
 
 
-def run_dataset(args, load_scenario) -> int:
-    from drake_catch.learning.generate import generate_dataset
-    from drake_catch.learning.localization_data import KIND as LOCALIZATION
-    from drake_catch.learning.localization_data import LocalizationDataConfig
-    from drake_catch.learning.trajectory_data import KIND as TRAJECTORIES
-    from drake_catch.learning.trajectory_data import TrajectoryDataConfig
-
-    scenario = load_scenario(args.scenario)
+def run_dataset(args) -> int:
+    scenario = scenario_from(args.scenario)
     check_writable_folder(args.out, "--out")
     if args.dataset_kind == "localization":
         config = LocalizationDataConfig(seed=args.seed, labels=args.labels,
@@ -209,7 +208,7 @@ def run_dataset(args, load_scenario) -> int:
 
 
 def run_train(args) -> int:
-    from drake_catch.learning.training import TrainingOptions, train_network
+    from drake_catch.learning.training import TrainingOptions, train_network  # torch
 
     if args.out.exists() and args.out.is_dir():
         raise UsageError(f"--out {args.out}: is a folder, expected a weights file path")

@@ -1,0 +1,71 @@
+"""The `drake-catch` entry point: the parser of every subcommand, and the dispatch.
+
+Bad input gets one line on stderr naming what was wrong and what is allowed, and exit
+code 2; nothing is simulated before the input has been checked.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+
+from drake_catch.arguments import UsageError
+from drake_catch.commands import calibrate, experiment, identify_flight, learning, recorded
+from drake_catch.commands import simulate as simulate_command
+from drake_catch.commands.parsing import EXIT_BAD_INPUT, Parser
+from drake_catch.networks.errors import WeightsError
+from drake_catch.scenario import ScenarioError
+
+
+def make_parser() -> argparse.ArgumentParser:
+    parser = Parser(prog="drake-catch", description=(
+        "Simulate a Franka Panda catching a thrown Piglet (Catal et al.) in Drake."))
+    parser.add_argument("--verbose", action="store_true", help=(
+        "show Drake's INFO messages (such as Meshcat's address); may come anywhere on the "
+        "command line"))
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    simulate_command.add_commands(commands)
+    calibrate.add_command(commands)
+    identify_flight.add_command(commands)
+    learning.add_commands(commands)
+    learning.add_evaluate_localizers_command(commands)
+    experiment.add_commands(commands)
+    recorded.add_command(commands)
+    return parser
+
+
+def _quiet_drake(argv: list[str]) -> list[str]:
+    """Drake's INFO lines (Meshcat's address, ...) only with --verbose, wherever it is."""
+    verbose = "--verbose" in argv
+    logging.getLogger("drake").setLevel(logging.INFO if verbose else logging.WARNING)
+    return [arg for arg in argv if arg != "--verbose"]
+
+
+def _runners() -> dict:
+    """Each subcommand's run function: the parsed options in, an exit code out."""
+    return {"simulate": simulate_command.run_simulate, "diagram": simulate_command.run_diagram,
+            "calibrate": calibrate.run_calibrate,
+            "identify-flight": identify_flight.run_identify_flight,
+            "dataset": learning.run_dataset, "train": learning.run_train,
+            "evaluate-localizers": learning.run_evaluate_localizers,
+            "experiment": experiment.run_experiment, "report": experiment.run_report,
+            "evaluate-predictors": recorded.run_evaluate_predictors}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parses the command line and runs the subcommand; bad input: one line, exit 2."""
+    try:
+        args = make_parser().parse_args(_quiet_drake(sys.argv[1:] if argv is None else argv))
+        return _runners()[args.command](args)
+    except (UsageError, ScenarioError, WeightsError) as error:
+        print(f"drake-catch: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("drake-catch: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

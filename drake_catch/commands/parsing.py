@@ -1,0 +1,73 @@
+"""What every subcommand shares: one-line errors, the scenario and pipeline options."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from drake_catch.arguments import UsageError
+from drake_catch.registry import track_predictors
+from drake_catch.scenario import (
+    MAX_DISTANCE_M,
+    MIN_DISTANCE_M,
+    Scenario,
+    ScenarioError,
+    load_scenario,
+    resolve_localizer,
+    validate_distance,
+)
+
+EXIT_BAD_INPUT = 2
+# An experiment some of whose throws raised: their error records are in its journal.
+EXIT_THROW_ERRORS = 1
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that reports errors in one line instead of usage plus error."""
+
+    def error(self, message: str) -> None:  # noqa: D102
+        raise UsageError(message)
+
+
+def distance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected metres, got {text!r}") from None
+    try:
+        validate_distance(value, "--distance", "distance")
+    except ScenarioError:
+        raise argparse.ArgumentTypeError(
+            f"expected {MIN_DISTANCE_M} to {MAX_DISTANCE_M} m (the cell is 9 m long), "
+            f"got {text}") from None
+    return value
+
+
+def scenario_from(path: Path | None) -> Scenario:
+    """The scenario file, or the built-in defaults."""
+    return load_scenario(path) if path else Scenario()
+
+
+def apply_pipeline_flags(scenario: Scenario, args) -> None:
+    """--predictor and --localizer over the scenario, checked for consistency."""
+    if args.predictor:
+        scenario.predictor.name = args.predictor
+    if args.localizer:
+        scenario.perception.localizer = args.localizer
+    if scenario.predictor.name in track_predictors() and resolve_localizer(scenario) == "none":
+        raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
+                         "use --localizer colour, cnn or cnn_mask")
+    if args.localizer_weights is not None:
+        localizer = resolve_localizer(scenario)
+        if localizer not in ("cnn", "cnn_mask"):
+            raise UsageError("--localizer-weights is for --localizer cnn or cnn_mask")
+        if localizer == "cnn":
+            scenario.perception.cnn_weights = str(args.localizer_weights)
+        else:
+            scenario.perception.cnn_mask_weights = str(args.localizer_weights)
+    if args.predictor_weights is not None:
+        if scenario.predictor.name != "cnn":
+            raise UsageError("--predictor-weights is for --predictor cnn")
+        scenario.predictor.cnn_weights = str(args.predictor_weights)
+
+

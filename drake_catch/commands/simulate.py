@@ -1,0 +1,173 @@
+"""`drake-catch simulate` and `drake-catch diagram`: throws through the cell, and its picture."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+from pydrake.geometry import Meshcat
+from tqdm import tqdm
+
+from drake_catch.arguments import (
+    UsageError,
+    check_writable_file,
+    check_writable_folder,
+    whole_number,
+)
+from drake_catch.cell import build_cell
+from drake_catch.commands.parsing import apply_pipeline_flags, distance, scenario_from
+from drake_catch.experiments.records import throw_record
+from drake_catch.playback import write_html_atomically
+from drake_catch.registry import PREDICTORS, localizer_choices
+from drake_catch.scenario import resolve_localizer
+
+
+def add_commands(commands) -> None:
+    """Adds `simulate` and `diagram` to the CLI's sub-parsers."""
+    simulate = commands.add_parser("simulate", help="simulate throws and judge the catches")
+    simulate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    simulate.add_argument("--distance", type=distance, help=(
+        "throwing distance in metres, release point to interception plane "
+        "(default: the scenario's, 5.12 and 6.70 m in turn)"))
+    simulate.add_argument("--seed", type=whole_number(0), help=(
+        "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
+    simulate.add_argument("--throws", type=whole_number(1), default=1,
+                          help="number of throws (default 1)")
+    simulate.add_argument("--predictor", choices=PREDICTORS.names(), help=(
+        "interception predictor: oracle (ground truth), ballistic (the paper's "
+        "least-squares fit), ekf (drag-aware Kalman filter) or cnn (the paper's learned "
+        "predictor); default: the scenario's"))
+    simulate.add_argument("--localizer", choices=localizer_choices(), help=(
+        "camera localiser: colour (the paper's HSV filter), cnn (the paper's learned "
+        "localiser), cnn_mask (ours: a CNN marks Piglet's pixels, depth from the depth "
+        "image) or none; auto picks colour for track predictors (the radar filter "
+        "runs with it; see the scenario's camera, radar and perception sections)"))
+    simulate.add_argument("--localizer-weights", type=Path, help=(
+        "weights file for --localizer cnn or cnn_mask (default: models/cnn_localizer.pt, "
+        "models/cnn_mask_localizer.pt)"))
+    simulate.add_argument("--predictor-weights", type=Path, help=(
+        "weights file for --predictor cnn (default: models/cnn_predictor.pt)"))
+    simulate.add_argument("--frames", type=Path, help=(
+        "write what the camera saw, per throw in <DIR>/seed<N>/: colour, false-colour "
+        "depth, and the colour filter's mask with its detection"))
+    simulate.add_argument("--html", type=Path, help=(
+        "write a self-contained Meshcat playback here; with several throws, one file "
+        "per throw named <stem>_seed<N>.html"))
+    simulate.add_argument("--json", action="store_true", help="print one JSON object")
+
+    diagram = commands.add_parser("diagram", help="write the diagram as Graphviz .dot and .svg")
+    diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    diagram.add_argument("--predictor", choices=PREDICTORS.names(), help="as for simulate")
+    diagram.add_argument("--localizer", choices=localizer_choices(), help="as for simulate")
+    diagram.add_argument("--localizer-weights", type=Path, help="as for simulate")
+    diagram.add_argument("--predictor-weights", type=Path, help="as for simulate")
+    diagram.add_argument("--out", type=Path, default=Path("diagrams"),
+                         help="output folder (default diagrams/)")
+
+
+def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
+    if len(seeds) == 1:
+        return [html]
+    return [html.with_name(f"{html.stem}_seed{seed}{html.suffix or '.html'}") for seed in seeds]
+
+
+def _summary_line(index: int, total: int, record: dict) -> str:
+    def ms(value):
+        return "  n/a " if value is None else f"{1000 * value:5.0f}"
+    miss = record["miss_distance_m"]
+    peak = max(record["peak_joint_speed_ratio_in_flight"])
+    line = (
+        f"throw {index + 1}/{total}  seed {record['seed']:<4d} {record['distance_m']:.2f} m  "
+        f"{'CAUGHT' if record['caught'] else 'missed'} ({record['outcome']})  "
+        f"miss {'n/a' if miss is None else f'{100 * miss:.1f} cm'}  "
+        f"flight {ms(record['time_of_flight_s'])} ms  "
+        f"goal reached {ms(record['time_to_goal_s'])} ms  "
+        f"peak joint speed {100 * peak:.0f} % of limit in flight, "
+        f"{100 * max(record['peak_joint_speed_ratio']):.0f} % in all  "
+        f"peak external torque {max(record['peak_external_torque_nm']):.0f} N m, force "
+        f"{max(record['peak_external_wrench'][:3]):.0f} N"
+        + (f"  safety: {record['safety_violation']} at "
+           f"{1000 * record['safety_violation_time_s']:.0f} ms"
+           if record["safety_violation"] else "  safety: within limits"))
+    if record["localizer"] != "none":
+        error = record["final_intercept_error_m"]
+        line += (f"  detections camera {record['detections_camera']} radar "
+                 f"{record['detections_radar']}  final estimate off by "
+                 f"{'n/a' if error is None else f'{100 * error:.1f} cm'}")
+    return line
+
+
+def run_simulate(args) -> int:
+    scenario = scenario_from(args.scenario)
+    apply_pipeline_flags(scenario, args)
+    if args.frames is not None:
+        if resolve_localizer(scenario) != "colour":
+            raise UsageError("--frames draws the colour filter's mask: use --localizer colour")
+        check_writable_folder(args.frames, "--frames")
+    first_seed = scenario.seed if args.seed is None else args.seed
+    seeds = [first_seed + i for i in range(args.throws)]
+    html_paths = _html_paths(args.html, seeds) if args.html else []
+    for path in html_paths:
+        check_writable_file(path, "--html")
+
+    meshcat = Meshcat() if html_paths else None
+    cell = build_cell(scenario, meshcat=meshcat, frames_dir=args.frames)
+    distances = scenario.throw.distances_m
+    records = []
+    # Several throws: a progress bar on stderr (stdout stays the summary or the JSON).
+    bar = tqdm(total=len(seeds), unit="throw", desc="simulate", file=sys.stderr,
+               disable=len(seeds) < 2, dynamic_ncols=True)
+    for i, seed in enumerate(seeds):
+        distance = args.distance if args.distance is not None else distances[seed % len(distances)]
+        throw = cell.sample_throw(distance, seed)
+        result = cell.simulate(throw, record=bool(html_paths))
+        record = throw_record(throw, result, scenario)
+        records.append(record)
+        if html_paths:
+            write_html_atomically(meshcat.StaticHtml(), html_paths[i])
+        if not args.json:
+            bar.write(_summary_line(i, len(seeds), record), file=sys.stdout)
+        caught = sum(r["caught"] for r in records)
+        bar.set_postfix_str(f"caught {caught}/{len(records)}", refresh=False)
+        bar.update(1)
+    bar.close()
+    caught = sum(r["caught"] for r in records)
+    rate = caught / len(records)
+    if args.json:
+        print(json.dumps({"catch_rate": rate, "throws": records,
+                          "scenario": asdict(scenario)}))
+    else:
+        print(f"catch rate: {caught}/{len(records)} ({100 * rate:.0f} %)")
+        reflexes = sum(r["outcome"] == "reflex" for r in records)
+        violations = sum(r["safety_violation"] is not None for r in records)
+        state = "on" if scenario.judge.robot_safety else "off"
+        print(f"robot safety {state}: {reflexes} reflex, {violations} of {len(records)} "
+              "throws broke a Franka limit (joint speed, external torque or force)")
+        for path in html_paths:
+            print(f"playback: {path}")
+    return 0
+
+
+def run_diagram(args) -> int:
+    scenario = scenario_from(args.scenario)
+    apply_pipeline_flags(scenario, args)
+    out = args.out
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: is a file, expected a folder")
+    dot = shutil.which("dot")
+    if dot is None:
+        raise UsageError("Graphviz 'dot' not found: install it (apt-get install graphviz)")
+    cell = build_cell(scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    dot_path = out / "catching_cell.dot"
+    svg_path = out / "catching_cell.svg"
+    dot_path.write_text(cell.diagram.GetGraphvizString(max_depth=1))
+    subprocess.run([dot, "-Tsvg", str(dot_path), "-o", str(svg_path)], check=True)
+    print(f"wrote {dot_path} and {svg_path}")
+    return 0
+
+
