@@ -28,3 +28,21 @@ def test_the_networks_package_imports_nothing_of_learning():
     result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip() == "[]"
+
+
+def test_a_colour_and_ekf_throw_runs_without_importing_torch():
+    """The registry builds a localiser or predictor only when named: no CNN, no torch."""
+    probe = """
+import sys
+from drake_catch.cell import build_cell
+from drake_catch.scenario import Scenario
+scenario = Scenario()
+scenario.perception.localizer = "colour"
+scenario.predictor.name = "ekf"
+cell = build_cell(scenario)
+result = cell.simulate(cell.sample_throw(5.12, 0))
+print(result.perception.detections_camera > 0, "torch" in sys.modules)
+"""
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip().splitlines()[-1] == "True False"
