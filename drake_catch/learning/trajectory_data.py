@@ -46,7 +46,7 @@ class TrajectoryDataConfig:
     test: int = 40
     distance_range_m: list[float] = field(default_factory=lambda: [4.5, 7.0])
     shard_size: int = 8
-    # The camera localiser whose detections make the tracks (a CAMERA_LOCALIZERS name).
+    # The camera localiser whose detections make the tracks (drake_catch.registry).
     localizer: str = "colour"
 
     def split_sizes(self) -> dict[str, int]:

@@ -80,7 +80,7 @@ def _section_and_key(scenario: Scenario, dotted: str):
 
 
 def apply_object(scenario: Scenario, name: str, where: str = "scenario") -> None:
-    """Throws `name`, with its drag, colour range and surface offset (world/objects.py)."""
+    """Throws `name`, with its drag, colour range and surface offset (scenario/objects.py)."""
     require_choice(name, tuple(OBJECTS), where, "throw.object")
     thrown = OBJECTS[name]
     scenario.throw.object = name

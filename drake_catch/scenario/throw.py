@@ -63,7 +63,7 @@ class ThrowConfig:
     spin_median_rad_s: float = 10.0
     spin_log_std: float = 0.5
     flight_times: list[FlightTimeQuantiles] = field(default_factory=_paper_flight_times)
-    # What is thrown: piglet (the paper's), tennis_ball or foam_ball (world/objects.py).
+    # What is thrown: piglet (the paper's), tennis_ball or foam_ball (scenario/objects.py).
     # In a scenario file it also sets the defaults of the object's drag
     # (aerodynamics), colour range (perception.hsv_*) and surface offset
     # (predictor.ekf.camera_surface_offset_m); in Python, use Scenario.for_object.
