@@ -93,3 +93,16 @@ def test_bad_scenarios_name_the_key(tmp_path, text, fragment):
 def test_missing_file():
     with pytest.raises(ScenarioError, match="no such scenario file"):
         load_scenario("/nonexistent/scenario.yaml")
+
+
+def test_a_stored_scenario_text_is_parsed_once_and_each_caller_gets_its_own_copy():
+    from drake_catch.scenario import dump_scenario, scenario_from_text
+    from drake_catch.scenario.loading import _parsed
+
+    text = dump_scenario(Scenario.for_object("foam_ball"))
+    _parsed.cache_clear()
+    first, second = scenario_from_text(text), scenario_from_text(text)
+    assert _parsed.cache_info().misses == 1 and _parsed.cache_info().hits == 1
+    assert first == second == load_scenario(yaml_text=text)
+    first.predictor.name = "ekf"
+    assert second.predictor.name == "oracle" and scenario_from_text(text).predictor.name == "oracle"

@@ -30,7 +30,13 @@ from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
 from drake_catch.experiments.report import ReportError, build_report, load_results
 from drake_catch.experiments.verification import VERIFICATION, same_throw
-from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_scenario
+from drake_catch.scenario import (
+    Scenario,
+    ScenarioError,
+    dump_scenario,
+    load_scenario,
+    scenario_from_text,
+)
 
 DEFAULT_SCENARIO = "default"
 # Scenario sections that decide the throw itself: entries must agree on them.
@@ -62,7 +68,7 @@ class Entry:
 
     def scenario(self) -> Scenario:
         """The scenario a throw of this entry runs: the file's, with the pipeline applied."""
-        return apply_pipeline(load_scenario(yaml_text=self.scenario_yaml), self.pipeline)
+        return apply_pipeline(scenario_from_text(self.scenario_yaml), self.pipeline)
 
 
 def parse_entry(values: list[str]) -> Entry:
@@ -81,9 +87,9 @@ def parse_entry(values: list[str]) -> Entry:
 
 def _check_same_throws(entries: list[Entry]) -> None:
     """Entries must throw the same toys the same way, or their records do not pair up."""
-    first = load_scenario(yaml_text=entries[0].scenario_yaml)
+    first = scenario_from_text(entries[0].scenario_yaml)
     for entry in entries[1:]:
-        other = load_scenario(yaml_text=entry.scenario_yaml)
+        other = scenario_from_text(entry.scenario_yaml)
         for section in _THROW_SECTIONS:
             if getattr(first, section) != getattr(other, section):  # dataclasses compare
                 raise UsageError(
@@ -163,7 +169,7 @@ def _matching_records(scenario_yaml: str, version: str, records: list[dict], pip
                       entry_hash: str, belongs) -> tuple[dict, str]:
     """The records `belongs` picks, if they were simulated for the entry's scenario."""
     try:
-        scenario = apply_pipeline(load_scenario(yaml_text=scenario_yaml), pipeline)
+        scenario = apply_pipeline(scenario_from_text(scenario_yaml), pipeline)
     except ScenarioError as error:
         return {}, f"its scenario no longer loads ({error})"
     if scenario_sha256(scenario) != entry_hash:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from drake_catch.experiments.overrides import set_parameter
 from drake_catch.experiments.pipelines import apply_pipeline
-from drake_catch.scenario import Scenario, load_scenario
+from drake_catch.scenario import Scenario, scenario_from_text
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ class ThrowJob:
         return (self.scenario_yaml, self.pipeline, self.param, repr(self.value))
 
     def scenario(self) -> Scenario:
-        scenario = load_scenario(yaml_text=self.scenario_yaml)
+        scenario = scenario_from_text(self.scenario_yaml)
         if self.param is not None:
             scenario = set_parameter(scenario, self.param, self.value)
         return apply_pipeline(scenario, self.pipeline)

@@ -7,7 +7,7 @@ resumed, from the manifest alone.
 from __future__ import annotations
 
 from drake_catch.experiments.jobs import ThrowJob
-from drake_catch.scenario import load_scenario
+from drake_catch.scenario import scenario_from_text
 from drake_catch.seeds import seeds_per_distance
 
 KINDS = ("catch-rate", "tof", "sweep", "latency", "compare")
@@ -17,13 +17,13 @@ def plan_jobs(manifest: dict) -> list[ThrowJob]:
     """Every throw of the experiment, pipeline by pipeline (and value by value)."""
     settings = manifest["settings"]
     if manifest.get("kind") == "compare":  # entry by entry, each in its own scenario
-        distances = load_scenario(yaml_text=manifest["scenario_yaml"]).throw.distances_m
+        distances = scenario_from_text(manifest["scenario_yaml"]).throw.distances_m
         pairs = seeds_per_distance(settings["first_seed"], settings["throws"], distances)
         return [ThrowJob(entry["scenario_yaml"], entry["pipeline"], distance, seed,
                          label=entry["label"])
                 for entry in settings["entries"] for distance, seed in pairs]
     scenario_yaml = manifest["scenario_yaml"]
-    distances = load_scenario(yaml_text=scenario_yaml).throw.distances_m
+    distances = scenario_from_text(scenario_yaml).throw.distances_m
     param = manifest.get("param")
     if param == "distance_m":  # the swept value is the distance: N seeds per value
         distances = [distances[0]]

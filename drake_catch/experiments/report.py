@@ -23,7 +23,7 @@ from drake_catch.experiments.statistics import (
 )
 from drake_catch.experiments.verification import VERIFICATION, same_throw
 from drake_catch.files import write_bytes_atomically, write_text_atomically
-from drake_catch.scenario import load_scenario
+from drake_catch.scenario import scenario_from_text
 from drake_catch.seeds import block_name
 
 PAPER_TOF_S = {5.12: (0.815, 0.974, 1.062), 6.70: (1.135, 1.206, 1.292)}
@@ -176,7 +176,7 @@ def _miss_reasons(records: list[dict]) -> dict[str, int]:
 
 def _safety_lines(manifest: dict, groups: dict[tuple, list[dict]]) -> list[str]:
     """A table of what Franka's safety layer saw, per group (nothing for old records)."""
-    judge = load_scenario(yaml_text=manifest["scenario_yaml"]).judge
+    judge = scenario_from_text(manifest["scenario_yaml"]).judge
     thresholds = judge.collision_behavior
     rows = []
     for key, rs in groups.items():
@@ -199,7 +199,7 @@ def _safety_lines(manifest: dict, groups: dict[tuple, list[dict]]) -> list[str]:
         return []
     state = _safety_state(judge.robot_safety)
     if manifest["kind"] == "compare":  # entries may differ in it
-        states = {e["label"]: load_scenario(yaml_text=e["scenario_yaml"]).judge.robot_safety
+        states = {e["label"]: scenario_from_text(e["scenario_yaml"]).judge.robot_safety
                   for e in manifest["settings"]["entries"]}
         if len(set(states.values())) > 1:
             state = "per entry: " + "; ".join(
@@ -436,7 +436,7 @@ def build_report(folder: Path) -> dict:
     if playbacks:
         lines += ["", "## Playbacks", "", "Re-simulated from their seeds (open in a browser):",
                   ""] + [f"- [{p.stem}]({PLAYBACKS}/{p.name})" for p in playbacks]
-    scenario = load_scenario(yaml_text=manifest["scenario_yaml"])
+    scenario = scenario_from_text(manifest["scenario_yaml"])
     lines += ["", "## Made by", "", f"`drake-catch {manifest.get('command', '')}`".rstrip()]
     if kind != "compare":  # a comparison lists its entries' scenarios above
         lines += ["", f"Scenario (seed {scenario.seed} unused: each throw has its own), "

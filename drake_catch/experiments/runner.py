@@ -24,7 +24,7 @@ from drake_catch.experiments.playbacks import write_playbacks
 from drake_catch.experiments.records import scenario_sha256
 from drake_catch.experiments.report import PAPER_LATENCY_MS, build_report, load_results
 from drake_catch.files import write_text_atomically
-from drake_catch.scenario import Scenario, dump_scenario, load_scenario
+from drake_catch.scenario import Scenario, dump_scenario, load_scenario, scenario_from_text
 
 KINDS = ("catch-rate", "tof", "sweep", "latency")
 
@@ -48,11 +48,11 @@ class ExperimentRequest:
 
 def _validate_cells(scenario_yaml: str, pipelines: list[str], param, values) -> None:
     """Builds one diagram per pipeline, so weights or scenario errors stop the run now."""
-    base = load_scenario(yaml_text=scenario_yaml)
+    base = scenario_from_text(scenario_yaml)
     if param is not None:
         base = set_parameter(base, param, values[0])
     for pipeline in pipelines:
-        build_cell(apply_pipeline(load_scenario(yaml_text=dump_scenario(base)), pipeline))
+        build_cell(apply_pipeline(scenario_from_text(dump_scenario(base)), pipeline))
 
 
 def run_experiment(request: ExperimentRequest) -> tuple[dict, list[dict]]:

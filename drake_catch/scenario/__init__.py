@@ -20,7 +20,13 @@ from drake_catch.scenario.control import (
 )
 from drake_catch.scenario.errors import ScenarioError
 from drake_catch.scenario.judge import CollisionBehaviorConfig, JudgeConfig
-from drake_catch.scenario.loading import check_schema, check_value, dump_scenario, load_scenario
+from drake_catch.scenario.loading import (
+    check_schema,
+    check_value,
+    dump_scenario,
+    load_scenario,
+    scenario_from_text,
+)
 from drake_catch.scenario.perception import PerceptionConfig
 from drake_catch.scenario.prediction import (
     LATENCY_PRESETS,
@@ -82,5 +88,6 @@ __all__ = [
     "PerceptionConfig", "PlaybackConfig", "PredictorConfig", "RadarConfig", "RobotConfig",
     "Scenario", "ScenarioError", "SimulationConfig", "ThrowConfig", "apply_object",
     "check_schema", "check_value", "dump_scenario", "load_scenario", "min_mount_preload_n",
-    "resolve_localizer", "sprung_moving_mass_kg", "validate_distance", "validate_scenario",
+    "resolve_localizer", "scenario_from_text", "sprung_moving_mass_kg", "validate_distance",
+    "validate_scenario",
 ]

@@ -6,7 +6,9 @@ defaults of the object it throws, then validated section by section.
 """
 
 # No `from __future__ import annotations`: yaml_load_typed reads the field types.
+import copy
 import dataclasses
+import functools
 import typing
 from pathlib import Path
 
@@ -119,3 +121,17 @@ def _is_number(text: str) -> bool:
 def dump_scenario(scenario: Scenario) -> str:
     """The scenario as YAML, to echo it into results."""
     return yaml_dump_typed(scenario)
+
+
+@functools.lru_cache(maxsize=64)
+def _parsed(yaml_text: str) -> Scenario:
+    return load_scenario(yaml_text=yaml_text)
+
+
+def scenario_from_text(yaml_text: str) -> Scenario:
+    """A stored scenario text (a manifest's, a job's) as a Scenario.
+
+    Parsed and validated once per process and text; each call gets its own copy, which
+    the caller may change (a pipeline, a swept parameter).
+    """
+    return copy.deepcopy(_parsed(yaml_text))
