@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from drake_catch.contracts import Sensor, Track
 from drake_catch.prediction.ballistic import drag_free_state_after, robust_ballistic_fit
@@ -132,6 +131,8 @@ def fit_throw_drag(track: Track, surface_offset_m: float,
     def residuals(x: np.ndarray) -> np.ndarray:
         error = _flight_positions(x, times) - points
         return np.einsum("nij,nj->ni", whiten, error).ravel()
+
+    from scipy.optimize import least_squares  # 0.5 s to import: not on every CLI start
 
     lower = np.concatenate([np.full(6, -np.inf), [0.0]])
     solution = least_squares(residuals, x0, loss="soft_l1", f_scale=_ROBUST_SCALE_SIGMA,

@@ -25,7 +25,6 @@ import re
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.recorded.formats import AXES, Recording, RecordingError
@@ -133,6 +132,8 @@ def free_flight_mask(recording: Recording, search: FlightSearch):
     window = max(5, int(round(search.window_s / dt)) | 1)
     if len(clock) < window:
         return clock, p, np.zeros(len(clock), bool), np.zeros(len(clock))
+    from scipy.signal import savgol_filter  # 0.8 s to import: not on every CLI start
+
     v = savgol_filter(p, window, 2, deriv=1, delta=dt, axis=0)
     a = savgol_filter(p, window, 2, deriv=2, delta=dt, axis=0)
     speed = np.linalg.norm(v, axis=1)

@@ -10,7 +10,13 @@ CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar", "tamsi")
 
 @dataclass
 class SimulationConfig:
-    """The plant's discrete solver."""
+    """The plant's discrete solver: the two keys of Drake's MultibodyPlantConfig we set.
+
+    world.cell_world builds Drake's MultibodyPlantConfig from them, in that one place.
+    The scenario does not hold a MultibodyPlantConfig itself: in pydrake 1.51 it has no
+    equality and cannot be pickled, and scenarios are compared (a compare's entries,
+    reused records) and copied.
+    """
 
     # 1 ms: the Panda's control period, and SAP holds the toy at this step.
     time_step_s: float = 0.001
