@@ -109,7 +109,6 @@ def test_scenario_file(tmp_path):
      "folder /nonexistent/dir does not exist"),
     (["train", "localizer", "--data", "/tmp", "--out", "/tmp/p.pt", "--epochs", "0"],
      "--epochs: expected a positive number, got 0"),
-    ([], "the following arguments are required"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(args, fragment):
     result = run_cli(*args)
@@ -118,6 +117,25 @@ def test_bad_input_gets_one_line_and_exit_2(args, fragment):
     assert len(result.stderr.strip().splitlines()) == 1
     assert "Traceback" not in result.stderr
     assert result.stdout == ""
+
+
+@pytest.mark.parametrize("args, commands", [
+    ([], ["simulate", "diagram", "experiment", "evaluate-predictors"]),
+    (["experiment"], ["catch-rate", "tof", "sweep", "compare", "latency"]),
+])
+def test_a_bare_command_answers_with_its_usage_and_exit_2(args, commands):
+    result = run_cli(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.startswith(f"usage: drake-catch {' '.join(args)}".rstrip())
+    assert all(command in result.stderr for command in commands)
+    assert "Traceback" not in result.stderr
+
+
+def test_version():
+    from drake_catch import __version__
+
+    result = run_cli("--version")
+    assert (result.returncode, result.stdout.strip()) == (0, f"drake-catch {__version__}")
 
 
 @pytest.mark.parametrize("text, fragment", [

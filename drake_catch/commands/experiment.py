@@ -32,7 +32,9 @@ def _pipeline(text: str) -> str:
 
 
 def _add_common(parser, default_throws: int, pipelines: bool = True,
-                default_pipelines=tuple(PIPELINES), one_scenario: bool = True) -> None:
+                default_pipelines=tuple(PIPELINES), one_scenario: bool = True,
+                parallel: bool = True) -> None:
+    """The options experiments share; `parallel`: the command runs throws in workers."""
     parser.add_argument("--out", type=Path, required=True, help=(
         "experiment folder: records, report, figures, playbacks (a re-run resumes)"))
     if one_scenario:
@@ -46,6 +48,8 @@ def _add_common(parser, default_throws: int, pipelines: bool = True,
         parser.add_argument("--pipelines", type=_pipeline, nargs="+",
                             default=list(default_pipelines), help=(
                                 f"pipelines to compare (default: {' '.join(default_pipelines)})"))
+    if not parallel:  # a timing run: one process, nothing to play back
+        return
     parser.add_argument("--workers", type=whole_number(1), help=(
         "worker processes (default: the number of cores; with --ray: the cluster's CPUs)"))
     parser.add_argument("--ray", metavar="ADDRESS", help=(
@@ -89,8 +93,8 @@ def add_commands(commands) -> None:
         "re-simulate this many reused throws per entry first; an entry whose stored "
         "records differ from today's code is simulated afresh (default 3)"))
     latency = kinds.add_parser("latency", help=(
-        "compute time per stage and for the whole chain, per pipeline"))
-    _add_common(latency, 2)
+        "compute time per stage and for the whole chain, per pipeline, in one process"))
+    _add_common(latency, 2, parallel=False)
     report = commands.add_parser("report", help=(
         "rebuild an experiment's report from its records (no simulation)"))
     report.add_argument("folder", type=Path, help="the experiment folder")
@@ -103,7 +107,8 @@ def _request(args) -> ExperimentRequest:
         first_seed=args.first_seed, scenario=args.scenario,
         pipelines=tuple(getattr(args, "pipelines", None) or ("oracle",)),
         param=getattr(args, "param", None), values=tuple(getattr(args, "values", ()) or ()),
-        workers=args.workers, ray=args.ray, playbacks=args.playbacks)
+        workers=getattr(args, "workers", None), ray=getattr(args, "ray", None),
+        playbacks=getattr(args, "playbacks", 0))
 
 
 def _compare_request(args) -> CompareRequest:

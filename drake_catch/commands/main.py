@@ -10,10 +10,11 @@ import argparse
 import logging
 import sys
 
+from drake_catch import __version__
 from drake_catch.arguments import UsageError
 from drake_catch.commands import calibrate, experiment, identify_flight, learning, recorded
 from drake_catch.commands import simulate as simulate_command
-from drake_catch.commands.parsing import EXIT_BAD_INPUT, Parser
+from drake_catch.commands.parsing import EXIT_BAD_INPUT, MissingCommandError, Parser
 from drake_catch.networks.errors import WeightsError
 from drake_catch.scenario import ScenarioError
 
@@ -21,6 +22,7 @@ from drake_catch.scenario import ScenarioError
 def make_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="drake-catch", description=(
         "Simulate a Franka Panda catching a thrown Piglet (Catal et al.) in Drake."))
+    parser.add_argument("--version", action="version", version=f"drake-catch {__version__}")
     parser.add_argument("--verbose", action="store_true", help=(
         "show Drake's INFO messages (such as Meshcat's address); may come anywhere on the "
         "command line"))
@@ -59,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = make_parser().parse_args(_quiet_drake(sys.argv[1:] if argv is None else argv))
         return _runners()[args.command](args)
+    except MissingCommandError as missing:
+        print(missing.usage, end="", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except (UsageError, ScenarioError, WeightsError) as error:
         print(f"drake-catch: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -22,10 +22,25 @@ EXIT_BAD_INPUT = 2
 EXIT_THROW_ERRORS = 1
 
 
+class MissingCommandError(UsageError):
+    """A command (or `experiment`) given without its subcommand: its usage is the answer."""
+
+    def __init__(self, parser: argparse.ArgumentParser) -> None:
+        super().__init__(f"{parser.prog}: a command is needed")
+        self.usage = parser.format_help()
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse that reports errors in one line instead of usage plus error."""
+    """argparse that reports errors in one line instead of usage plus error.
+
+    A bare command (no subcommand) answers with its usage and the subcommands it has.
+    """
 
     def error(self, message: str) -> None:  # noqa: D102
+        if message.startswith("the following arguments are required: ") and any(
+                isinstance(action, argparse._SubParsersAction) and action.dest in message
+                for action in self._actions):
+            raise MissingCommandError(self)
         raise UsageError(message)
 
 

@@ -153,16 +153,15 @@ def run_simulate(args) -> int:
 
 
 def run_diagram(args) -> int:
+    """`diagram`: the built cell as Graphviz .dot and .svg in the --out folder."""
     scenario = scenario_from(args.scenario)
     apply_pipeline_flags(scenario, args)
     out = args.out
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: is a file, expected a folder")
+    check_writable_folder(out, "--out")
     dot = shutil.which("dot")
     if dot is None:
         raise UsageError("Graphviz 'dot' not found: install it (apt-get install graphviz)")
     cell = build_cell(scenario)
-    out.mkdir(parents=True, exist_ok=True)
     dot_path = out / "catching_cell.dot"
     svg_path = out / "catching_cell.svg"
     dot_path.write_text(cell.diagram.GetGraphvizString(max_depth=1))

@@ -32,6 +32,8 @@ def load_scenario(path: str | Path | None = None, *, yaml_text: str | None = Non
     """Reads a scenario from a YAML file (or text), over the built-in defaults."""
     where = "scenario" if path is None else str(path)
     if path is not None:
+        if Path(path).is_dir():
+            raise ScenarioError(f"{path}: is a folder, expected a scenario YAML file")
         if not Path(path).is_file():
             raise ScenarioError(f"{path}: no such scenario file")
         try:

@@ -1,0 +1,73 @@
+"""Every subcommand, walked from the parser itself: its help, and a bad --out.
+
+In-process (`drake_catch.commands.main`): the subprocess tests in test_cli.py keep the
+real entry point honest; these walk the whole surface without paying for a process each.
+"""
+
+import argparse
+
+import pytest
+
+from drake_catch.commands import main
+from drake_catch.commands.main import make_parser
+
+
+def _leaves(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
+    """(words, parser) of every runnable subcommand."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from _leaves(sub, (*path, name))
+            return
+    yield path, parser
+
+
+LEAVES = dict(_leaves(make_parser()))
+# What each command needs besides --out to get as far as checking it.
+REQUIRED = {
+    ("train",): ["localizer", "--data", "/tmp"],
+    ("experiment", "sweep"): ["--param", "latency_s", "--values", "0.1"],
+    ("experiment", "compare"): ["--entry", "a", "oracle", "default"],
+    ("evaluate-predictors",): ["{recording}"],
+}
+BAD_OUT = "/proc/version/inside"  # under a file: neither a folder nor a file can be made
+
+
+def test_the_walk_finds_every_subcommand():
+    assert set(LEAVES) >= {("simulate",), ("diagram",), ("calibrate",), ("identify-flight",),
+                           ("dataset", "localization"), ("dataset", "trajectories"),
+                           ("train",), ("evaluate-localizers",), ("experiment", "catch-rate"),
+                           ("experiment", "tof"), ("experiment", "sweep"),
+                           ("experiment", "compare"), ("experiment", "latency"), ("report",),
+                           ("evaluate-predictors",)}
+
+
+@pytest.mark.parametrize("words", sorted(LEAVES), ids=" ".join)
+def test_every_subcommand_has_help(words, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main([*words, "--help"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"usage: drake-catch {' '.join(words)}")
+    assert "options:" in out
+
+
+OUT_COMMANDS = sorted(words for words, parser in LEAVES.items()
+                      if any("--out" in action.option_strings for action in parser._actions))
+
+
+def test_the_commands_that_write_take_out():
+    assert len(OUT_COMMANDS) == 13
+    assert ("simulate",) not in OUT_COMMANDS and ("report",) not in OUT_COMMANDS
+
+
+@pytest.mark.parametrize("words", OUT_COMMANDS, ids=" ".join)
+def test_a_bad_out_gets_one_line_naming_it_and_exit_2(words, tmp_path, capsys):
+    recording = tmp_path / "throw.csv"
+    recording.write_text("time_s,x_m,y_m,z_m\n0.0,0,1,5\n0.01,0,1,4.9\n")
+    extra = [arg.format(recording=recording) for arg in REQUIRED.get(words, [])]
+    assert main([*words, *extra, "--out", BAD_OUT]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and f"--out {BAD_OUT}" in lines[0], captured.err
