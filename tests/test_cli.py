@@ -51,6 +51,22 @@ def test_human_summary_and_distance(tmp_path):
     assert html.stat().st_size > 100_000
 
 
+def test_a_throw_is_one_short_line_verbose_adds_its_details_quiet_leaves_the_rate(capsys):
+    from drake_catch.commands import main
+
+    assert main(["simulate", "--seed", "1", "--predictor", "ekf", "-v"]) == 0
+    summary, details, rate, safety = capsys.readouterr().out.splitlines()
+    assert summary.startswith("throw 1/1  seed 1") and len(summary) <= 100
+    assert "6.70 m" in summary and "estimate off" in summary
+    assert details.startswith("    flight ") and "detections camera" in details
+    assert rate.startswith("catch rate: 1/1") and safety.startswith("robot safety on")
+    assert main(["--quiet", "simulate", "--seed", "1"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.splitlines()[0].startswith("catch rate: ") and captured.err == ""
+    assert main(["simulate", "-q", "-v"]) == 2
+    assert "--verbose and --quiet: choose one" in capsys.readouterr().err
+
+
 def test_several_throws_write_one_page_each(tmp_path):
     result = run_cli("simulate", "--throws", "2", "--html", str(tmp_path / "run.html"))
     assert result.returncode == 0, result.stderr

@@ -108,14 +108,14 @@ def _request(args) -> ExperimentRequest:
         pipelines=tuple(getattr(args, "pipelines", None) or ("oracle",)),
         param=getattr(args, "param", None), values=tuple(getattr(args, "values", ()) or ()),
         workers=getattr(args, "workers", None), ray=getattr(args, "ray", None),
-        playbacks=getattr(args, "playbacks", 0))
+        playbacks=getattr(args, "playbacks", 0), progress=not args.quiet)
 
 
 def _compare_request(args) -> CompareRequest:
     return CompareRequest(out=args.out, entry=tuple(tuple(e) for e in args.entry),
                           throws=args.throws, first_seed=args.first_seed,
                           workers=args.workers, ray=args.ray, reuse=tuple(args.reuse),
-                          verify=args.verify)
+                          verify=args.verify, progress=not args.quiet)
 
 
 def run_experiment(args) -> int:

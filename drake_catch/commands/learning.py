@@ -93,7 +93,6 @@ def add_commands(commands) -> None:
         parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
         parser.add_argument("--shard-size", type=_positive(int), help=(
             "samples per shard, the unit of resuming (default 128 frames, 8 throws)"))
-        parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     train = commands.add_parser("train", help="train a network on a dataset")
     train.add_argument("network", choices=("localizer", "segmenter", "predictor"), help=(
@@ -133,7 +132,6 @@ def add_commands(commands) -> None:
         "and scale their colour channels at random (ours; off: the paper's recipe)"))
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
-    train.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def add_evaluate_localizers_command(commands) -> None:
@@ -156,7 +154,6 @@ def add_evaluate_localizers_command(commands) -> None:
         "colour exposures to sweep [ms] (default: the scenario's)"))
     evaluate.add_argument("--strong-blur-px", type=_positive(float), default=8.0,
                           help="blur reported on its own (default 8 px)")
-    evaluate.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run_evaluate_localizers(args) -> int:

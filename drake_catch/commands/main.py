@@ -23,9 +23,11 @@ def make_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="drake-catch", description=(
         "Simulate a Franka Panda catching a thrown Piglet (Catal et al.) in Drake."))
     parser.add_argument("--version", action="version", version=f"drake-catch {__version__}")
-    parser.add_argument("--verbose", action="store_true", help=(
-        "show Drake's INFO messages (such as Meshcat's address); may come anywhere on the "
-        "command line"))
+    parser.add_argument("-v", "--verbose", action="store_true", help=(
+        "say more: simulate's details per throw, Drake's INFO messages (such as Meshcat's "
+        "address); may come anywhere on the command line"))
+    parser.add_argument("-q", "--quiet", action="store_true", help=(
+        "say less: no progress bars, no per-throw lines; may come anywhere"))
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     simulate_command.add_commands(commands)
@@ -38,11 +40,23 @@ def make_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _quiet_drake(argv: list[str]) -> list[str]:
-    """Drake's INFO lines (Meshcat's address, ...) only with --verbose, wherever it is."""
-    verbose = "--verbose" in argv
-    logging.getLogger("drake").setLevel(logging.INFO if verbose else logging.WARNING)
-    return [arg for arg in argv if arg != "--verbose"]
+GLOBAL_FLAGS = {"-v": "verbose", "--verbose": "verbose", "-q": "quiet", "--quiet": "quiet"}
+
+
+def _global_flags(argv: list[str]) -> tuple[list[str], dict[str, bool]]:
+    """--verbose and --quiet wherever they are, and the rest of the command line."""
+    flags = {"verbose": False, "quiet": False}
+    rest = []
+    for arg in argv:
+        if arg in GLOBAL_FLAGS:
+            flags[GLOBAL_FLAGS[arg]] = True
+        else:
+            rest.append(arg)
+    if flags["verbose"] and flags["quiet"]:
+        raise UsageError("--verbose and --quiet: choose one")
+    # Drake's INFO lines (Meshcat's address, ...) only when asked for.
+    logging.getLogger("drake").setLevel(logging.INFO if flags["verbose"] else logging.WARNING)
+    return rest, flags
 
 
 def _runners() -> dict:
@@ -59,7 +73,9 @@ def _runners() -> dict:
 def main(argv: list[str] | None = None) -> int:
     """Parses the command line and runs the subcommand; bad input: one line, exit 2."""
     try:
-        args = make_parser().parse_args(_quiet_drake(sys.argv[1:] if argv is None else argv))
+        rest, flags = _global_flags(sys.argv[1:] if argv is None else argv)
+        args = make_parser().parse_args(rest)
+        vars(args).update(flags)
         return _runners()[args.command](args)
     except MissingCommandError as missing:
         print(missing.usage, end="", file=sys.stderr)

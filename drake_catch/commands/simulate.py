@@ -75,33 +75,42 @@ def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
     return [html.with_name(f"{html.stem}_seed{seed}{html.suffix or '.html'}") for seed in seeds]
 
 
+def _cm(value) -> str:
+    return "  n/a  " if value is None else f"{100 * value:4.1f} cm"
+
+
+def _ms(value) -> str:
+    return "  n/a " if value is None else f"{1000 * value:4.0f} ms"
+
+
 def _summary_line(index: int, total: int, record: dict) -> str:
-    def ms(value):
-        return "  n/a " if value is None else f"{1000 * value:5.0f}"
-    miss = record["miss_distance_m"]
-    peak = max(record["peak_joint_speed_ratio_in_flight"])
-    line = (
-        f"throw {index + 1}/{total}  seed {record['seed']:<4d} {record['distance_m']:.2f} m  "
-        f"{'CAUGHT' if record['caught'] else 'missed'} ({record['outcome']})  "
-        f"miss {'n/a' if miss is None else f'{100 * miss:.1f} cm'}  "
-        f"flight {ms(record['time_of_flight_s'])} ms  "
-        f"goal reached {ms(record['time_to_goal_s'])} ms  "
-        f"peak joint speed {100 * peak:.0f} % of limit in flight, "
-        f"{100 * max(record['peak_joint_speed_ratio']):.0f} % in all  "
-        f"peak external torque {max(record['peak_external_torque_nm']):.0f} N m, force "
-        f"{max(record['peak_external_wrench'][:3]):.0f} N"
-        + (f"  safety: {record['safety_violation']} at "
-           f"{1000 * record['safety_violation_time_s']:.0f} ms"
-           if record["safety_violation"] else "  safety: within limits"))
+    """One short line per throw: what happened, how close, how soon the arm got there."""
+    line = (f"throw {index + 1}/{total}  seed {record['seed']:<6d} {record['distance_m']:.2f} m  "
+            f"{record['outcome']:<11s} miss {_cm(record['miss_distance_m'])}  "
+            f"goal at {_ms(record['time_to_goal_s'])}")
     if record["localizer"] != "none":
-        error = record["final_intercept_error_m"]
-        line += (f"  detections camera {record['detections_camera']} radar "
-                 f"{record['detections_radar']}  final estimate off by "
-                 f"{'n/a' if error is None else f'{100 * error:.1f} cm'}")
+        line += f"  estimate off {_cm(record['final_intercept_error_m'])}"
+    return line
+
+
+def _detail_line(record: dict) -> str:
+    """--verbose: the flight, the arm against Franka's limits, and what the sensors saw."""
+    peak = max(record["peak_joint_speed_ratio_in_flight"])
+    safety = (f"{record['safety_violation']} at {1000 * record['safety_violation_time_s']:.0f} "
+              "ms" if record["safety_violation"] else "within limits")
+    line = (f"    flight {_ms(record['time_of_flight_s']).strip()}; peak joint speed "
+            f"{100 * peak:.0f} % of limit in flight, "
+            f"{100 * max(record['peak_joint_speed_ratio']):.0f} % in all; peak external torque "
+            f"{max(record['peak_external_torque_nm']):.0f} N m, force "
+            f"{max(record['peak_external_wrench'][:3]):.0f} N; safety {safety}")
+    if record["localizer"] != "none":
+        line += (f"; detections camera {record['detections_camera']}, radar "
+                 f"{record['detections_radar']}")
     return line
 
 
 def run_simulate(args) -> int:
+    """`simulate`: seeded throws through the cell; a line each (-v: two), or --json."""
     scenario = scenario_from(args.scenario)
     apply_pipeline_flags(scenario, args)
     if args.frames is not None:
@@ -120,7 +129,7 @@ def run_simulate(args) -> int:
     records = []
     # Several throws: a progress bar on stderr (stdout stays the summary or the JSON).
     bar = tqdm(total=len(seeds), unit="throw", desc="simulate", file=sys.stderr,
-               disable=len(seeds) < 2, dynamic_ncols=True)
+               disable=len(seeds) < 2 or args.quiet, dynamic_ncols=True)
     for i, seed in enumerate(seeds):
         distance = args.distance if args.distance is not None else distances[seed % len(distances)]
         throw = cell.sample_throw(distance, seed)
@@ -129,8 +138,10 @@ def run_simulate(args) -> int:
         records.append(record)
         if html_paths:
             write_html_atomically(meshcat.StaticHtml(), html_paths[i])
-        if not args.json:
+        if not (args.json or args.quiet):
             bar.write(_summary_line(i, len(seeds), record), file=sys.stdout)
+            if args.verbose:
+                bar.write(_detail_line(record), file=sys.stdout)
         caught = sum(r["caught"] for r in records)
         bar.set_postfix_str(f"caught {caught}/{len(records)}", refresh=False)
         bar.update(1)

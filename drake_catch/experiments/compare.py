@@ -55,6 +55,7 @@ class CompareRequest:
     ray: str | None = None
     reuse: tuple[Path, ...] = ()
     verify: int = 3
+    progress: bool = True  # a progress bar on stderr
 
 
 @dataclass(frozen=True)
@@ -234,7 +235,7 @@ def _verify_and_reuse(args: CompareRequest, jobs, entries, manifest, journal: Jo
         try:
             for record in run_jobs(sample_jobs, Journal(args.out / VERIFICATION),
                                    workers=args.workers, ray_address=args.ray,
-                                   description="verify reused"):
+                                   description="verify reused", progress=args.progress):
                 checked[record["job"]] = record
         except JournalError as error:
             raise UsageError(str(error)) from None
@@ -284,7 +285,7 @@ def run_compare(args: CompareRequest) -> tuple[dict, list[dict]]:
         if args.reuse:
             _verify_and_reuse(args, jobs, entries, manifest, journal)
         records = run_jobs(jobs, journal, workers=args.workers, ray_address=args.ray,
-                           description="compare")
+                           description="compare", progress=args.progress)
     except JournalError as error:
         raise UsageError(str(error)) from None
     return build_report(args.out), records

@@ -44,6 +44,7 @@ class ExperimentRequest:
     workers: int | None = None
     ray: str | None = None
     playbacks: int = 0
+    progress: bool = True  # a progress bar on stderr
 
 
 def _validate_cells(scenario_yaml: str, pipelines: list[str], param, values) -> None:
@@ -84,7 +85,8 @@ def run_experiment(request: ExperimentRequest) -> tuple[dict, list[dict]]:
     jobs = plan_jobs(manifest)
     try:
         records = run_jobs(jobs, Journal(request.out / RECORDS), workers=request.workers,
-                           ray_address=request.ray, description=kind)
+                           ray_address=request.ray, description=kind,
+                           progress=request.progress)
     except JournalError as error:
         raise UsageError(str(error)) from None
     if request.playbacks:
