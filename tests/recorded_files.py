@@ -131,3 +131,24 @@ def write_qualisys(path: Path, t, p) -> Path:
         lines.append(f"{i + 1}\t{ti - t[0]:.5f}\t1.0\t2.0\t3.0\t" + "\t".join(cells))
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def write_motive_take(path: Path, t, markers: dict[str, np.ndarray]) -> Path:
+    """A Motive export as a lab's take comes: Z up (the lab frame as it is), millimetres,
+    no rigid body, only `Unlabeled NNNN` markers, each NaN (an empty cell) when lost."""
+    header = ("Format Version,1.23,Take Name,take,Capture Frame Rate,120.000000,"
+              "Export Frame Rate,120.000000,Rotation Type,Quaternion,Length Units,Millimeters,"
+              "Coordinate Space,Global")
+    names = list(markers)
+    lines = [header, "",
+             ",," + ",".join(["Marker"] * 3 * len(names)),
+             ",," + ",".join(name for name in names for _ in range(3)),
+             ",," + ",".join(f"{i + 1}" for i in range(len(names)) for _ in range(3)),
+             ",," + ",".join(["Position"] * 3 * len(names)),
+             "Frame,Time (Seconds)," + ",".join(["X", "Y", "Z"] * len(names))]
+    for i, ti in enumerate(t):
+        cells = ["" if np.isnan(v) else f"{1000 * v:.3f}" for name in names
+                 for v in markers[name][i]]
+        lines.append(f"{i},{ti:.6f}," + ",".join(cells))
+    path.write_text("\n".join(lines) + "\n")
+    return path

@@ -184,3 +184,52 @@ def test_the_example_script_evaluates_its_synthetic_tennis_ball_throws():
                             timeout=600)
     assert result.returncode == 0, result.stderr
     assert "| ekf | 0.1 | 3/3 |" in result.stdout
+
+
+def test_a_lab_folder_of_motive_takes_gives_every_flight_and_skips_a_take_without_one(
+        tmp_path, lab, capsys):
+    """As a lab exports them: sub-folders, Z up, several unlabeled markers per take, the
+    ball on the third (the first still, the second on a person swaying), a take without a
+    flight. No --up and no --body: the up axis comes from gravity, every marker is tried."""
+    from drake_catch.commands import main
+    from drake_catch.recorded.flights import estimate_up, take_flights
+    from drake_catch.recorded.formats import read_recordings
+    from tests.recorded_files import write_motive_take
+
+    t, p, throws, _ = lab
+    still = np.tile([0.5, 2.0, 0.9], (len(t), 1))
+    sway = still + 0.05 * np.column_stack([np.sin(t), np.cos(t), 0 * t])
+    root = tmp_path / "session"
+    (root / "day1").mkdir(parents=True)
+    (root / "day2").mkdir()
+    markers = {"Unlabeled 1001": still, "Unlabeled 1002": sway, "Unlabeled 1003": p}
+    write_motive_take(root / "day1" / "take_01.csv", t, markers)
+    write_motive_take(root / "day2" / "take_02.csv", t, {**markers, "Unlabeled 1003": p + 0.0})
+    empty = write_motive_take(root / "day2" / "take_03.csv", t,
+                              {"Unlabeled 1001": still, "Unlabeled 1002": sway})
+
+    recordings = read_recordings(root / "day1" / "take_01.csv")
+    assert [r.up_declared for r in recordings] == [False] * 3
+    assert str(estimate_up(recordings[2])) == "+z"  # Motive's default would be +y
+    flights, reason = take_flights(recordings, PLANE)
+    assert reason == "" and len(flights) == 2
+    for flight, throw in zip(flights, throws):
+        assert flight.source.endswith("(Unlabeled 1003)")
+        assert np.allclose(flight.crossing_xy_m, _paper_crossing(throw), atol=1e-3)
+    assert take_flights(read_recordings(empty), PLANE)[1].startswith(
+        "no free flight in any of its 2 bodies or markers")
+
+    out = tmp_path / "out"
+    assert main(["evaluate-predictors", str(root), "--out", str(out), "--plane",
+                 f"x={PLANE_X_M}", "--predictors", "ekf", "--drag-per-m", "0.06"]) == 0
+    captured = capsys.readouterr()
+    assert "4 flights from 2 of 3 takes (1 without a free flight, skipped)" in captured.out
+    (skipped_line,) = captured.err.strip().splitlines()
+    assert skipped_line.startswith(f"drake-catch: {empty}: skipped, no free flight")
+    data = json.loads((out / "results.json").read_text())
+    assert data["takes"] == {"files": 3, "with_flights": 2} and list(data["skipped"]) == [
+        str(empty)]
+    assert len(data["flights"]) == 4
+    # None flies: one line, exit 2.
+    assert main(["evaluate-predictors", str(empty), "--out", str(out)]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,8 +25,8 @@ from drake_catch.recorded.evaluation import (
     result_dict,
     summarise,
 )
-from drake_catch.recorded.flights import Plane, find_flights
-from drake_catch.recorded.formats import RecordingError, Up, read_recording
+from drake_catch.recorded.flights import Plane, take_flights
+from drake_catch.recorded.formats import RecordingError, Up, read_recordings
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import nominal_drag_per_m
 
@@ -38,7 +39,8 @@ def add_command(commands) -> None:
         "run each predictor on recorded throws (generic CSV, OptiTrack Motive CSV, "
         "Qualisys TSV) sampled like our sensors; report the crossing error per lead time"))
     command.add_argument("recordings", type=Path, metavar="FILE_OR_DIR", help=(
-        "a trajectory file, or a folder of them (*.csv, *.tsv)"))
+        "a trajectory file, or a folder of them (*.csv, *.tsv, sub-folders searched); "
+        "a take without a free flight is said and skipped"))
     command.add_argument("--out", type=Path, required=True, help=(
         "folder for results.json, report.md and errors.png"))
     command.add_argument("--rate-hz", type=positive_number, default=30.0, help=(
@@ -55,10 +57,11 @@ def add_command(commands) -> None:
         "the vertical plane whose crossing is predicted: auto (across the travel, 50 ms "
         "before the free flight ends) or AXIS=METRES in the recording's frame (x=2.5)"))
     command.add_argument("--up", type=str, help=(
-        "the recording's up axis (+x ... -z); default: the file's (generic CSV), +y "
-        "(Motive), +z (Qualisys)"))
+        "the recording's up axis (+x ... -z); default: the file's (generic CSV); for "
+        "Motive and Qualisys, gravity's direction in each body's motion (else +y, +z)"))
     command.add_argument("--body", type=str, help=(
-        "the rigid body or marker to use (default: the file's first)"))
+        "the rigid body or marker to use (default: every one, searched for free flights; "
+        "Motive renumbers a marker each time it is lost)"))
     command.add_argument("--predictors", nargs="+", choices=offline_predictor_names(),
                          default=list(offline_predictor_names()), help="predictors (default: all)")
     command.add_argument("--drag-per-m", type=non_negative_number, help=(
@@ -68,10 +71,13 @@ def add_command(commands) -> None:
 
 
 def recording_paths(path: Path) -> list[Path]:
+    """The file, or every *.csv and *.tsv in the folder and its sub-folders."""
     if path.is_dir():
-        files = sorted(p for p in path.iterdir() if p.suffix.lower() in SUFFIXES)
+        files = sorted(p for p in path.rglob("*") if p.is_file()
+                       and p.suffix.lower() in SUFFIXES)
         if not files:
-            raise UsageError(f"{path}: no *.csv or *.tsv trajectory files in the folder")
+            raise UsageError(f"{path}: no *.csv or *.tsv trajectory files in the folder "
+                             "or its sub-folders")
         return files
     if not path.exists():
         raise UsageError(f"{path}: no such file or folder")
@@ -90,9 +96,7 @@ def run_evaluate_predictors(args) -> int:
     check_writable_folder(args.out, "--out")
     sampling = Sampling(args.rate_hz, args.noise_m, args.latency_s,
                         tuple(sorted(set(args.lead_s))), args.seed)
-    flights = []
-    for path in paths:
-        flights += find_flights(read_recording(path, up, args.body), plane)
+    flights, used, skipped = _flights_of_takes(paths, up, args.body, plane)
     drag = args.drag_per_m if args.drag_per_m is not None else piglet_drag_per_m()
     names = tuple(args.predictors)
     estimators = make_estimators(names, drag)
@@ -103,11 +107,12 @@ def run_evaluate_predictors(args) -> int:
                          "latency_s": sampling.latency_s,
                          "lead_times_s": list(sampling.lead_times_s), "seed": sampling.seed},
             "ekf_drag_per_m": drag, "plane": args.plane,
-            "files": [str(p) for p in paths], "summary": summary,
+            "files": [str(p) for p in used], "skipped": skipped,
+            "takes": {"files": len(paths), "with_flights": len(used)}, "summary": summary,
             "flights": [result_dict(r) for r in results]}
     write_text_atomically(args.out / "results.json", json.dumps(data, indent=1) + "\n")
     write_text_atomically(args.out / "report.md", markdown_report(
-        summary, results, sampling, drag, [str(p) for p in paths]))
+        summary, results, sampling, drag, [str(p) for p in used]))
     plot_path = args.out / ".errors.png"
     plot_errors(summary, names, plot_path)
     write_bytes_atomically(args.out / "errors.png", plot_path.read_bytes())
@@ -116,8 +121,33 @@ def run_evaluate_predictors(args) -> int:
         median = "-" if row["median_m"] is None else f"{100 * row['median_m']:.1f} cm"
         print(f"{row['predictor']:>9}  lead {row['lead_s']:.2f} s  answered "
               f"{row['answered']}/{row['flights']}  median error {median}")
+    print(f"{len(flights)} flights from {len(used)} of {len(paths)} takes"
+          + (f" ({len(skipped)} without a free flight, skipped)" if skipped else ""))
     print(f"report: {args.out / 'report.md'}")
     return 0
+
+
+def _flights_of_takes(paths: list[Path], up, body, plane):
+    """The flights of every take; a take without one is said in a line and skipped.
+
+    Every marker or body of a take is searched unless --body names one; a file that is
+    not a recording stops the run (bad input). None of the takes flying is an error.
+    """
+    flights, used, skipped = [], [], {}
+    for path in paths:
+        found, reason = take_flights(read_recordings(path, up, body), plane)
+        if found:
+            flights += found
+            used.append(path)
+        else:
+            skipped[str(path)] = reason
+            if len(paths) > 1:
+                print(f"drake-catch: {path}: skipped, {reason}", file=sys.stderr)
+    if not flights:
+        first = next(iter(skipped.values()))
+        raise RecordingError(first if len(paths) == 1 else
+                             f"no take of {len(paths)} has a free flight; the first: {first}")
+    return flights, used, skipped
 
 
 __all__ = ["RecordingError", "add_command", "run_evaluate_predictors"]

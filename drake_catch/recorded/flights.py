@@ -22,12 +22,16 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
-from drake_catch.recorded.formats import AXES, Recording, RecordingError
+from drake_catch.recorded.formats import AXES, Recording, RecordingError, Up
+
+
+class PlaneError(RecordingError):
+    """An evaluation plane that cannot be used (bad input, not a take without a flight)."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +66,7 @@ class Plane:
         except ValueError:
             value = math.nan
         if match is None or not math.isfinite(value):
-            raise RecordingError(f"--plane {text!r}: expected auto or AXIS=METRES in the "
+            raise PlaneError(f"--plane {text!r}: expected auto or AXIS=METRES in the "
                                  "recording's frame, such as x=2.5")
         return Plane(AXES.index(match.group(1).lower()), value)
 
@@ -196,6 +200,9 @@ def _why_no_flight(recording: Recording, free: np.ndarray, accel: np.ndarray) ->
     if recording.other_bodies:
         hint += (f"; the file also has {', '.join(recording.other_bodies)} (choose one with "
                  "--body)")
+    if not recording.up_declared:
+        hint += (f"; its motion shows no up axis, so the format's default {recording.up} "
+                 "was used (give --up if it is another)")
     return (f"no free flight found (acceleration within tolerance of gravity plus drag for "
             f"{free.sum()} of {len(free)} samples, median |a| {typical:.1f} m/s^2){hint}")
 
@@ -209,7 +216,7 @@ def _in_paper_frame(recording: Recording, number: int, t: np.ndarray, p: np.ndar
         travel = horizontal / np.linalg.norm(horizontal)
     else:
         if plane.axis == recording.up.axis:
-            raise RecordingError(f"--plane {AXES[plane.axis]}=...: that axis points up; "
+            raise PlaneError(f"--plane {AXES[plane.axis]}=...: that axis points up; "
                                  "the plane must be vertical")
         row = 0 if rotation[0, plane.axis] != 0 else 2
         normal = np.array([1.0, 0.0]) if row == 0 else np.array([0.0, 1.0])
@@ -238,3 +245,57 @@ def _in_paper_frame(recording: Recording, number: int, t: np.ndarray, p: np.ndar
     crossing = paper[i - 1] + fraction * (paper[i] - paper[i - 1])
     return Flight(recording.source, number, t, paper, crossing_time,
                   (float(crossing[0]), float(crossing[1])))
+
+
+def estimate_up(recording: Recording, search: FlightSearch | None = None) -> Up | None:
+    """The recording's up axis from gravity: None if its motion does not show it.
+
+    In free flight a toy accelerates at g, downward, plus a drag of at most about g/3;
+    the median acceleration of the samples that move fast and accelerate at 0.5-2 g
+    points down. It is taken if one axis carries at least 0.6 g of it.
+    """
+    search = search or FlightSearch()
+    clock, dt, positions, seen = _uniform(recording, search)
+    window = max(5, int(round(search.window_s / dt)) | 1)
+    if len(clock) < window:
+        return None
+    from scipy.signal import savgol_filter  # 0.8 s to import: not on every CLI start
+
+    v = savgol_filter(positions, window, 2, deriv=1, delta=dt, axis=0)
+    a = savgol_filter(positions, window, 2, deriv=2, delta=dt, axis=0)
+    magnitude = np.linalg.norm(a, axis=1)
+    fast = (seen & (np.linalg.norm(v, axis=1) >= search.min_speed_m_s)
+            & (magnitude >= 0.5 * GRAVITY_M_S2) & (magnitude <= 2.0 * GRAVITY_M_S2))
+    if fast.sum() < 10:
+        return None
+    down = np.median(a[fast], axis=0)
+    axis = int(np.argmax(np.abs(down)))
+    if abs(down[axis]) < 0.6 * GRAVITY_M_S2:
+        return None
+    return Up(axis, -float(np.sign(down[axis])))
+
+
+def take_flights(recordings: list[Recording], plane: Plane | None = None,
+                 search: FlightSearch | None = None) -> tuple[list[Flight], str]:
+    """Every free flight of every body or marker of one take, and why if there is none.
+
+    A body whose up axis was not declared takes the one its own motion shows (gravity).
+    """
+    flights, reasons = [], []
+    for recording in recordings:
+        if not recording.up_declared:
+            found = estimate_up(recording, search)
+            if found is not None and found != recording.up:
+                recording = replace(recording, up=found, up_declared=True)
+        try:
+            flights += find_flights(recording, plane, search)
+        except PlaneError:
+            raise
+        except RecordingError as error:
+            reasons.append(str(error))
+    if flights or not reasons:
+        return flights, ""
+    if len(recordings) == 1:
+        return [], reasons[0]
+    return [], (f"no free flight in any of its {len(recordings)} bodies or markers "
+                f"(the first: {reasons[0]})")

@@ -73,10 +73,28 @@ class Recording:
     position_m: np.ndarray  # (N, 3)
     up: Up
     other_bodies: tuple[str, ...] = ()  # the file's other bodies or markers
+    # The up axis was said (the file's `# up:` line, or --up), not the format's default;
+    # a default one is checked against gravity in the flights (recorded.flights).
+    up_declared: bool = True
 
 
 def read_recording(path: Path, up: Up | None = None, body: str | None = None) -> Recording:
     """The recording in `path`, by its format; `up` overrides the file's (or default) up."""
+    return _read(path, up, body)[0]
+
+
+def read_recordings(path: Path, up: Up | None = None,
+                    body: str | None = None) -> list[Recording]:
+    """Every rigid body of the file (or, without any, every marker), or just `body`.
+
+    Motive numbers an unlabeled marker anew each time it is lost, so a take's ball may be
+    any of its markers: each is a recording of its own.
+    """
+    return _read(path, up, body, every_body=body is None)
+
+
+def _read(path: Path, up: Up | None, body: str | None,
+          every_body: bool = False) -> list[Recording]:
     if not path.is_file():
         raise RecordingError(f"{path}: no such file")
     try:
@@ -87,13 +105,13 @@ def read_recording(path: Path, up: Up | None = None, body: str | None = None) ->
     if not lines:
         raise RecordingError(f"{path}: the file is empty")
     if lines[0].startswith("Format Version,"):
-        recording = _read_motive(path, lines, up, body)
+        recordings = _read_motive(path, lines, up, body, every_body)
     elif path.suffix.lower() == ".tsv" or lines[0].split("\t")[0] in _QUALISYS_KEYS:
-        recording = _read_qualisys(path, lines, up, body)
+        recordings = _read_qualisys(path, lines, up, body, every_body)
     else:
-        recording = _read_generic(path, lines, up)
-    _check_times(path, recording.time_s)
-    return recording
+        recordings = [_read_generic(path, lines, up)]
+    _check_times(path, recordings[0].time_s)
+    return recordings
 
 
 def _number(cell: str, where: str) -> float:
@@ -175,7 +193,8 @@ def _read_generic(path: Path, lines: list[str], up: Up | None) -> Recording:
 
 # --- OptiTrack Motive CSV ----------------------------------------------------------
 
-def _read_motive(path: Path, lines: list[str], up: Up | None, body: str | None) -> Recording:
+def _read_motive(path: Path, lines: list[str], up: Up | None, body: str | None,
+                 every_body: bool = False) -> list[Recording]:
     rows = list(csv.reader(lines))
     info = dict(zip(rows[0][0::2], rows[0][1::2]))
     units_name = info.get("Length Units", "Meters").strip().lower()
@@ -198,20 +217,27 @@ def _read_motive(path: Path, lines: list[str], up: Up | None, body: str | None) 
     # Rigid bodies first: without --body, the first rigid body, else the first marker.
     kinds = {name: kind for kind, name in zip(types, names)}
     complete = dict(sorted(complete.items(), key=lambda item: kinds[item[0]] != "Rigid Body"))
-    name = _pick_body(path, complete, body, "rigid body or marker with X, Y, Z positions")
-    cols = complete[name]
-    times, positions = [], []
-    for line_index, row in enumerate(rows[7:], start=8):
-        if not any(cell.strip() for cell in row):
-            continue
-        where = f"{path}, line {line_index}"
-        if len(row) <= max(cols.values()):
-            row = row + [""] * (max(cols.values()) + 1 - len(row))
-        times.append(_number(row[1], where))
-        positions.append([_number(row[cols[a]], where) * scale for a in AXES])
-    return Recording(f"{path} ({name})", np.asarray(times, float),
-                     np.asarray(positions, float).reshape(-1, 3), up or Up(1, 1.0),
-                     tuple(n for n in complete if n != name))
+    first = _pick_body(path, complete, body, "rigid body or marker with X, Y, Z positions")
+    rigid = [name for name in complete if kinds[name] == "Rigid Body"]
+    # Every one: the rigid bodies if there are any (their markers would repeat their
+    # flights), else every marker.
+    names = (rigid or list(complete)) if every_body else [first]
+    data = [row for row in enumerate(rows[7:], start=8) if any(cell.strip() for cell in row[1])]
+    recordings = []
+    for name in names:
+        cols = complete[name]
+        times, positions = [], []
+        for line_index, row in data:
+            where = f"{path}, line {line_index}"
+            if len(row) <= max(cols.values()):
+                row = row + [""] * (max(cols.values()) + 1 - len(row))
+            times.append(_number(row[1], where))
+            positions.append([_number(row[cols[a]], where) * scale for a in AXES])
+        recordings.append(Recording(
+            f"{path} ({name})", np.asarray(times, float),
+            np.asarray(positions, float).reshape(-1, 3), up or Up(1, 1.0),
+            tuple(n for n in complete if n != name), up_declared=up is not None))
+    return recordings
 
 
 def _pick_body(path: Path, available: dict, body: str | None, what: str) -> str:
@@ -229,7 +255,8 @@ def _pick_body(path: Path, available: dict, body: str | None, what: str) -> str:
 _QUALISYS_KEYS = ("NO_OF_FRAMES", "NO_OF_CAMERAS", "NO_OF_MARKERS", "FREQUENCY")
 
 
-def _read_qualisys(path: Path, lines: list[str], up: Up | None, body: str | None) -> Recording:
+def _read_qualisys(path: Path, lines: list[str], up: Up | None, body: str | None,
+                   every_body: bool = False) -> list[Recording]:
     header: dict[str, list[str]] = {}
     index = 0
     while index < len(lines):
@@ -250,7 +277,13 @@ def _read_qualisys(path: Path, lines: list[str], up: Up | None, body: str | None
     timed = index < len(lines) and lines[index].split("\t")[0] == "Frame"
     if timed:
         first += 1
-    name = _pick_body(path, dict.fromkeys(names), body, "marker in MARKER_NAMES")
+    first_name = _pick_body(path, dict.fromkeys(names), body, "marker in MARKER_NAMES")
+    return [_qualisys_marker(path, lines, names, name, first, timed, frequency, up)
+            for name in (names if every_body else [first_name])]
+
+
+def _qualisys_marker(path: Path, lines: list[str], names: list[str], name: str, first: int,
+                     timed: bool, frequency: float, up: Up | None) -> Recording:
     offset = (2 if timed else 0) + 3 * names.index(name)
     times, positions = [], []
     for line_index in range(first, len(lines)):
@@ -269,4 +302,4 @@ def _read_qualisys(path: Path, lines: list[str], up: Up | None, body: str | None
         positions.append([v * 0.001 for v in xyz])
     return Recording(f"{path} ({name})", np.asarray(times, float),
                      np.asarray(positions, float).reshape(-1, 3), up or Up(2, 1.0),
-                     tuple(n for n in names if n != name))
+                     tuple(n for n in names if n != name), up_declared=up is not None)
