@@ -6,6 +6,7 @@ keyed on simulation time, so the saved page replays them with the robot.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +105,39 @@ def add_detections(meshcat: Meshcat, track: Track) -> None:
         meshcat.SetTransform(path, RigidTransform(X_WP @ np.asarray(detection.position_m)))
         meshcat.SetProperty(path, "visible", False, 0.0)
         meshcat.SetProperty(path, "visible", True, detection.capture_time_s)
+
+
+def _css(colour: Rgba) -> str:
+    return (f"rgba({round(255 * colour.r())}, {round(255 * colour.g())}, "
+            f"{round(255 * colour.b())}, {colour.a():.2f})")
+
+
+LEGEND = ((TRACE_COLOUR, "the toy's path (breadcrumbs as it flies)"),
+          (INTERCEPT_COLOUR, "the predicted interception point, as the arm was told it"),
+          (PLANE_COLOUR, "the interception plane, Z = -0.4 m"),
+          (CAMERA_COLOUR, "the camera's detections"),
+          (RADAR_COLOUR, "the radar's detections"))
+
+
+def playback_page(html: str, record: dict) -> str:
+    """Meshcat's static page titled with the throw (seed, pipeline, outcome), with a legend.
+
+    `record` is the throw's record (drake_catch.experiments.records.throw_record).
+    """
+    pipeline = (record["predictor"] if record["localizer"] == "none"
+                else f"{record['localizer']}+{record['predictor']}")
+    miss = record.get("miss_distance_m")
+    title = (f"drake-catch: seed {record['seed']}, {record['distance_m']:.2f} m, {pipeline}: "
+             f"{record['outcome']}" + ("" if miss is None else f", miss {100 * miss:.1f} cm"))
+    rows = "".join(f'<div><span style="display:inline-block;width:12px;height:12px;'
+                   f'margin-right:6px;background:{_css(colour)}"></span>{text}</div>'
+                   for colour, text in LEGEND)
+    legend = ('<div id="drake-catch-legend" style="position:fixed;left:8px;bottom:8px;'
+              'z-index:10;padding:6px 8px;background:rgba(255,255,255,0.85);'
+              'font:12px sans-serif;border-radius:4px">'
+              f'<div style="font-weight:bold;margin-bottom:4px">{title}</div>{rows}</div>')
+    html = re.sub(r"<title>.*?</title>", f"<title>{title}</title>", html, count=1)
+    return re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + legend, html, count=1)
 
 
 def write_html_atomically(html: str, path: Path) -> None:

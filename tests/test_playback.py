@@ -105,3 +105,20 @@ def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     hsv = np.asarray(Image.open(shot).convert("HSV"), dtype=float) / 255.0
     pink = (hsv[..., 0] > 0.85) & (hsv[..., 0] < 0.97) & (hsv[..., 1] > 0.3) & (hsv[..., 2] > 0.3)
     assert pink.sum() > 20, "Piglet and its trace are not in view"
+
+
+def test_a_simulated_page_is_titled_with_its_throw_and_has_a_legend(tmp_path):
+    from drake_catch.commands import main
+    from drake_catch.playback import LEGEND
+
+    page = tmp_path / "throw.html"
+    assert main(["-q", "simulate", "--seed", "0", "--predictor", "ekf", "--html",
+                 str(page)]) == 0
+    html = page.read_text()
+    (title,) = re.findall(r"<title>(.*?)</title>", html)
+    assert re.fullmatch(r"drake-catch: seed 0, 5\.12 m, colour\+ekf: caught, miss \d+\.\d cm",
+                        title), title
+    legend = html[html.index('<div id="drake-catch-legend"'):]
+    assert title in legend[:400]
+    assert all(text in legend for _, text in LEGEND) and len(LEGEND) == 5
+    assert html.index('id="drake-catch-legend"') < html.index('id="meshcat-pane"')

@@ -21,7 +21,7 @@ from drake_catch.arguments import (
 from drake_catch.cell import build_cell
 from drake_catch.commands.parsing import apply_pipeline_flags, distance, scenario_from
 from drake_catch.experiments.records import throw_record
-from drake_catch.playback import write_html_atomically
+from drake_catch.playback import playback_page, write_html_atomically
 from drake_catch.registry import PREDICTORS, localizer_choices
 from drake_catch.scenario import resolve_localizer
 
@@ -137,7 +137,7 @@ def run_simulate(args) -> int:
         record = throw_record(throw, result, scenario)
         records.append(record)
         if html_paths:
-            write_html_atomically(meshcat.StaticHtml(), html_paths[i])
+            write_html_atomically(playback_page(meshcat.StaticHtml(), record), html_paths[i])
         if not (args.json or args.quiet):
             bar.write(_summary_line(i, len(seeds), record), file=sys.stdout)
             if args.verbose:

@@ -13,7 +13,7 @@ from pathlib import Path
 from drake_catch.cell import build_cell
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.report import PLAYBACKS
-from drake_catch.playback import write_html_atomically
+from drake_catch.playback import playback_page, write_html_atomically
 
 
 def choose_throws(records: list[dict], pipelines: list[str], per_outcome: int) -> list[dict]:
@@ -59,6 +59,8 @@ def write_playbacks(folder: Path, scenario_yaml: str, records: list[dict], pipel
             print(f"drake-catch: warning: {job.key} re-simulated as {outcome}, recorded as "
                   f"{record['outcome']}", file=sys.stderr)
         path = out / page_name(record, outcome)
-        write_html_atomically(meshcat.StaticHtml(), path)
+        page_record = {**record, "outcome": outcome,
+                       "miss_distance_m": result.outcome.miss_distance_m}
+        write_html_atomically(playback_page(meshcat.StaticHtml(), page_record), path)
         pages.append(path)
     return pages
