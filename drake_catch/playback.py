@@ -46,9 +46,12 @@ RADAR_COLOUR = Rgba(0.0, 0.8, 0.9, 0.9)
 _R_W_PLANE = X_WP.rotation()
 
 
-# A view from inside the cell, beside the throw, that holds the robot and the flight.
-CAMERA_IN_WORLD_M = np.array([4.2, -1.9, 2.2])
-CAMERA_TARGET_IN_WORLD_M = np.array([1.6, 0.0, 1.3])
+# The opening view: from high in the corner behind the robot, down the cell, so that the
+# thrower, the whole flight and the arm are all in it (tests/test_playback.py projects
+# them through Meshcat's default 75 deg camera).
+CAMERA_IN_WORLD_M = np.array([-0.7, -1.85, 3.8])
+CAMERA_TARGET_IN_WORLD_M = np.array([2.5, 0.3, 1.5])
+CAMERA_FIELD_OF_VIEW_DEG = 75.0  # Meshcat's default perspective camera, vertical
 
 
 def set_up_scene(meshcat: Meshcat, home_xy_m: np.ndarray) -> None:
@@ -108,8 +111,9 @@ def add_detections(meshcat: Meshcat, track: Track) -> None:
 
 
 def _css(colour: Rgba) -> str:
+    """The colour for a legend swatch: as drawn, but at least half opaque to be seen."""
     return (f"rgba({round(255 * colour.r())}, {round(255 * colour.g())}, "
-            f"{round(255 * colour.b())}, {colour.a():.2f})")
+            f"{round(255 * colour.b())}, {max(colour.a(), 0.5):.2f})")
 
 
 LEGEND = ((TRACE_COLOUR, "the toy's path (breadcrumbs as it flies)"),
@@ -132,7 +136,7 @@ def playback_page(html: str, record: dict) -> str:
     rows = "".join(f'<div><span style="display:inline-block;width:12px;height:12px;'
                    f'margin-right:6px;background:{_css(colour)}"></span>{text}</div>'
                    for colour, text in LEGEND)
-    legend = ('<div id="drake-catch-legend" style="position:fixed;left:8px;bottom:8px;'
+    legend = ('<div id="drake-catch-legend" style="position:fixed;left:8px;top:8px;'
               'z-index:10;padding:6px 8px;background:rgba(255,255,255,0.85);'
               'font:12px sans-serif;border-radius:4px">'
               f'<div style="font-weight:bold;margin-bottom:4px">{title}</div>{rows}</div>')

@@ -122,3 +122,40 @@ def test_a_simulated_page_is_titled_with_its_throw_and_has_a_legend(tmp_path):
     assert title in legend[:400]
     assert all(text in legend for _, text in LEGEND) and len(LEGEND) == 5
     assert html.index('id="drake-catch-legend"') < html.index('id="meshcat-pane"')
+
+
+def _in_view(point_W, aspect=16 / 10):
+    """Whether a world point is inside the opening view's frustum (pinhole, vertical fov)."""
+    from drake_catch.playback import (
+        CAMERA_FIELD_OF_VIEW_DEG,
+        CAMERA_IN_WORLD_M,
+        CAMERA_TARGET_IN_WORLD_M,
+    )
+    forward = CAMERA_TARGET_IN_WORLD_M - CAMERA_IN_WORLD_M
+    forward = forward / np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    d = np.asarray(point_W) - CAMERA_IN_WORLD_M
+    depth = d @ forward
+    half = np.tan(np.radians(CAMERA_FIELD_OF_VIEW_DEG) / 2)
+    return depth > 0 and abs(d @ up) / depth < half and abs(d @ right) / depth < half * aspect
+
+
+def test_the_opening_view_holds_the_thrower_the_flight_and_the_arm():
+    from drake_catch.frames import paper_to_world_point
+    from drake_catch.world.thrower import sample_throw
+
+    scenario = Scenario()
+    assert _in_view([0.0, 0.0, 0.75])  # the robot's base on its pedestal
+    assert _in_view(paper_to_world_point(np.array([0.0, 0.30, -0.4])))  # the basket's home
+    for seed in range(6):
+        distance = scenario.throw.distances_m[seed % 2]
+        throw = sample_throw(scenario.throw, distance, np.array(scenario.robot.home_xy_m),
+                             0.06, seed)
+        release = paper_to_world_point(throw.position_m)
+        assert _in_view(release) and _in_view(release + [0.0, 0.0, 0.7])  # hand and head
+        # The top of the lob: half-way in time, where the vertical speed is zero.
+        t_top = throw.velocity_m_s[1] / 9.81
+        top = throw.position_m + throw.velocity_m_s * t_top - [0.0, 0.5 * 9.81 * t_top**2, 0.0]
+        assert _in_view(paper_to_world_point(top))
