@@ -17,14 +17,13 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_catch.assets import MODELS_DIR
+from drake_catch.assets import MODELS_DIR as MODELS
 from drake_catch.learning.evaluation import predictor_metrics
 from drake_catch.learning.shards import load_split
 from drake_catch.learning.trajectory_data import KIND, dataset_summary, prefix_samples
 from drake_catch.networks.weights import load_weights
 from drake_catch.scenario import PredictorConfig
 
-MODELS = MODELS_DIR
 REPORTS = (Path(__file__).resolve().parents[1] / "examples" / "results"
            / "predictor_cross_evaluation")
 # Shipped weights made before 0.12.0 do not name their datasets; their model cards do.

@@ -196,7 +196,8 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     world = add_world(builder, scenario, arm.q_home,
                       with_render_scene=resolve_localizer(scenario) in LOCALIZERS)
     sensors = add_sensors(builder, world, scenario, writes_frames=frames_dir is not None)
-    track = add_perception(builder, sensors.outputs(), scenario, frames_dir)
+    sensor_outputs = sensors.outputs()
+    track = add_perception(builder, sensor_outputs, scenario, frames_dir)
     predictor = add_predictor(builder, world, track, scenario,
                               travel_time_model(scenario.controller))
     goal_port, controller_type = _goal_and_controller(builder, predictor, agent)
@@ -206,7 +207,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     judge = add_judge(builder, world, arm.plant, goal_port, scenario.judge,
                       scenario.simulation.time_step_s)
     if agent is not None:
-        add_agent_observation(builder, world, track, sensors.outputs().camera_frame, agent)
+        add_agent_observation(builder, world, track, sensor_outputs.camera_frame, agent)
     visualizer = None
     if meshcat is not None:
         visualizer = add_playback(builder, world, predictor.GetOutputPort("intercept"),

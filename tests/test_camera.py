@@ -12,7 +12,6 @@ from drake_catch.sensors.camera_model import (
     apply_motion_blur,
     blur_kernel,
     depth_noise_field,
-    depth_rms_m,
 )
 
 from sensor_rig import make_camera_rig
@@ -28,7 +27,7 @@ def _on_axis(rig, distance_m):
 def test_depth_rms_model_matches_the_d435_datasheet_table():
     config = DepthCameraConfig()
     for z, rms in DATASHEET_RMS_M.items():
-        assert float(depth_rms_m(np.array(z), config)) == pytest.approx(rms, abs=0.001)
+        assert float(config.depth_rms_m(np.array(z))) == pytest.approx(rms, abs=0.001)
 
 
 def test_depth_noise_has_the_rms_models_spread_at_each_depth():
@@ -36,7 +35,7 @@ def test_depth_noise_has_the_rms_models_spread_at_each_depth():
     depth = np.where(np.arange(480)[:, None] < 240, 2.0, 4.0) * np.ones((480, 640), np.float32)
     noise = depth_noise_field(np.random.default_rng(3), depth.astype(np.float32), config)
     for z in (2.0, 4.0):
-        sample, rms = noise[depth == z], float(depth_rms_m(np.array(z), config))
+        sample, rms = noise[depth == z], float(config.depth_rms_m(np.array(z)))
         # 153600 draws: the standard error of the spread is 0.2 %.
         assert np.std(sample) == pytest.approx(rms, rel=0.02)
         assert abs(np.mean(sample)) < 0.01 * rms
@@ -73,7 +72,7 @@ def test_colour_filter_error_within_twice_rms_plus_2cm(rig, distance_m):
         detection, _ = rig.detect(target, seed=seed)
         assert isinstance(detection, Detection)
         errors.append(math.dist(detection.position_m, target))
-    bound = 2 * float(depth_rms_m(np.array(distance_m), DepthCameraConfig())) + 0.02
+    bound = 2 * float(DepthCameraConfig().depth_rms_m(np.array(distance_m))) + 0.02
     assert np.median(errors) <= bound
 
 

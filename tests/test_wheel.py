@@ -35,7 +35,7 @@ def test_the_listed_packages_are_the_tree():
 def test_the_weights_in_git_stay_under_20_mb():
     weights = [p for p in (ROOT / "models").glob("*.pt") if not p.name.endswith(".checkpoint.pt")]
     assert len(weights) >= 19
-    assert sum(p.stat().st_size for p in weights) < 20e6  # 12.2 MB at 0.13.0
+    assert sum(p.stat().st_size for p in weights) < 20e6  # 12.5 MB at 0.13.0
 
 
 def test_the_models_package_has_the_project_version():

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from drake_catch.arguments import UsageError
-from drake_catch.registry import track_predictors
+from drake_catch.registry import LOCALIZERS, track_predictors
 from drake_catch.scenario import (
     MAX_DISTANCE_M,
     MIN_DISTANCE_M,
@@ -63,6 +63,11 @@ def scenario_from(path: Path | None) -> Scenario:
     return load_scenario(path) if path else Scenario()
 
 
+def _one_of(names: tuple[str, ...]) -> str:
+    """'a, b or c'."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
+
+
 def apply_pipeline_flags(scenario: Scenario, args) -> None:
     """--predictor and --localizer over the scenario, checked for consistency."""
     if args.predictor:
@@ -71,7 +76,7 @@ def apply_pipeline_flags(scenario: Scenario, args) -> None:
         scenario.perception.localizer = args.localizer
     if scenario.predictor.name in track_predictors() and resolve_localizer(scenario) == "none":
         raise UsageError(f"--predictor {scenario.predictor.name} needs a localiser: "
-                         "use --localizer colour, cnn or cnn_mask")
+                         f"use --localizer {_one_of(LOCALIZERS.names())}")
     if args.localizer_weights is not None:
         localizer = resolve_localizer(scenario)
         if localizer not in ("cnn", "cnn_mask"):

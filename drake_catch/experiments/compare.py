@@ -224,18 +224,18 @@ def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
     return found
 
 
-def _verify_and_reuse(args: CompareRequest, jobs, entries, manifest, journal: Journal) -> None:
+def _verify_and_reuse(request: CompareRequest, jobs, entries, manifest, journal: Journal) -> None:
     """Re-simulates a sample of each entry's reusable records; copies them if reproduced."""
     done = {record["job"] for record in journal.load()}
-    candidates = _candidates(jobs, entries, manifest, args.reuse, done)
-    samples = {label: found[:args.verify] for label, found in candidates.items()}
+    candidates = _candidates(jobs, entries, manifest, request.reuse, done)
+    samples = {label: found[:request.verify] for label, found in candidates.items()}
     sample_jobs = [job for found in samples.values() for job, _, _ in found]
     checked = {}
     if sample_jobs:
         try:
-            for record in run_jobs(sample_jobs, Journal(args.out / VERIFICATION),
-                                   workers=args.workers, ray_address=args.ray,
-                                   description="verify reused", progress=args.progress):
+            for record in run_jobs(sample_jobs, Journal(request.out / VERIFICATION),
+                                   workers=request.workers, ray_address=request.ray,
+                                   description="verify reused", progress=request.progress):
                 checked[record["job"]] = record
         except JournalError as error:
             raise UsageError(str(error)) from None
@@ -257,35 +257,36 @@ def _verify_and_reuse(args: CompareRequest, jobs, entries, manifest, journal: Jo
             journal.append({**stored, "job": job.key, "entry": label, "reused_from": source})
 
 
-def run_compare(args: CompareRequest) -> tuple[dict, list[dict]]:
+def run_compare(request: CompareRequest) -> tuple[dict, list[dict]]:
     """Checks the entries, claims the folder, reuses what it may, simulates the rest.
 
     Returns the report's summary and every record; UsageError for bad input.
     """
-    entries = [parse_entry(values) for values in args.entry]
+    entries = [parse_entry(values) for values in request.entry]
     labels = [entry.label for entry in entries]
     duplicated = sorted({label for label in labels if labels.count(label) > 1})
     if duplicated:
         raise UsageError(f"--entry {duplicated[0]}: the label is given twice")
     _check_same_throws(entries)
-    for folder in args.reuse:
+    for folder in request.reuse:
         if not (folder / RECORDS).is_file():
             raise UsageError(f"--reuse {folder}: no {RECORDS}; not an experiment folder")
-    check_writable_folder(args.out, "--out")
-    if args.ray is not None:
-        connect_ray(args.ray)
-    manifest = compare_manifest(entries, args.throws, args.first_seed, args.verify, args.reuse)
-    claim_for_this_command(args.out, manifest, args.first_seed)
+    check_writable_folder(request.out, "--out")
+    if request.ray is not None:
+        connect_ray(request.ray)
+    manifest = compare_manifest(entries, request.throws, request.first_seed, request.verify,
+                                request.reuse)
+    claim_for_this_command(request.out, manifest, request.first_seed)
     for entry in entries:  # weights or scenario errors stop the run before any throw
         build_cell(entry.scenario())
 
     jobs = plan_jobs(manifest)
-    journal = Journal(args.out / RECORDS)
+    journal = Journal(request.out / RECORDS)
     try:
-        if args.reuse:
-            _verify_and_reuse(args, jobs, entries, manifest, journal)
-        records = run_jobs(jobs, journal, workers=args.workers, ray_address=args.ray,
-                           description="compare", progress=args.progress)
+        if request.reuse:
+            _verify_and_reuse(request, jobs, entries, manifest, journal)
+        records = run_jobs(jobs, journal, workers=request.workers, ray_address=request.ray,
+                           description="compare", progress=request.progress)
     except JournalError as error:
         raise UsageError(str(error)) from None
-    return build_report(args.out), records
+    return build_report(request.out), records

@@ -14,10 +14,9 @@ import argparse
 import json
 from pathlib import Path
 
-from drake_catch.assets import MODELS_DIR, checkout_folder
+from drake_catch.assets import MODELS_DIR as MODELS
+from drake_catch.assets import checkout_folder
 from drake_catch.learning.localizer_comparison import markdown_table
-
-MODELS = MODELS_DIR
 
 
 def _comparison(name: str) -> Path:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -129,17 +130,46 @@ def up_frame(up) -> np.ndarray:
     return rotation
 
 
-def free_flight_mask(recording: Recording, search: FlightSearch):
-    """(clock, positions in the up_frame, free mask, |a|) on a uniform clock."""
+class Motion(NamedTuple):
+    """A recording on its uniform clock, in its own frame, filtered.
+
+    Its Savitzky-Golay velocity and acceleration are None when it is shorter than one
+    filter window.
+    """
+
+    clock_s: np.ndarray
+    dt_s: float
+    position_m: np.ndarray
+    seen: np.ndarray
+    window: int  # samples
+    velocity_m_s: np.ndarray | None
+    acceleration_m_s2: np.ndarray | None
+
+
+def smoothed_motion(recording: Recording, search: FlightSearch) -> Motion:
+    """The recording's motion, filtered over `search.window_s` (at least 5 samples)."""
     clock, dt, positions, seen = _uniform(recording, search)
-    p = positions @ up_frame(recording.up).T
     window = max(5, int(round(search.window_s / dt)) | 1)
     if len(clock) < window:
-        return clock, p, np.zeros(len(clock), bool), np.zeros(len(clock))
+        return Motion(clock, dt, positions, seen, window, None, None)
     from scipy.signal import savgol_filter  # 0.8 s to import: not on every CLI start
 
-    v = savgol_filter(p, window, 2, deriv=1, delta=dt, axis=0)
-    a = savgol_filter(p, window, 2, deriv=2, delta=dt, axis=0)
+    v = savgol_filter(positions, window, 2, deriv=1, delta=dt, axis=0)
+    a = savgol_filter(positions, window, 2, deriv=2, delta=dt, axis=0)
+    return Motion(clock, dt, positions, seen, window, v, a)
+
+
+def free_flight_mask(recording: Recording, search: FlightSearch):
+    """(clock, positions in the up_frame, free mask, |a|) on a uniform clock."""
+    motion = smoothed_motion(recording, search)
+    clock, dt, seen, window = motion.clock_s, motion.dt_s, motion.seen, motion.window
+    # A signed permutation: rotating the filtered motion is rotating before the filter.
+    rotation = up_frame(recording.up)
+    p = motion.position_m @ rotation.T
+    if motion.velocity_m_s is None:
+        return clock, p, np.zeros(len(clock), bool), np.zeros(len(clock))
+    v = motion.velocity_m_s @ rotation.T
+    a = motion.acceleration_m_s2 @ rotation.T
     speed = np.linalg.norm(v, axis=1)
     direction = v / np.maximum(speed, 1e-9)[:, None]
     beyond_gravity = a - np.array([0.0, -GRAVITY_M_S2, 0.0])
@@ -255,16 +285,12 @@ def estimate_up(recording: Recording, search: FlightSearch | None = None) -> Up 
     points down. It is taken if one axis carries at least 0.6 g of it.
     """
     search = search or FlightSearch()
-    clock, dt, positions, seen = _uniform(recording, search)
-    window = max(5, int(round(search.window_s / dt)) | 1)
-    if len(clock) < window:
+    motion = smoothed_motion(recording, search)
+    if motion.velocity_m_s is None:
         return None
-    from scipy.signal import savgol_filter  # 0.8 s to import: not on every CLI start
-
-    v = savgol_filter(positions, window, 2, deriv=1, delta=dt, axis=0)
-    a = savgol_filter(positions, window, 2, deriv=2, delta=dt, axis=0)
+    v, a = motion.velocity_m_s, motion.acceleration_m_s2
     magnitude = np.linalg.norm(a, axis=1)
-    fast = (seen & (np.linalg.norm(v, axis=1) >= search.min_speed_m_s)
+    fast = (motion.seen & (np.linalg.norm(v, axis=1) >= search.min_speed_m_s)
             & (magnitude >= 0.5 * GRAVITY_M_S2) & (magnitude <= 2.0 * GRAVITY_M_S2))
     if fast.sum() < 10:
         return None

@@ -75,10 +75,6 @@ def sphere_outside_view(p_C: np.ndarray, radius_m: float, config: DepthCameraCon
     return False
 
 
-def depth_rms_m(depth_m: np.ndarray, config: DepthCameraConfig) -> np.ndarray:
-    """The D435's RMS depth error at each depth (docs/sources.md)."""
-    return config.depth_rms_m(depth_m)
-
 
 def seed_opencv_rng(rng: np.random.Generator) -> None:
     """Seeds OpenCV's (per-thread) generator from rng, so cv2.randn is reproducible."""
@@ -91,7 +87,7 @@ def depth_noise_field(rng: np.random.Generator, depth_m: np.ndarray,
     noise = np.empty(depth_m.shape, np.float32)
     seed_opencv_rng(rng)
     cv2.randn(noise, 0.0, 1.0)
-    noise *= depth_rms_m(depth_m, config)
+    noise *= config.depth_rms_m(depth_m)
     return noise
 
 
