@@ -14,6 +14,7 @@ nav:
   - Getting started: getting-started.md
   - Architecture: architecture.md
   - Results: results.md
+  - Earlier results: earlier-results.md
   - Experiments: experiments.md
   - Beyond the paper: beyond-the-paper.md
   - Frames, throws and physics: physics.md
@@ -22,9 +23,11 @@ nav:
   - Models: models.md
   - Measured: measured.md
   - Scenario files: scenario-files.md
+  - Scenario reference: scenario-reference.md
   - Sources: sources.md
   - API: reference.md
   - Not yet: not-yet.md
+  - Changelog: changelog.md
 plugins:
   - search
   - mkdocstrings:

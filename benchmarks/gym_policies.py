@@ -1,6 +1,6 @@
 """Two policies in DrakeCatch-v0, and the environment's step rate.
 
-    python benchmarks/gym_policies.py [--throws 100] [--first-seed 100000]
+    python benchmarks/gym_policies.py [--throws 100] [--seed 100000]
 
 A random policy (a goal drawn uniformly from the action space at every step, seeded)
 and the "go to the EKF's estimate" policy (the goal is the scenario's EKF estimate from
@@ -23,7 +23,7 @@ from drake_catch.experiments.statistics import wilson_interval
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--throws", type=int, default=100)
-    parser.add_argument("--first-seed", type=int, default=100000)
+    parser.add_argument("--seed", type=int, default=100000, help="first throw's seed")
     args = parser.parse_args()
     env = gymnasium.make("DrakeCatch-v0", observation="track", action="goal")
     space = env.action_space
@@ -35,7 +35,7 @@ def main() -> None:
         return np.asarray(estimate) if estimate is not None else home
 
     policies = {"random goal": lambda info: space.sample(), "go to the EKF's estimate": follow_ekf}
-    seeds = range(args.first_seed, args.first_seed + args.throws)
+    seeds = range(args.seed, args.seed + args.throws)
     print(f"{args.throws} throws, seeds {seeds[0]}-{seeds[-1]}, track observation, goal action")
     for name, policy in policies.items():
         caught, steps, seconds = 0, 0, 0.0

@@ -38,7 +38,8 @@ def test_the_walk_finds_every_subcommand():
                            ("dataset", "localization"), ("dataset", "trajectories"),
                            ("train",), ("evaluate-localizers",), ("experiment", "catch-rate"),
                            ("experiment", "tof"), ("experiment", "sweep"),
-                           ("experiment", "compare"), ("experiment", "latency"), ("report",),
+                           ("experiment", "compare"), ("experiment", "latency"),
+                           ("experiment", "plan"), ("experiment", "playbacks"), ("report",),
                            ("evaluate-predictors",)}
 
 
@@ -57,7 +58,7 @@ OUT_COMMANDS = sorted(words for words, parser in LEAVES.items()
 
 
 def test_the_commands_that_write_take_out():
-    assert len(OUT_COMMANDS) == 13
+    assert len(OUT_COMMANDS) == 14
     assert ("simulate",) not in OUT_COMMANDS and ("report",) not in OUT_COMMANDS
 
 
@@ -71,3 +72,35 @@ def test_a_bad_out_gets_one_line_naming_it_and_exit_2(words, tmp_path, capsys):
     assert captured.out == ""
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and f"--out {BAD_OUT}" in lines[0], captured.err
+
+
+def _options(parser: argparse.ArgumentParser) -> set[str]:
+    return {option for action in parser._actions for option in action.option_strings}
+
+
+def test_one_name_per_meaning_for_seeds_and_throw_counts():
+    """`--seed` is the first seed wherever throws are drawn; `--throws` is always a total,
+    and the experiments' per-distance count has its own name."""
+    for words, parser in LEAVES.items():
+        options = _options(parser)
+        assert "--first-seed" not in options, words
+        if words[0] == "experiment" and words[1] not in ("plan", "playbacks"):
+            assert "--throws" not in options and "--throws-per-distance" in options, words
+            assert "--seed" in options, words
+
+
+@pytest.mark.parametrize("argv, hint", [
+    (["experiment", "tof", "--out", "/tmp/x", "--first-seed", "3"], "--first-seed is now --seed"),
+    (["experiment", "tof", "--out", "/tmp/x", "--throws", "3"],
+     "--throws is now --throws-per-distance"),
+])
+def test_an_old_option_name_gets_its_new_name(argv, hint, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and hint in err[0]
+
+
+def test_options_are_never_abbreviated(capsys):
+    """`--thr 2` must not silently mean --throws (or, in an experiment, another count)."""
+    assert main(["simulate", "--thr", "2"]) == 2
+    assert "unrecognized arguments: --thr" in capsys.readouterr().err

@@ -21,8 +21,8 @@ EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenari
 @pytest.fixture(scope="module")
 def catch_rate_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("catch_rate")
-    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws", "1",
-                     "--pipelines", "oracle", "colour+ekf", "--first-seed", "1000",
+    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws-per-distance", "1",
+                     "--pipelines", "oracle", "colour+ekf", "--seed", "1000",
                      "--workers", "2", "--playbacks", "1")
     assert result.returncode == 0, result.stderr
     return out, result
@@ -75,8 +75,8 @@ def test_report_rebuilds_the_same_summary_without_simulating(catch_rate_run):
 def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
     out, _ = catch_rate_run
     before = (out / "records.jsonl").read_bytes()
-    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws", "1",
-                     "--pipelines", "oracle", "colour+ekf", "--first-seed", "1000",
+    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws-per-distance", "1",
+                     "--pipelines", "oracle", "colour+ekf", "--seed", "1000",
                      "--playbacks", "0")
     assert result.returncode == 0, result.stderr
     assert (out / "records.jsonl").read_bytes() == before  # no throw appended
@@ -84,8 +84,8 @@ def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
 
 
 def test_tof_reports_the_papers_table(tmp_path):
-    result = run_cli("experiment", "tof", "--out", str(tmp_path), "--throws", "2",
-                     "--first-seed", "1000", "--playbacks", "0")
+    result = run_cli("experiment", "tof", "--out", str(tmp_path), "--throws-per-distance", "2",
+                     "--seed", "1000", "--playbacks", "0")
     assert result.returncode == 0, result.stderr
     rows = json.loads((tmp_path / "summary.json").read_text())["time_of_flight_s"]
     assert set(rows) == {"5.12", "6.70"}
@@ -99,8 +99,8 @@ def test_tof_reports_the_papers_table(tmp_path):
 
 def test_sweep_runs_each_value_and_plots(tmp_path):
     result = run_cli("experiment", "sweep", "--out", str(tmp_path), "--param", "latency_s",
-                     "--values", "0", "0.1", "--pipelines", "oracle", "--throws", "1",
-                     "--first-seed", "1000", "--playbacks", "0")
+                     "--values", "0", "0.1", "--pipelines", "oracle", "--throws-per-distance", "1",
+                     "--seed", "1000", "--playbacks", "0")
     assert result.returncode == 0, result.stderr
     records = Journal(tmp_path / "records.jsonl").load()
     assert sorted((r["value"], r["seed"]) for r in records) == [
@@ -111,8 +111,8 @@ def test_sweep_runs_each_value_and_plots(tmp_path):
 
 
 def test_latency_times_every_stage(tmp_path):
-    result = run_cli("experiment", "latency", "--out", str(tmp_path), "--throws", "1",
-                     "--pipelines", "oracle", "colour+ekf", "--first-seed", "1000")
+    result = run_cli("experiment", "latency", "--out", str(tmp_path), "--throws-per-distance", "1",
+                     "--pipelines", "oracle", "colour+ekf", "--seed", "1000")
     assert result.returncode == 0, result.stderr
     stages = json.loads((tmp_path / "summary.json").read_text())["stages"]
     assert {"chain", "predictor (ekf)", "radar filter",
@@ -124,7 +124,7 @@ def test_latency_times_every_stage(tmp_path):
 
 def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_path):
     args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
-            str(tmp_path), "--throws", "3", "--pipelines", "oracle", "--first-seed", "1000",
+            str(tmp_path), "--throws-per-distance", "3", "--pipelines", "oracle", "--seed", "1000",
             "--workers", "1", "--playbacks", "0"]
     process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                start_new_session=True)
@@ -156,8 +156,8 @@ def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_pa
      "--param latency_s: value 'fast', expected a number"),
     (["experiment", "sweep", "--out", "{out}", "--param", "camera.exposure_s", "--values",
       "-1"], "expected numbers >= 0"),
-    (["experiment", "catch-rate", "--out", "{out}", "--throws", "0"],
-     "--throws: expected a positive whole number, got 0"),
+    (["experiment", "catch-rate", "--out", "{out}", "--throws-per-distance", "0"],
+     "--throws-per-distance: expected a positive whole number, got 0"),
     (["experiment", "catch-rate", "--out", "{out}", "--ray", "127.0.0.1:9"],
      "--ray 127.0.0.1:9: no Ray cluster answers there"),
     (["experiment", "catch-rate", "--out", "{out}", "--ray", "nonsense"],
@@ -178,8 +178,8 @@ def test_a_folder_of_another_scenario_or_version_is_refused(catch_rate_run, tmp_
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
     scenario = tmp_path / "other.yaml"
     scenario.write_text("throw:\n  aim_x_std_m: 0.2\n")
-    base = ["experiment", "catch-rate", "--out", str(out), "--throws", "1", "--pipelines",
-            "oracle", "--first-seed", "1000"]
+    base = ["experiment", "catch-rate", "--out", str(out), "--throws-per-distance", "1",
+            "--pipelines", "oracle", "--seed", "1000"]
     result = run_cli(*base, "--scenario", str(scenario))
     assert_one_line_error(result, "holds results of another scenario")
     result = run_cli("experiment", "tof", "--out", str(out))

@@ -19,8 +19,8 @@ SAFETY_OFF = "judge:\n  robot_safety: false\n"
 def earlier_run(tmp_path_factory):
     """An earlier catch-rate run: the oracle on seeds 1000-1001, the default scenario."""
     out = tmp_path_factory.mktemp("earlier")
-    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws", "1",
-                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "2",
+    result = run_cli("experiment", "catch-rate", "--out", str(out), "--throws-per-distance", "1",
+                     "--pipelines", "oracle", "--seed", "1000", "--workers", "2",
                      "--playbacks", "0")
     assert result.returncode == 0, result.stderr
     return out
@@ -31,8 +31,8 @@ def compare(out, reuse, scenario_dir, *extra):
     safety_off.write_text(SAFETY_OFF)
     # One worker: the earlier run's two cover the process pool, and each worker costs a
     # Python start with drake and torch imported.
-    return run_cli("experiment", "compare", "--out", str(out), "--throws", "1",
-                   "--first-seed", "1000", "--workers", "1",
+    return run_cli("experiment", "compare", "--out", str(out), "--throws-per-distance", "1",
+                   "--seed", "1000", "--workers", "1",
                    "--entry", "oracle", "oracle", "default",
                    "--entry", "oracle, safety off", "oracle", str(safety_off),
                    "--reuse", str(reuse), "--verify", "1", *extra)
@@ -81,8 +81,8 @@ def test_a_later_comparison_reuses_an_earlier_comparisons_entries(earlier_run, t
     # Other labels, the same pipelines and scenarios: every record comes from `first`.
     safety_off = tmp_path / "safety_off.yaml"
     later = tmp_path / "later"
-    result = run_cli("experiment", "compare", "--out", str(later), "--throws", "1",
-                     "--first-seed", "1000", "--workers", "1",
+    result = run_cli("experiment", "compare", "--out", str(later), "--throws-per-distance", "1",
+                     "--seed", "1000", "--workers", "1",
                      "--entry", "plain", "oracle", "default",
                      "--entry", "no safety", "oracle", str(safety_off),
                      "--reuse", str(first), "--verify", "1")
@@ -110,8 +110,8 @@ def test_records_of_a_default_that_changed_since_are_not_reused(tmp_path):
     rigid = tmp_path / "rigid.yaml"
     rigid.write_text("robot:\n  basket_mount:\n    kind: rigid\n")
     old = tmp_path / "old"
-    result = run_cli("experiment", "catch-rate", "--out", str(old), "--throws", "1",
-                     "--pipelines", "oracle", "--first-seed", "1000", "--workers", "1",
+    result = run_cli("experiment", "catch-rate", "--out", str(old), "--throws-per-distance", "1",
+                     "--pipelines", "oracle", "--seed", "1000", "--workers", "1",
                      "--playbacks", "0", "--scenario", str(rigid))
     assert result.returncode == 0, result.stderr
     manifest = json.loads((old / "experiment.json").read_text())

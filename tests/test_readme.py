@@ -34,7 +34,7 @@ def test_the_headline_check_sees_a_changed_number():
 
 
 def test_the_paper_gets_its_own_interval():
-    table = headline_table(ROOT / "examples/results/all_pipelines_0.13")
+    table = headline_table(ROOT / "examples/results/all_pipelines")
     # 16 of 20 caught: Wilson 58-92 %.
     assert "| cnn+cnn | 196/400 (49 %) | 44-54 % | 80 % | 58-92 % |" in table
 

@@ -133,7 +133,7 @@ def test_a_predictor_from_an_entry_point_runs_in_an_experiments_workers(plugin, 
     out = tmp_path / "experiment"
     result = subprocess.run(
         [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out", str(out),
-         "--pipelines", "colour+two_point", "--throws", "1", "--first-seed", "0",
+         "--pipelines", "colour+two_point", "--throws-per-distance", "1", "--seed", "0",
          "--workers", "1", "--playbacks", "0"],
         cwd=tmp_path, env=environment, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr

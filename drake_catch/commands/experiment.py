@@ -11,17 +11,22 @@ import argparse
 import sys
 from pathlib import Path
 
-from drake_catch.arguments import UsageError, whole_number
+from drake_catch.arguments import UsageError, check_writable_folder, whole_number
+from drake_catch.assets import MODELS_DIR
 from drake_catch.commands.parsing import EXIT_THROW_ERRORS
 from drake_catch.experiments.compare import CompareRequest, run_compare
 from drake_catch.experiments.manifest import RECORDS
 from drake_catch.experiments.overrides import NAMED_PARAMETERS
 from drake_catch.experiments.pipelines import PIPELINES, check_pipeline
-from drake_catch.experiments.report import ReportError, build_report, print_summary
+from drake_catch.experiments.playbacks import rewrite_playbacks
+from drake_catch.experiments.report import PLAYBACKS, ReportError, build_report, print_summary
+from drake_catch.experiments.results_plan import list_plan, run_plan
 from drake_catch.experiments.runner import ExperimentRequest
 from drake_catch.experiments.runner import run_experiment as run_experiment_request
 from drake_catch.scenario import ScenarioError
 from drake_catch.seeds import HELD_OUT_START
+
+DEFAULT_PLAN = MODELS_DIR.parent / "examples" / "results" / "plan.yaml"
 
 
 def _pipeline(text: str) -> str:
@@ -39,11 +44,15 @@ def _add_common(parser, default_throws: int, pipelines: bool = True,
         "experiment folder: records, report, figures, playbacks (a re-run resumes)"))
     if one_scenario:
         parser.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    parser.add_argument("--throws", type=whole_number(1), default=default_throws, help=(
-        f"throws per pipeline and distance (default {default_throws})"))
-    parser.add_argument("--first-seed", type=whole_number(0), default=HELD_OUT_START, help=(
-        f"first seed; seed s throws from distance s mod 2 (default {HELD_OUT_START}, the "
-        "held-out block; tests and tuning keep below 10000)"))
+    parser.add_argument("--throws-per-distance", dest="throws", type=whole_number(1),
+                        default=default_throws, metavar="N", help=(
+                            f"throws per pipeline (and value or entry) at each distance "
+                            f"(default {default_throws})"))
+    parser.add_argument("--seed", dest="first_seed", type=whole_number(0), metavar="SEED",
+                        default=HELD_OUT_START, help=(
+                            f"first throw's seed; throws use SEED, SEED+1, ..., seed s from "
+                            f"distance s mod 2 (default {HELD_OUT_START}, the held-out block; "
+                            "tests and tuning keep below 10000)"))
     if pipelines:
         parser.add_argument("--pipelines", type=_pipeline, nargs="+",
                             default=list(default_pipelines), help=(
@@ -95,6 +104,22 @@ def add_commands(commands) -> None:
     latency = kinds.add_parser("latency", help=(
         "compute time per stage and for the whole chain, per pipeline, in one process"))
     _add_common(latency, 2, parallel=False)
+    plan = kinds.add_parser("plan", help=(
+        "re-make committed studies from the results plan into a new folder and compare "
+        "them with the committed results"))
+    plan.add_argument("--out", type=Path, help=(
+        "folder for the studies' new folders (one per study; a re-run resumes)"))
+    plan.add_argument("--plan", type=Path, default=DEFAULT_PLAN, help=(
+        "the results plan (default: examples/results/plan.yaml of this checkout)"))
+    plan.add_argument("--study", nargs="+", default=[], metavar="NAME", help=(
+        "the studies to run (default: every one; --list names them)"))
+    plan.add_argument("--list", action="store_true", help="list the plan's studies and stop")
+    playbacks = kinds.add_parser("playbacks", help=(
+        "re-simulate an experiment's playback pages from its records (HTML is not "
+        "committed)"))
+    playbacks.add_argument("folder", type=Path, help="the experiment folder")
+    playbacks.add_argument("--per-outcome", type=whole_number(1), help=(
+        "this many caught and as many missed throws (default: the run's --playbacks)"))
     report = commands.add_parser("report", help=(
         "rebuild an experiment's report from its records (no simulation)"))
     report.add_argument("folder", type=Path, help="the experiment folder")
@@ -120,6 +145,12 @@ def _compare_request(args) -> CompareRequest:
 
 def run_experiment(args) -> int:
     """`experiment KIND`: runs it, prints its summary; exit 1 if a throw raised."""
+    if args.experiment_kind == "plan":
+        return _run_plan(args)
+    if args.experiment_kind == "playbacks":
+        pages = rewrite_playbacks(args.folder, args.per_outcome)
+        print(f"{len(pages)} playback pages in {args.folder / PLAYBACKS}")
+        return 0
     if args.experiment_kind == "compare":
         summary, records = run_compare(_compare_request(args))
         kind, out = "catch-rate", args.out
@@ -137,6 +168,19 @@ def run_experiment(args) -> int:
               f"are in {out / RECORDS}", file=sys.stderr)
         return EXIT_THROW_ERRORS
     return 0
+
+
+def _run_plan(args) -> int:
+    """`experiment plan`: lists the studies, or runs the chosen ones into --out."""
+    if args.plan is None or not args.plan.is_file():
+        raise UsageError(f"--plan {args.plan}: no such file (a checkout has "
+                         "examples/results/plan.yaml; an installed wheel has none)")
+    if args.list:
+        return list_plan(args.plan)
+    if args.out is None:
+        raise UsageError("experiment plan: --out is needed (or --list)")
+    check_writable_folder(args.out, "--out")
+    return run_plan(args.plan, args.out, args.study, quiet=args.quiet)
 
 
 def _print_latency(summary: dict) -> None:

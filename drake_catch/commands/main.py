@@ -12,7 +12,7 @@ import sys
 
 from drake_catch import __version__
 from drake_catch.arguments import UsageError
-from drake_catch.commands import calibrate, experiment, identify_flight, learning, recorded
+from drake_catch.commands import calibrate, diagram, experiment, identify_flight, learning, recorded
 from drake_catch.commands import simulate as simulate_command
 from drake_catch.commands.parsing import EXIT_BAD_INPUT, MissingCommandError, Parser
 from drake_catch.networks.errors import WeightsError
@@ -31,6 +31,7 @@ def make_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     simulate_command.add_commands(commands)
+    diagram.add_command(commands)
     calibrate.add_command(commands)
     identify_flight.add_command(commands)
     learning.add_commands(commands)
@@ -61,7 +62,7 @@ def _global_flags(argv: list[str]) -> tuple[list[str], dict[str, bool]]:
 
 def _runners() -> dict:
     """Each subcommand's run function: the parsed options in, an exit code out."""
-    return {"simulate": simulate_command.run_simulate, "diagram": simulate_command.run_diagram,
+    return {"simulate": simulate_command.run_simulate, "diagram": diagram.run_diagram,
             "calibrate": calibrate.run_calibrate,
             "identify-flight": identify_flight.run_identify_flight,
             "dataset": learning.run_dataset, "train": learning.run_train,

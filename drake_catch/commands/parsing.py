@@ -34,9 +34,24 @@ class Parser(argparse.ArgumentParser):
     """argparse that reports errors in one line instead of usage plus error.
 
     A bare command (no subcommand) answers with its usage and the subcommands it has.
+    Options are never abbreviated (`--throws` must not silently mean another option), and
+    an option renamed in 0.14.0 gets its new name in the error.
     """
 
+    RENAMED = {"--first-seed": "--seed",
+               "--throws": "--throws-per-distance in experiment commands"}
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str) -> None:  # noqa: D102
+        if message.startswith("unrecognized arguments: "):
+            unknown = message.split(": ", 1)[1].split()
+            hints = [f"{old} is now {new}" for old, new in self.RENAMED.items()
+                     if old in unknown]
+            if hints:
+                message += f" ({'; '.join(hints)})"
         if message.startswith("the following arguments are required: ") and any(
                 isinstance(action, argparse._SubParsersAction) and action.dest in message
                 for action in self._actions):

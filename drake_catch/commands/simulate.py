@@ -1,10 +1,8 @@
-"""`drake-catch simulate` and `drake-catch diagram`: throws through the cell, and its picture."""
+"""`drake-catch simulate`: throws through the cell, judged, with playbacks on request."""
 
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 import sys
 from dataclasses import asdict
 from pathlib import Path
@@ -27,7 +25,7 @@ from drake_catch.scenario import resolve_localizer
 
 
 def add_commands(commands) -> None:
-    """Adds `simulate` and `diagram` to the CLI's sub-parsers."""
+    """Adds `simulate` to the CLI's sub-parsers."""
     simulate = commands.add_parser("simulate", help="simulate throws and judge the catches")
     simulate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
     simulate.add_argument("--distance", type=distance, help=(
@@ -58,15 +56,6 @@ def add_commands(commands) -> None:
         "write a self-contained Meshcat playback here; with several throws, one file "
         "per throw named <stem>_seed<N>.html"))
     simulate.add_argument("--json", action="store_true", help="print one JSON object")
-
-    diagram = commands.add_parser("diagram", help="write the diagram as Graphviz .dot and .svg")
-    diagram.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    diagram.add_argument("--predictor", choices=PREDICTORS.names(), help="as for simulate")
-    diagram.add_argument("--localizer", choices=localizer_choices(), help="as for simulate")
-    diagram.add_argument("--localizer-weights", type=Path, help="as for simulate")
-    diagram.add_argument("--predictor-weights", type=Path, help="as for simulate")
-    diagram.add_argument("--out", type=Path, default=Path("diagrams"),
-                         help="output folder (default diagrams/)")
 
 
 def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
@@ -161,23 +150,3 @@ def run_simulate(args) -> int:
         for path in html_paths:
             print(f"playback: {path}")
     return 0
-
-
-def run_diagram(args) -> int:
-    """`diagram`: the built cell as Graphviz .dot and .svg in the --out folder."""
-    scenario = scenario_from(args.scenario)
-    apply_pipeline_flags(scenario, args)
-    out = args.out
-    check_writable_folder(out, "--out")
-    dot = shutil.which("dot")
-    if dot is None:
-        raise UsageError("Graphviz 'dot' not found: install it (apt-get install graphviz)")
-    cell = build_cell(scenario)
-    dot_path = out / "catching_cell.dot"
-    svg_path = out / "catching_cell.svg"
-    dot_path.write_text(cell.diagram.GetGraphvizString(max_depth=1))
-    subprocess.run([dot, "-Tsvg", str(dot_path), "-o", str(svg_path)], check=True)
-    print(f"wrote {dot_path} and {svg_path}")
-    return 0
-
-

@@ -32,7 +32,7 @@ HOME_LIMIT_MARGIN_RAD = 0.3
 _CARTESIAN_LIMITS = ControllerConfig()
 # The agile search: random starts, and where around home the reach is judged: eight
 # points 20 cm away (X) and 18 cm (Y), about two standard deviations of the crossings
-# of the default thrower (examples/results/sensors_vs_oracle_0.4) [m].
+# of the default thrower (v0.13.0:examples/results/sensors_vs_oracle_0.4) [m].
 AGILE_RANDOM_STARTS = 40
 AGILE_TEST_OFFSETS_M = tuple(
     (round(0.20 * math.cos(a), 4), round(0.18 * math.sin(a), 4))

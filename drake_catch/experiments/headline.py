@@ -13,14 +13,17 @@ import re
 import sys
 from pathlib import Path
 
-from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
+from drake_catch.experiments.pipelines import (
+    PAPER_CATCH_RATE,
+    PAPER_CATCH_RATE_TEXT,
+    PAPER_THROWS,
+)
 from drake_catch.experiments.statistics import wilson_interval
 from drake_catch.files import write_text_atomically
 from drake_catch.scenario import scenario_from_text
 
 BLOCK = re.compile(r"(<!-- headline: (?P<folder>[^ ]+) -->\n)(?P<table>.*?)(<!-- /headline -->)",
                    re.S)
-PAPER_THROWS = 20  # the paper's real-cell trial per pipeline (section V.B)
 
 
 def _percent(low: float, high: float) -> str:

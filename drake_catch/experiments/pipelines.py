@@ -25,6 +25,7 @@ PIPELINES: dict[str, tuple[str, str]] = {
     "cnn_mask+ekf": ("cnn_mask", "ekf"),
 }
 # The paper's catch rates over 20 throws (section V.B; docs/sources.md), by our pipeline names.
+PAPER_THROWS = 20  # the paper's real-cell trial per pipeline (section V.B)
 PAPER_CATCH_RATE = {"cnn+cnn": 0.80, "colour+cnn": 0.75, "colour+ballistic": 0.50,
                     "cnn+ballistic": 0.50}
 PAPER_CATCH_RATE_TEXT = {"cnn+cnn": "80 %", "colour+cnn": "75 %",

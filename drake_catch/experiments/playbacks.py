@@ -10,30 +10,16 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from drake_catch.arguments import UsageError
 from drake_catch.cell import build_cell
 from drake_catch.experiments.jobs import ThrowJob
-from drake_catch.experiments.report import PLAYBACKS
+from drake_catch.experiments.playback_choice import (
+    choose_throws,
+    page_name,
+    playbacks_per_outcome,
+)
+from drake_catch.experiments.report import PLAYBACKS, ReportError, build_report, load_results
 from drake_catch.playback import playback_page, write_html_atomically
-
-
-def choose_throws(records: list[dict], pipelines: list[str], per_outcome: int) -> list[dict]:
-    """Up to `per_outcome` caught and as many missed throws, taking pipelines in turn."""
-    chosen = []
-    for caught in (True, False):
-        queues = [[r for r in records if r["pipeline"] == p and r.get("status") == "ok"
-                   and bool(r["caught"]) == caught] for p in pipelines]
-        taken = 0
-        while taken < per_outcome and any(queues):
-            for queue in queues:
-                if queue and taken < per_outcome:
-                    chosen.append(queue.pop(0))
-                    taken += 1
-    return chosen
-
-
-def page_name(record: dict, outcome: str) -> str:
-    swept = "" if record.get("param") is None else f"_{record['param']}={record['value']}"
-    return f"{record['pipeline']}_seed{record['seed']}{swept}_{outcome}.html"
 
 
 def write_playbacks(folder: Path, scenario_yaml: str, records: list[dict], pipelines: list[str],
@@ -43,7 +29,6 @@ def write_playbacks(folder: Path, scenario_yaml: str, records: list[dict], pipel
     if not chosen:
         return []
     from pydrake.geometry import Meshcat
-
 
     out = Path(folder) / PLAYBACKS
     out.mkdir(exist_ok=True)
@@ -63,4 +48,19 @@ def write_playbacks(folder: Path, scenario_yaml: str, records: list[dict], pipel
                        "miss_distance_m": result.outcome.miss_distance_m}
         write_html_atomically(playback_page(meshcat.StaticHtml(), page_record), path)
         pages.append(path)
+    return pages
+
+
+def rewrite_playbacks(folder: Path, per_outcome: int | None = None) -> list[Path]:
+    """`experiment playbacks DIR`: the run's pages again, from its records; then its report."""
+    try:
+        manifest, records, _ = load_results(Path(folder))
+    except ReportError as error:
+        raise UsageError(str(error)) from None
+    if manifest["kind"] in ("compare", "latency"):
+        raise UsageError(f"{folder}: a {manifest['kind']} experiment has no playbacks")
+    count = playbacks_per_outcome(manifest) if per_outcome is None else per_outcome
+    pages = write_playbacks(folder, manifest["scenario_yaml"], records,
+                            manifest["settings"]["pipelines"], count)
+    build_report(folder)
     return pages

@@ -6,15 +6,21 @@ scenario, seed block, version) and the figures as PNG, each file atomically.
 
 from __future__ import annotations
 
-import io
 import json
 from collections import Counter
 from pathlib import Path
 
+from drake_catch.experiments.figures import (
+    caption,
+    catch_rate_figure,
+    paper_point,
+    sweep_figure,
+)
 from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, read_manifest
 from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_CATCH_RATE_TEXT
 from drake_catch.experiments.plans import plan_jobs
+from drake_catch.experiments.playback_choice import planned_pages
 from drake_catch.experiments.statistics import (
     group,
     paired_comparisons,
@@ -62,71 +68,6 @@ def load_results(folder: Path) -> tuple[dict, list[dict], int]:
     jobs = plan_jobs(manifest)
     records = [stored[job.key] for job in jobs if job.key in stored]
     return manifest, records, len(jobs) - len(records)
-
-
-def _figure_bytes(figure) -> bytes:
-    import matplotlib.pyplot as plt
-    buffer = io.BytesIO()
-    figure.tight_layout()
-    figure.savefig(buffer, format="png", dpi=110)
-    plt.close(figure)
-    return buffer.getvalue()
-
-
-def _pyplot():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _catch_rate_figure(by_pipeline: dict[str, dict], by_distance: dict,
-                       paper_pipeline: dict[str, str]) -> bytes:
-    plt = _pyplot()
-    names = list(by_pipeline)
-    distances = sorted({d for _, d in by_distance})
-    figure, axes = plt.subplots(figsize=(max(6, 1.3 * len(names) + 2), 4.2))
-    width = 0.8 / (len(distances) + 1)
-    for i, distance in enumerate([None, *distances]):
-        rates, lows, highs = [], [], []
-        for name in names:
-            s = by_pipeline[name] if distance is None else by_distance[(name, distance)]
-            rates.append(100 * s["catch_rate"])
-            lows.append(100 * (s["catch_rate"] - s["catch_rate_95"][0]))
-            highs.append(100 * (s["catch_rate_95"][1] - s["catch_rate"]))
-        x = [j + (i - len(distances) / 2) * width for j in range(len(names))]
-        label = "both distances" if distance is None else f"{distance:.2f} m"
-        axes.bar(x, rates, width, yerr=[lows, highs], capsize=3, label=label,
-                 alpha=1.0 if distance is None else 0.55)
-    paper = [(j, 100 * PAPER_CATCH_RATE[paper_pipeline[n]]) for j, n in enumerate(names)
-             if paper_pipeline[n] in PAPER_CATCH_RATE]
-    if paper:
-        axes.scatter([p[0] for p in paper], [p[1] for p in paper], marker="D", color="black",
-                     zorder=5, label="paper (20 throws)")
-    axes.set_xticks(range(len(names)), names, rotation=20)
-    axes.set_ylabel("caught [%]  (bars: 95 % Wilson interval)")
-    axes.set_ylim(0, 105)
-    axes.legend(fontsize=8, loc="lower left")
-    axes.set_title("Catch rate per pipeline")
-    return _figure_bytes(figure)
-
-
-def _sweep_figure(param: str, rows: dict[tuple, dict]) -> bytes:
-    plt = _pyplot()
-    figure, axes = plt.subplots(figsize=(6.5, 4.2))
-    for name in dict.fromkeys(p for p, _ in rows):
-        points = sorted((v, s) for (p, v), s in rows.items() if p == name)
-        x = [v for v, _ in points]
-        y = [100 * s["catch_rate"] for _, s in points]
-        low = [100 * (s["catch_rate"] - s["catch_rate_95"][0]) for _, s in points]
-        high = [100 * (s["catch_rate_95"][1] - s["catch_rate"]) for _, s in points]
-        axes.errorbar(x, y, yerr=[low, high], marker="o", capsize=3, label=name)
-    axes.set_xlabel(param)
-    axes.set_ylabel("caught [%]  (95 % Wilson interval)")
-    axes.set_ylim(0, 105)
-    axes.legend(fontsize=8)
-    axes.set_title(f"Catch rate against {param}")
-    return _figure_bytes(figure)
 
 
 def _header(manifest: dict, records: list[dict], missing: int) -> list[str]:
@@ -251,7 +192,10 @@ def _catch_rate_sections(manifest, records, by: str = "pipeline",
                 f"{_cm(s['final_estimate_error_m']['p95'])} | {_pct(s['share_no_estimate'])} |"
                 f" {_pct(s['share_goal_after_crossing'])} |")
     lines += _safety_lines(manifest, group(records, by))
-    lines += ["", f"![catch rate per {by}](catch_rate.png)", "", "### Why the misses missed",
+    paper_shown = any(paper_point(paper_pipeline[n]) for n in by_name)
+    lines += ["", f"![catch rate per {by}](catch_rate.png)", "",
+              caption([s["throws"] for s in by_name.values()], paper_shown), "",
+              "### Why the misses missed",
               "", "First reason that applies, from each missed throw's record:", ""]
     for name in by_name:
         reasons = _miss_reasons([r for r in records if r[by] == name])
@@ -261,7 +205,7 @@ def _catch_rate_sections(manifest, records, by: str = "pipeline",
         lines.append(f"- **{name}**: {text}" + (f" (seeds {shown})" if seeds else ""))
     summary = {"pipelines": by_name,
                "per_distance": {f"{p}@{d:.2f}": s for (p, d), s in by_distance.items()}}
-    figure = _catch_rate_figure(by_name, by_distance, {n: paper_pipeline[n] for n in by_name})
+    figure = catch_rate_figure(by_name, by_distance, {n: paper_pipeline[n] for n in by_name}, by)
     return summary, lines, {"catch_rate.png": figure}
 
 
@@ -391,10 +335,12 @@ def _sweep_sections(manifest, records) -> tuple[dict, list[str], dict[str, bytes
             text = f"{name} does not reach the paper's {paper} within the swept values."
         lines += ["", text]
     figure = f"sweep_{param.replace('.', '_')}.png"
-    lines += ["", f"![catch rate against {param}]({figure})"]
+    lines += ["", f"![catch rate against {param}]({figure})", "",
+              caption([s["throws"] for s in rows.values()],
+                      any(paper_point(p) for p in pipelines))]
     summary = {"param": param, "paper_rate_reached_at": crossings,
                "rows": [{"pipeline": p, "value": v, **s} for (p, v), s in rows.items()]}
-    return summary, lines, {figure: _sweep_figure(param, rows)}
+    return summary, lines, {figure: sweep_figure(param, rows)}
 
 
 def crossing_values(points: list[tuple[float, float]], level: float) -> list[float]:
@@ -431,13 +377,19 @@ def build_report(folder: Path) -> dict:
     summary = {"kind": kind, "version": manifest["version"],
                "scenario_sha256": manifest["scenario_sha256"], "settings": manifest["settings"],
                "records": len(records), "missing": missing, **summary}
-    playbacks = sorted((folder / PLAYBACKS).glob("*.html")) if (folder / PLAYBACKS).is_dir() else []
     lines = [f"# {title}", "", *_header(manifest, records, missing), *body]
-    if playbacks:
-        lines += ["", "## Playbacks", "", "Re-simulated from their seeds (open in a browser):",
-                  ""] + [f"- [{p.stem}]({PLAYBACKS}/{p.name})" for p in playbacks]
+    pages = planned_pages(manifest, records) if kind != "compare" else []
+    if (folder / PLAYBACKS).is_dir():  # pages written since, e.g. by --per-outcome
+        pages += sorted(p.name for p in (folder / PLAYBACKS).glob("*.html") if p.name not in pages)
+    if pages:
+        lines += ["", "## Playbacks", "",
+                  "Meshcat recordings of these throws, re-simulated from their seeds. HTML is "
+                  "not committed: `drake-catch experiment playbacks DIR`, DIR this report's "
+                  "folder, writes them again.",
+                  ""] + [f"- [{Path(p).stem}]({PLAYBACKS}/{p})" for p in pages]
     scenario = scenario_from_text(manifest["scenario_yaml"])
-    lines += ["", "## Made by", "", f"`drake-catch {manifest.get('command', '')}`".rstrip()]
+    lines += ["", "## Made by", "", f"drake-catch {manifest['version']}'s command line, as run:",
+              "", f"`drake-catch {manifest.get('command', '')}`".rstrip()]
     if kind != "compare":  # a comparison lists its entries' scenarios above
         lines += ["", f"Scenario (seed {scenario.seed} unused: each throw has its own), "
                   "the defaults with the file's values over them:", "", "```yaml",

@@ -77,7 +77,8 @@ def run_experiment(request: ExperimentRequest) -> tuple[dict, list[dict]]:
     check_writable_folder(request.out, "--out")
     manifest = new_manifest(
         kind, scenario_yaml, scenario_sha256(scenario), param=param, pipelines=pipelines,
-        throws=request.throws, first_seed=request.first_seed, values=values)
+        throws=request.throws, first_seed=request.first_seed, values=values,
+        playbacks=request.playbacks)
     claim_for_this_command(request.out, manifest, request.first_seed)
     _validate_cells(scenario_yaml, pipelines, param, values)
     if kind == "latency":

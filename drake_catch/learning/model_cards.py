@@ -583,7 +583,7 @@ TRACKS_PREDICTORS = {
         " segmenter (`cnn_mask_localizer_tennis_ball.pt`) produces in the loop: the Piglet-trained"
         " predictor does not carry over to the ball's lower drag (k = 0.020 against Piglet's"
         " 0.060 1/m; colour + CNN caught 27 of 100 held-out tennis balls in the padded cup,"
-        " `examples/results/tennis_ball_padded_0.14`). With the segmenter it makes the paper's"
+        " `examples/results/tennis_ball_cnn`). With the segmenter it makes the paper's"
         " two-network pipeline for the tennis ball. Select it with `predictor.cnn_weights:"
         " models/cnn_predictor_tennis_ball.pt`"
         " (`examples/scenarios/tennis_ball_padded_cnn.yaml`)."),

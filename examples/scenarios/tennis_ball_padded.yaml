@@ -1,5 +1,5 @@
 # The tennis ball caught in the padded cup (drake_catch/world/foam_pad.py): the bare cup
-# returns it at 0.62 of its impact speed and most balls bounce out (objects_0.13). As
+# returns it at 0.62 of its impact speed and most balls bounce out (objects). As
 # tennis_ball.yaml (its drag, colour range, surface offset and the segmenter trained on
 # tennis-ball frames), in padded_basket.yaml's cup: its bottom lined by a 6 cm
 # memory-foam pad, a stronger preload for the pad's 68 g, and a stiffer rail damper.

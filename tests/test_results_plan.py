@@ -1,0 +1,141 @@
+"""The results plan and the committed studies: one folder per study, versions that agree,
+steps that parse, and a plan run that compares what it made with what is committed."""
+
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+from packaging.version import Version
+
+from drake_catch import __version__
+from drake_catch.commands import main
+from drake_catch.commands.main import make_parser
+from drake_catch.experiments.playback_choice import planned_pages
+from drake_catch.experiments.report import load_results
+from drake_catch.experiments.results_plan import differences, load_plan, refreshed
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "examples" / "results"
+PLAN = RESULTS / "plan.yaml"
+STUDIES = load_plan(PLAN).studies
+
+
+def _manifest(name: str) -> dict | None:
+    path = RESULTS / name / "experiment.json"
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def test_every_folder_is_one_study_of_the_plan_and_every_study_has_its_folder():
+    folders = {p.name for p in RESULTS.iterdir() if p.is_dir()}
+    assert folders == {study.name for study in STUDIES}
+
+
+def test_no_folder_name_carries_a_version():
+    assert not [s.name for s in STUDIES if re.search(r"_\d+\.\d+$", s.name)]
+
+
+@pytest.mark.parametrize("study", [s for s in STUDIES if _manifest(s.name)], ids=lambda s: s.name)
+def test_the_plan_the_records_and_the_package_agree_on_the_version(study):
+    manifest = _manifest(study.name)
+    assert study.made_with == manifest["version"]
+    summary = RESULTS / study.name / "summary.json"
+    if summary.exists():
+        assert json.loads(summary.read_text())["version"] == manifest["version"]
+    assert Version(manifest["version"]) <= Version(__version__)
+
+
+@pytest.mark.parametrize("study", STUDIES, ids=lambda s: s.name)
+def test_every_step_parses_and_names_files_that_exist(study):
+    for step in study.steps:
+        words = [w.replace("{out}", "/tmp/out").replace("{work}", "/tmp/work") for w in step.run]
+        if words[0] == "python":
+            assert (RESULTS / words[1]).resolve().is_file(), words[1]
+            continue
+        make_parser().parse_args(words)  # exits on an option the CLI does not have
+        for word in words:
+            if word.endswith(".yaml"):
+                assert (RESULTS / word).resolve().is_file(), word
+
+
+def test_the_results_page_lists_the_plan_as_it_is():
+    text = (ROOT / "docs" / "results.md").read_text()
+    assert "<!-- studies: examples/results/plan.yaml -->" in text
+    assert refreshed(text, ROOT) == text, "run python -m drake_catch.experiments.results_plan"
+
+
+@pytest.mark.parametrize("study", [s for s in STUDIES if (RESULTS / s.name / "report.md").exists()
+                                   and _manifest(s.name)["kind"] not in ("compare", "latency")],
+                         ids=lambda s: s.name)
+def test_a_report_links_only_pages_that_experiment_playbacks_writes(study):
+    """HTML is not committed: every playback link is a page the command re-makes."""
+    folder = RESULTS / study.name
+    report = (folder / "report.md").read_text()
+    linked = re.findall(r"\]\(playbacks/([^)]+)\)", report)
+    manifest, records, _ = load_results(folder)  # in plan order, as the runner chose them
+    assert set(linked) == set(planned_pages(manifest, records))
+    if linked:
+        assert "drake-catch experiment playbacks DIR" in report
+
+
+def test_differences_compare_counts_exactly_and_floats_closely():
+    committed = {"version": "0.1.0", "rows": [{"caught": 5, "p50": 0.1234567}]}
+    close = {"version": "9", "rows": [{"caught": 5, "p50": 0.12345671}]}
+    assert differences(committed, close) == []
+    found = differences(committed, {"version": "9", "rows": [{"caught": 6, "p50": 0.1234567}]})
+    assert found == ["rows[0].caught: committed 5, now 6"]
+    assert differences({"a": 1}, {"b": 1}) == ["a: only in the committed one",
+                                               "b: only in the new one"]
+
+
+TINY_PLAN = """studies:
+  - name: tiny_tof
+    question: Two oracle throws
+    made_with: {version}
+    steps:
+      - run: [experiment, tof, --out, "{{out}}", --throws-per-distance, "1", --seed, "1000",
+              --playbacks, "0", --workers, "1"]
+"""
+
+
+def test_a_plan_run_remakes_a_study_and_says_whether_it_matches(tmp_path, capsys):
+    committed = tmp_path / "committed"
+    committed.mkdir()
+    plan = committed / "plan.yaml"
+    plan.write_text(TINY_PLAN.format(version=__version__))
+    new = tmp_path / "new"
+    assert main(["experiment", "plan", "--plan", str(plan), "--out", str(new), "-q"]) == 0
+    assert "tiny_tof: no summary.json to compare" in capsys.readouterr().out
+    shutil.copytree(new / "tiny_tof", committed / "tiny_tof")
+    # The same run again (it resumes: nothing left to simulate) matches its copy.
+    assert main(["experiment", "plan", "--plan", str(plan), "--out", str(new), "-q"]) == 0
+    assert "tiny_tof: the same as the committed result" in capsys.readouterr().out
+    summary = committed / "tiny_tof" / "summary.json"
+    data = json.loads(summary.read_text())
+    data["records"] += 1
+    summary.write_text(json.dumps(data))
+    assert main(["experiment", "plan", "--plan", str(plan), "--out", str(new), "-q"]) == 1
+    out = capsys.readouterr().out
+    assert "made by this version: it should have matched" in out and "records" in out
+    # A study made by an older version may differ: said, not failed.
+    plan.write_text(TINY_PLAN.format(version="0.1.0"))
+    assert main(["experiment", "plan", "--plan", str(plan), "--out", str(new), "-q"]) == 0
+    assert "not expected to match" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["experiment", "plan", "--out", "{tmp}", "--study", "nope"], "--study nope: not in"),
+    (["experiment", "plan", "--plan", "{tmp}/none.yaml", "--list"], "no such file"),
+    (["experiment", "plan", "--study", "tof"], "--out is needed"),
+    (["experiment", "plan", "--plan", "{bad}", "--list"], "study name 'a' is empty or repeated"),
+    (["experiment", "playbacks", "{tmp}"], "no experiment.json"),
+])
+def test_bad_plan_input_gets_one_line_and_exit_2(argv, fragment, tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("studies:\n  - {name: a, steps: [{run: [report, x]}]}\n"
+                   "  - {name: a, steps: [{run: [report, x]}]}\n")
+    argv = [a.format(tmp=tmp_path, bad=bad) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0], err
