@@ -25,7 +25,6 @@ def _leaves(parser: argparse.ArgumentParser, path: tuple[str, ...] = ()):
 LEAVES = dict(_leaves(make_parser()))
 # What each command needs besides --out to get as far as checking it.
 REQUIRED = {
-    ("train",): ["localizer", "--data", "/tmp"],
     ("experiment", "sweep"): ["--param", "latency_s", "--values", "0.1"],
     ("experiment", "compare"): ["--entry", "a", "oracle", "default"],
     ("evaluate-predictors",): ["{recording}"],
@@ -58,8 +57,27 @@ OUT_COMMANDS = sorted(words for words, parser in LEAVES.items()
 
 
 def test_the_commands_that_write_take_out():
-    assert len(OUT_COMMANDS) == 14
+    assert len(OUT_COMMANDS) == 13
     assert ("simulate",) not in OUT_COMMANDS and ("report",) not in OUT_COMMANDS
+    assert ("train",) not in OUT_COMMANDS  # it writes a weights file: --weights
+
+
+# The commands whose --out is the one file they write; every other --out is a folder.
+ONE_FILE_OUT = {("calibrate",), ("identify-flight",)}
+
+
+@pytest.mark.parametrize("words", OUT_COMMANDS, ids=" ".join)
+def test_out_is_a_folder_wherever_a_command_writes_several_files(words, tmp_path, capsys):
+    """Given an existing file, a folder-writing command says so; a one-file command
+    writes its YAML there (and refuses a folder instead)."""
+    existing = tmp_path / "existing.txt"
+    existing.write_text("")
+    extra = [a.format(recording=existing) for a in REQUIRED.get(words, [])]
+    target = existing if words not in ONE_FILE_OUT else tmp_path
+    assert main([*words, *extra, "--out", str(target)]) == 2
+    error = capsys.readouterr().err
+    expected = "expected a folder" if words not in ONE_FILE_OUT else "expected a file path"
+    assert expected in error, error
 
 
 @pytest.mark.parametrize("words", OUT_COMMANDS, ids=" ".join)

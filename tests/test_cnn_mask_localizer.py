@@ -140,7 +140,7 @@ def test_a_dataset_without_masks_is_refused_by_name(plain_frames, tmp_path, caps
     for name, entry in manifest["shards"].items():
         entry["sha256"] = sha256(old / name)
     (old / "manifest.json").write_text(json.dumps(manifest))
-    code = main(["train", "segmenter", "--data", str(old), "--out", str(tmp_path / "s.pt"),
+    code = main(["train", "segmenter", "--data", str(old), "--weights", str(tmp_path / "s.pt"),
                  "--epochs", "1", "--quiet"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and "carry no Piglet mask" in error and len(error.splitlines()) == 1
@@ -148,15 +148,14 @@ def test_a_dataset_without_masks_is_refused_by_name(plain_frames, tmp_path, caps
 
 def test_evaluate_localizers_writes_its_report_and_refuses_a_long_exposure(tmp_path, capsys):
     out = tmp_path / "comparison.json"
-    assert main(["evaluate-localizers", "--out", str(out), "--samples", "4", "--seed", "3",
-                 "--exposures-ms", "0", "20", "--quiet"]) == 0
+    assert main(["evaluate-localizers", "--out", str(tmp_path), "--name", "comparison",
+                 "--samples", "4", "--seed", "3", "--exposures-ms", "0", "20", "--quiet"]) == 0
     report = json.loads(out.read_text())
     assert [r["exposure_s"] for r in report["results"]] == [0.0, 0.02]
     assert set(report["results"][0]["localizers"]) == {"colour", "cnn", "cnn_mask"}
     assert report["results"][0]["median_blur_px"] == 0.0
     assert "| cnn_mask |" in out.with_suffix(".md").read_text()
     capsys.readouterr()
-    code = main(["evaluate-localizers", "--out", str(tmp_path / "x.json"),
-                 "--exposures-ms", "40"])
+    code = main(["evaluate-localizers", "--out", str(tmp_path), "--exposures-ms", "40"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and "--exposures-ms 40: expected less than the frame period" in error

@@ -119,13 +119,13 @@ def test_training_refuses_an_altered_dataset(session_tracks, tmp_path, capsys):
         (broken / path.name).write_bytes(path.read_bytes())
     shard = broken / "validation-00000.npz"
     shard.write_bytes(shard.read_bytes()[:-10])
-    code = main(["train", "predictor", "--data", str(broken), "--out", str(tmp_path / "p.pt"),
+    code = main(["train", "predictor", "--data", str(broken), "--weights", str(tmp_path / "p.pt"),
                  "--epochs", "1", "--quiet"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and len(error.splitlines()) == 1
     assert "validation-00000.npz: checksum differs" in error
     assert not (tmp_path / "p.pt").exists()
-    code = main(["train", "localizer", "--data", str(session_tracks), "--out",
+    code = main(["train", "localizer", "--data", str(session_tracks), "--weights",
                  str(tmp_path / "l.pt"), "--quiet"])
     assert code == 2
     assert "a trajectories dataset, expected a localization dataset" in capsys.readouterr().err
@@ -176,11 +176,11 @@ def test_the_predictor_trains_on_several_datasets_together(session_tracks, noisy
     again = train_network("predictor", [session_tracks, noisy_tracks], out, _options(epochs=2))
     assert again["history"]["validation_loss"][:1] == both["history"]["validation_loss"]
     code = main(["train", "predictor", "--data", str(session_tracks), str(session_tracks),
-                 "--out", str(tmp_path / "twice.pt"), "--epochs", "1", "--quiet"])
+                 "--weights", str(tmp_path / "twice.pt"), "--epochs", "1", "--quiet"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and len(error.splitlines()) == 1 and "is given twice" in error
     code = main(["train", "localizer", "--data", str(session_tracks), str(noisy_tracks),
-                 "--out", str(tmp_path / "l.pt"), "--quiet"])
+                 "--weights", str(tmp_path / "l.pt"), "--quiet"])
     error = capsys.readouterr().err.strip()
     assert code == 2 and len(error.splitlines()) == 1
     assert "the localizer trains on one dataset folder, got 2" in error

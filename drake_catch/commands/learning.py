@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 from pathlib import Path
 
 from drake_catch.arguments import (
     UsageError,
-    check_writable_file,
     check_writable_folder,
     finite_number,
     whole_number,
@@ -101,9 +101,9 @@ def add_commands(commands) -> None:
     train.add_argument("--data", type=Path, nargs="+", required=True, help=(
         "dataset folder; the predictor takes several trajectory datasets and trains on "
         "their splits together (tracks of different localisers, say)"))
-    train.add_argument("--out", type=Path, required=True, help=(
-        "weights file to write; <out>.json (test metrics), <out>.png (learning curve) "
-        "and <out>.checkpoint.pt (for resuming) go beside it"))
+    train.add_argument("--weights", type=Path, required=True, help=(
+        "the weights file to write (models/NAME.pt); NAME.json (test metrics), NAME.png "
+        "(learning curve) and NAME.checkpoint.pt (for resuming) go beside it"))
     train.add_argument("--epochs", type=_positive(int), default=200,
                        help="epochs (default 200, the paper's)")
     train.add_argument("--batch-size", type=_positive(int), help=(
@@ -139,7 +139,9 @@ def add_evaluate_localizers_command(commands) -> None:
         "camera localisers side by side on freshly rendered frames, optionally over a sweep "
         "of the colour exposure (motion blur)"))
     evaluate.add_argument("--out", type=Path, required=True, help=(
-        "report to write (JSON); the Markdown table goes beside it (.md)"))
+        "folder for the report: NAME.json and NAME.md (the table)"))
+    evaluate.add_argument("--name", default="localizer_comparison", help=(
+        "the report's file name without suffix (default localizer_comparison)"))
     evaluate.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
     evaluate.add_argument("--localizers", nargs="+", choices=LOCALIZERS.names(),
                           default=list(LOCALIZERS.names()), help="localisers (default: all)")
@@ -158,7 +160,10 @@ def add_evaluate_localizers_command(commands) -> None:
 
 def run_evaluate_localizers(args) -> int:
     scenario = scenario_from(args.scenario)
-    check_writable_file(args.out, "--out")
+    check_writable_folder(args.out, "--out")
+    if not re.fullmatch(r"[\w.-]+", args.name):
+        raise UsageError(f"--name {args.name!r}: expected a file name (letters, digits, "
+                         "_ . -)")
     frame_ms = 1000.0 / scenario.camera.fps
     for value in args.exposures_ms or []:
         if value >= frame_ms:
@@ -169,7 +174,7 @@ def run_evaluate_localizers(args) -> int:
         environments=args.environments, strong_blur_px=args.strong_blur_px,
         exposures_s=[v / 1000.0 for v in args.exposures_ms] if args.exposures_ms else None)
     report = compare_localizers(scenario, config, show_progress=not args.quiet)
-    write_report(report, args.out)
+    write_report(report, args.out / f"{args.name}.json")
     print(markdown_table(report), end="")
     return 0
 
@@ -207,11 +212,11 @@ def run_dataset(args) -> int:
 def run_train(args) -> int:
     from drake_catch.learning.training import TrainingOptions, train_network  # torch
 
-    if args.out.exists() and args.out.is_dir():
-        raise UsageError(f"--out {args.out}: is a folder, expected a weights file path")
-    parent = args.out.parent if str(args.out.parent) else Path(".")
+    if args.weights.exists() and args.weights.is_dir():
+        raise UsageError(f"--weights {args.weights}: is a folder, expected a weights file path")
+    parent = args.weights.parent if str(args.weights.parent) else Path(".")
     if not parent.is_dir():
-        raise UsageError(f"--out {args.out}: folder {parent} does not exist")
+        raise UsageError(f"--weights {args.weights}: folder {parent} does not exist")
     options = TrainingOptions(epochs=args.epochs, batch_size=args.batch_size,
                               learning_rate=args.learning_rate, seed=args.seed,
                               patience=args.patience, time_limit_min=args.time_limit_min,
@@ -221,7 +226,7 @@ def run_train(args) -> int:
                               normalise_inputs=args.normalise_inputs,
                               augment=args.augment)
     try:
-        report = train_network(args.network, args.data, args.out, options)
+        report = train_network(args.network, args.data, args.weights, options)
     except DatasetError as error:
         raise UsageError(str(error)) from None
     print(json.dumps(report["summary"]))

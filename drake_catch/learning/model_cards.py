@@ -54,7 +54,7 @@ def _training_lines(summary: dict) -> list[str]:
 def _predictor_command(summary: dict, weights: str, folders: int = 1) -> str:
     """The `train predictor` command that the summary's options spell (defaults left out)."""
     data = " ".join(["DIR"] if folders == 1 else [f"DIR{i + 1}" for i in range(folders)])
-    words = ["drake-catch train predictor --data", data, f"--out models/{weights}",
+    words = ["drake-catch train predictor --data", data, f"--weights models/{weights}",
              f"--threads {summary['threads']}"]
     if summary.get("window", 10) != 10:
         words.append(f"--window {summary['window']}")
@@ -98,7 +98,7 @@ def localizer_card(report: dict, fresh: dict | None) -> str:
         "",
         "## Training",
         "",
-        "`drake-catch train localizer --data DIR --out models/cnn_localizer.pt --augment"
+        "`drake-catch train localizer --data DIR --weights models/cnn_localizer.pt --augment"
         f" --learning-rate {s['learning_rate']:g} --threads 2 --time-limit-min"
         f" {s['time_limit_min']:g} --patience {s['patience']}`"
         " (one command, resumable: a re-run continues from its checkpoint)",
@@ -313,7 +313,7 @@ def segmenter_card(report: dict, comparisons: list[dict],
         "",
         "## Training",
         "",
-        f"`drake-catch train segmenter --data DIR --out models/{weights} --threads 2"
+        f"`drake-catch train segmenter --data DIR --weights models/{weights} --threads 2"
         f" --learning-rate 1e-3 --epochs 80 --patience 12 --time-limit-min"
         f" {s.get('time_limit_min') or 40:g}`",
         "",
@@ -450,7 +450,7 @@ def object_localizer_card(report: dict, weights: str) -> str:
         "",
         "## Training",
         "",
-        f"`drake-catch train localizer --data DIR --out models/{weights} --augment"
+        f"`drake-catch train localizer --data DIR --weights models/{weights} --augment"
         f" --learning-rate {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
         f" {FIRST_TIME_LIMIT_MIN.get(weights, s['time_limit_min']):g} --patience"
         f" {s['patience']} --init-from models/cnn_localizer.pt`",

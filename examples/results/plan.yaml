@@ -257,29 +257,29 @@ studies:
   - name: localizer_comparison
     question: "The localisers on fresh frames: motion blur, lab conditions, each object"
     steps:
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison.json",
+      - run: [evaluate-localizers, --out, "{out}",
               --samples, "300", --seed, "31", --exposures-ms, "0", "10", "20", "30"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_lab_conditions.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_lab_conditions,
               --samples, "300", --seed, "31", --environments, "64"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_tennis_ball.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_tennis_ball,
               --scenario, ../scenarios/tennis_ball_padded_cnn_localizer.yaml,
               --localizers, colour, cnn, cnn_mask, --samples, "200",
               --seed, "31"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_tennis_ball_piglet_networks.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_tennis_ball_piglet_networks,
               --scenario, ../scenarios/tennis_ball_piglet_networks.yaml,
               --localizers, cnn_mask, cnn, --samples, "200", --seed, "31"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_foam_ball.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_foam_ball,
               --scenario, ../scenarios/foam_ball_cnn_localizer.yaml,
               --localizers, colour, cnn, cnn_mask, --samples, "200",
               --seed, "31"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_foam_ball_piglet_networks.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_foam_ball_piglet_networks,
               --scenario, ../scenarios/foam_ball_piglet_networks.yaml,
               --localizers, cnn_mask, cnn, --samples, "200", --seed, "31"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_bottle.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_bottle,
               --scenario, ../scenarios/bottle_padded_cnn_localizer.yaml,
               --localizers, colour, cnn, cnn_mask, --samples, "200",
               --seed, "31"]
-      - run: [evaluate-localizers, --out, "{out}/localizer_comparison_bottle_piglet_networks.json",
+      - run: [evaluate-localizers, --out, "{out}", --name, localizer_comparison_bottle_piglet_networks,
               --scenario, ../scenarios/bottle_piglet_networks.yaml,
               --localizers, colour, cnn, cnn_mask, --samples, "200",
               --seed, "31"]
