@@ -139,3 +139,15 @@ def test_bad_plan_input_gets_one_line_and_exit_2(argv, fragment, tmp_path, capsy
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and fragment in err[0], err
+
+
+def test_playbacks_are_written_again_from_the_records_and_listed(tmp_path, capsys):
+    folder = tmp_path / "tof"
+    assert main(["experiment", "tof", "--out", str(folder), "--throws-per-distance", "1",
+                 "--seed", "1000", "--playbacks", "0", "--workers", "1", "-q"]) == 0
+    assert "## Playbacks" not in (folder / "report.md").read_text()  # none played back
+    assert main(["experiment", "playbacks", str(folder), "--per-outcome", "1"]) == 0
+    pages = sorted(p.name for p in (folder / "playbacks").glob("*.html"))
+    assert len(pages) == 1 and pages[0].startswith("oracle_seed1000_")  # the first caught
+    report = (folder / "report.md").read_text()
+    assert f"(playbacks/{pages[0]})" in report and "experiment playbacks DIR" in report
