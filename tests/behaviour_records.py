@@ -3,8 +3,11 @@
 Each case names a scenario file (relative to the checkout, or "" for the defaults), the
 pipeline flags the CLI would apply, and one seed of the tuning block. `python
 tests/behaviour_records.py` simulates them and writes tests/data/behaviour_records.json;
-tests/test_behaviour_records.py simulates them again and compares every field.
-Recorded before the layering of issue 30 moved any code (drake-catch 0.13.0, 183748c).
+tests/test_behaviour_records.py simulates them again and compares every field. The
+first eight were recorded before the layering of issue 30 moved any code (drake-catch
+0.13.0, 183748c); the last four (issue 32: one throw of every pipeline in the fast suite)
+after issue 31. The script records only the cases the file lacks; `--all` records every
+case again.
 """
 
 from __future__ import annotations
@@ -38,6 +41,10 @@ CASES = (
     Case("identified_flight_ekf", "examples/scenarios/identified_flight.yaml", "colour", "ekf",
          2),
     Case("foam_ball_colour_ekf", "examples/scenarios/foam_ball.yaml", "colour", "ekf", 0),
+    Case("colour_cnn", "", "colour", "cnn", 2),
+    Case("cnn_ballistic", "", "cnn", "ballistic", 3),
+    Case("cnn_mask_ekf", "", "cnn_mask", "ekf", 0),
+    Case("cnn_mask_cnn", "", "cnn_mask", "cnn", 1),
 )
 
 
@@ -66,12 +73,17 @@ def simulate_case(case: Case) -> dict:
     return json.loads(json.dumps(throw_record(throw, cell.simulate(throw), scenario)))
 
 
-def main() -> int:
-    records = {case.name: simulate_case(case) for case in CASES}
+def main(argv: list[str]) -> int:
+    records = {} if "--all" in argv or not RECORDS_FILE.exists() else json.loads(
+        RECORDS_FILE.read_text())
+    added = [case.name for case in CASES if case.name not in records]
+    for case in CASES:
+        if case.name in added:
+            records[case.name] = simulate_case(case)
     RECORDS_FILE.write_text(json.dumps(records, indent=1, sort_keys=True) + "\n")
-    print(f"wrote {len(records)} records to {RECORDS_FILE}")
+    print(f"recorded {', '.join(added) or 'nothing new'} in {RECORDS_FILE}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

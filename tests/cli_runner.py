@@ -14,3 +14,21 @@ def assert_one_line_error(result, fragment):
     assert result.returncode == 2, result.stderr
     assert fragment in result.stderr, result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+
+
+def run_main(*args) -> subprocess.CompletedProcess:
+    """The same command in this process (drake_catch.commands.main), shaped like run_cli's
+    result: for bad input, where a new Python process adds only its start-up time."""
+    import contextlib
+    import io
+
+    from drake_catch.commands import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(list(args))
+        except SystemExit as exit_:  # --help and --version exit from argparse
+            code = exit_.code if isinstance(exit_.code, int) else 1
+    return subprocess.CompletedProcess(["drake-catch", *args], code, out.getvalue(),
+                                       err.getvalue())

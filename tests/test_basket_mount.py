@@ -78,6 +78,7 @@ def sprung_cell():
     return build_cell(without_robot_safety(sprung_scenario()))
 
 
+@pytest.mark.slow
 def test_the_arm_feels_the_rails_spring_and_damper(sprung_cell):
     """Franka's wrench estimate along the cup axis equals preload + k x + c x' while the
     carriage moves on its rail, less the moving mass's weight that its model already

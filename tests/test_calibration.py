@@ -88,6 +88,7 @@ def test_radar_camera_pairs_map_the_radar_onto_the_camera_flight():
     assert math.hypot(*error.translation_m) < 0.01 and max(map(abs, error.rotation_deg)) < 0.2
 
 
+@pytest.mark.slow
 def test_calibration_shrinks_the_default_cameras_error():
     scenario = Scenario()
     before = scenario.camera.calibration_error
@@ -109,6 +110,7 @@ def test_calibrate_command_writes_a_calibrated_scenario(tmp_path):
     assert max(map(abs, calibrated.rotation_deg)) < max(map(abs, default.rotation_deg))
 
 
+@pytest.mark.slow
 def test_calibrate_command_corrects_a_grossly_mis_mounted_radar(tmp_path):
     """A radar 7.1 cm and 4 deg off (a perfectly calibrated camera): 8 throws bring it
     within about 1 deg (measured: 2.1 cm, 0.92 deg; the radar's 25-30 cm elevation

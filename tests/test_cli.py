@@ -10,7 +10,7 @@ import pytest
 
 from drake_catch.judge import ThrowOutcome
 
-from cli_runner import run_cli
+from cli_runner import run_cli, run_main
 
 
 @pytest.fixture(scope="module")
@@ -34,6 +34,7 @@ def test_json_output_schema(two_throws_json):
     assert data["catch_rate"] == sum(t["caught"] for t in data["throws"]) / 2
 
 
+@pytest.mark.slow
 def test_a_seed_reproduces_a_throw_of_a_batch(two_throws_json):
     result = run_cli("simulate", "--seed", "4", "--json")
     single = json.loads(result.stdout)["throws"][0]
@@ -51,6 +52,7 @@ def test_human_summary_and_distance(tmp_path):
     assert html.stat().st_size > 100_000
 
 
+@pytest.mark.slow
 def test_a_throw_is_one_short_line_verbose_adds_its_details_quiet_leaves_the_rate(capsys):
     from drake_catch.commands import main
 
@@ -67,6 +69,7 @@ def test_a_throw_is_one_short_line_verbose_adds_its_details_quiet_leaves_the_rat
     assert "--verbose and --quiet: choose one" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_several_throws_write_one_page_each(tmp_path):
     result = run_cli("simulate", "--throws", "2", "--html", str(tmp_path / "run.html"))
     assert result.returncode == 0, result.stderr
@@ -129,7 +132,7 @@ def test_scenario_file(tmp_path):
      "--epochs: expected a positive number, got 0"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(args, fragment):
-    result = run_cli(*args)
+    result = run_main(*args)
     assert result.returncode == 2
     assert fragment in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
@@ -203,6 +206,7 @@ def test_diagram_writes_dot_and_svg(tmp_path):
     assert (tmp_path / "catching_cell.svg").read_text().lstrip().startswith("<?xml")
 
 
+@pytest.mark.slow
 def test_sensor_pipeline_json_and_frames(tmp_path):
     frames = tmp_path / "frames"
     html = tmp_path / "throw.html"
@@ -224,6 +228,7 @@ def test_sensor_pipeline_json_and_frames(tmp_path):
     assert b"/drake_catch/detections/radar/" in commands
 
 
+@pytest.mark.slow
 def test_python_example_runs():
     example = Path(__file__).resolve().parents[1] / "examples" / "catch_one_throw.py"
     result = subprocess.run([sys.executable, str(example)], capture_output=True, text=True,
@@ -232,6 +237,7 @@ def test_python_example_runs():
     assert "outcome: " in result.stdout and "last estimate: InterceptEstimate" in result.stdout
 
 
+@pytest.mark.slow
 def test_drake_info_lines_only_with_verbose(tmp_path):
     """Meshcat's "listening for connections" INFO line is Drake's, not the user's: it
     shows only with --verbose, which may come anywhere on the command line."""
@@ -244,6 +250,7 @@ def test_drake_info_lines_only_with_verbose(tmp_path):
     assert "Meshcat listening" in verbose.stdout + verbose.stderr
 
 
+@pytest.mark.slow
 def test_the_robot_safety_example_judges_one_throw_three_ways():
     example = Path(__file__).resolve().parents[1] / "examples" / "robot_safety.py"
     result = subprocess.run([sys.executable, str(example)], capture_output=True, text=True,

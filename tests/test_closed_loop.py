@@ -11,6 +11,8 @@ from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate
 from tests.conftest import without_robot_safety
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 # The paper's Table I [s].
 FLIGHT_TIME_RANGES = {5.12: (0.815, 1.062), 6.70: (1.135, 1.292)}
 

@@ -14,6 +14,8 @@ from drake_catch.scenario import load_scenario
 
 from conftest import simulate_seed, without_robot_safety
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 CNN_SEEDS = range(10)
 # Measured on CNN_SEEDS (tuning block): catches, and the median final-estimate error
 # [m]. Each test asserts at most two catches fewer and at most a quarter more error.

@@ -10,6 +10,8 @@ from drake_catch.scenario import Scenario, load_scenario
 
 from conftest import SENSOR_SEEDS, simulate_seed, without_robot_safety
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 SCENARIOS = Path(__file__).resolve().parent.parent / "examples" / "scenarios"
 
 

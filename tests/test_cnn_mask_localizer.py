@@ -108,6 +108,7 @@ def plain_frames(tmp_path_factory):
     return folder
 
 
+@pytest.mark.slow
 def test_a_short_training_finds_piglet_better_than_the_constant_answer(plain_frames, tmp_path):
     out = tmp_path / "segmenter.pt"
     options = TrainingOptions(epochs=60, learning_rate=3e-3, threads=1, show_progress=False,

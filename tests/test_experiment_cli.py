@@ -12,7 +12,7 @@ import pytest
 from drake_catch import __version__
 from drake_catch.experiments.journal import Journal
 
-from cli_runner import assert_one_line_error, run_cli
+from cli_runner import assert_one_line_error, run_cli, run_main
 
 EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256",
               "weights_sha256"}
@@ -28,6 +28,7 @@ def catch_rate_run(tmp_path_factory):
     return out, result
 
 
+@pytest.mark.slow
 def test_catch_rate_writes_records_report_figure_and_playbacks(catch_rate_run):
     out, result = catch_rate_run
     records = Journal(out / "records.jsonl").load()
@@ -51,6 +52,7 @@ def test_catch_rate_writes_records_report_figure_and_playbacks(catch_rate_run):
     assert "tuning block, not the held-out block" in result.stderr  # seeds 1000+: a note
 
 
+@pytest.mark.slow
 def test_a_record_holds_what_simulate_json_prints(catch_rate_run):
     out, _ = catch_rate_run
     record = next(r for r in Journal(out / "records.jsonl").load()
@@ -61,6 +63,7 @@ def test_a_record_holds_what_simulate_json_prints(catch_rate_run):
     assert {k: record[k] for k in simulated} == simulated
 
 
+@pytest.mark.slow
 def test_report_rebuilds_the_same_summary_without_simulating(catch_rate_run):
     out, _ = catch_rate_run
     before = (out / "summary.json").read_text()
@@ -72,6 +75,7 @@ def test_report_rebuilds_the_same_summary_without_simulating(catch_rate_run):
     assert "## Playbacks" in (out / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
     out, _ = catch_rate_run
     before = (out / "records.jsonl").read_bytes()
@@ -83,6 +87,7 @@ def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
     assert "catch-rate: 100%" in result.stderr and "4/4" in result.stderr
 
 
+@pytest.mark.slow
 def test_tof_reports_the_papers_table(tmp_path):
     result = run_cli("experiment", "tof", "--out", str(tmp_path), "--throws-per-distance", "2",
                      "--seed", "1000", "--playbacks", "0")
@@ -97,6 +102,7 @@ def test_tof_reports_the_papers_table(tmp_path):
     assert "974 ms" in (tmp_path / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_sweep_runs_each_value_and_plots(tmp_path):
     result = run_cli("experiment", "sweep", "--out", str(tmp_path), "--param", "latency_s",
                      "--values", "0", "0.1", "--pipelines", "oracle", "--throws-per-distance", "1",
@@ -110,6 +116,7 @@ def test_sweep_runs_each_value_and_plots(tmp_path):
     assert "| latency_s | oracle |" in (tmp_path / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_latency_times_every_stage(tmp_path):
     result = run_cli("experiment", "latency", "--out", str(tmp_path), "--throws-per-distance", "1",
                      "--pipelines", "oracle", "colour+ekf", "--seed", "1000")
@@ -122,6 +129,7 @@ def test_latency_times_every_stage(tmp_path):
     assert "128-176 ms" in (tmp_path / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_path):
     args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
             str(tmp_path), "--throws-per-distance", "3", "--pipelines", "oracle", "--seed", "1000",
@@ -168,11 +176,12 @@ def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_pa
     (["report", "{out}"], "no experiment.json; not an experiment folder"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(tmp_path, args, fragment):
-    result = run_cli(*[a.format(out=tmp_path) for a in args])
+    result = run_main(*[a.format(out=tmp_path) for a in args])
     assert_one_line_error(result, fragment)
     assert not (tmp_path / "records.jsonl").exists() and not (tmp_path / "new").exists()
 
 
+@pytest.mark.slow
 def test_a_folder_of_another_scenario_or_version_is_refused(catch_rate_run, tmp_path):
     out, _ = catch_rate_run
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
@@ -193,6 +202,7 @@ def test_a_folder_of_another_scenario_or_version_is_refused(catch_rate_run, tmp_
     assert after == before  # nothing already written was deleted or changed
 
 
+@pytest.mark.slow
 def test_simulate_shows_a_progress_bar_for_several_throws_also_with_json():
     result = run_cli("simulate", "--throws", "2", "--json")
     assert result.returncode == 0

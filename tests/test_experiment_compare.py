@@ -12,6 +12,8 @@ from drake_catch.experiments.verification import same_throw
 
 from cli_runner import assert_one_line_error, run_cli
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 SAFETY_OFF = "judge:\n  robot_safety: false\n"
 
 

@@ -13,6 +13,8 @@ from drake_catch.seeds import distance_for_seed
 
 import engine_faults
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 ray = pytest.importorskip("ray")
 YAML = dump_scenario(Scenario())
 

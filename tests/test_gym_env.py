@@ -41,6 +41,7 @@ def test_the_module_prefixed_id_imports_the_package_itself():
     assert type(env.unwrapped).__name__ == "DrakeCatchEnv"
 
 
+@pytest.mark.slow
 def test_reset_with_a_seed_reproduces_the_throw_exactly():
     env = gymnasium.make("DrakeCatch-v0", observation="state", action="velocity")
     actions = [np.array([0.4 * np.sin(i / 5), 0.2]) for i in range(40)]
@@ -57,6 +58,7 @@ def test_reset_with_a_seed_reproduces_the_throw_exactly():
     assert not np.allclose(first[:, :6], other[:, :6])  # another throw
 
 
+@pytest.mark.slow
 def test_following_the_ekf_catches_where_staying_home_misses():
     scenario = without_robot_safety(Scenario())
     scenario.predictor.name = "ekf"
@@ -109,6 +111,7 @@ def test_bad_arguments_name_the_argument(kwargs, message):
         gymnasium.make("DrakeCatch-v0", **kwargs)
 
 
+@pytest.mark.slow
 def test_the_example_script_plays_a_throw(tmp_path):
     import subprocess
     import sys

@@ -15,6 +15,8 @@ from drake_catch.commands import main
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import DepthCameraConfig
 
+pytestmark = pytest.mark.slow  # rendered datasets: CI's slow stage
+
 SPLITS = ("train", "validation", "test")
 SEED = 5
 

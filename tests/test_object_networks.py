@@ -29,6 +29,8 @@ from drake_catch.learning.trajectory_data import prefix_samples
 from drake_catch.networks.weights import MODELS_DIR, load_weights
 from drake_catch.scenario import PredictorConfig, Scenario
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 SCENARIO = (Path(__file__).resolve().parents[1] / "examples" / "scenarios"
             / "tennis_ball_padded.yaml")
 THROWS = 6

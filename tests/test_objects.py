@@ -113,6 +113,7 @@ def test_another_object_with_piglets_properties_is_refused():
 
 @pytest.mark.parametrize("name, outcome", [("tennis_ball", "left_basket"),
                                            ("foam_ball", "caught")])
+@pytest.mark.slow
 def test_the_colour_filter_tracks_each_object_and_the_oracle_reaches_it(name, outcome):
     """The oracle puts the basket under each; the tennis ball, which rebounds at 0.75
     (ITF), bounces out of the rigid cup, the foam ball stays."""
@@ -131,6 +132,7 @@ def test_the_colour_filter_tracks_each_object_and_the_oracle_reaches_it(name, ou
 PADDED_BASKET = Path(__file__).resolve().parents[1] / "examples/scenarios/padded_basket.yaml"
 
 
+@pytest.mark.slow
 def test_the_padded_cup_keeps_the_tennis_ball_the_bare_cup_returns():
     """Seed 1001 again (the bare cup returned it, above), in padded_basket.yaml's cup and
     with Franka's safety layer on: the pad keeps it and the arm's reflex never fires."""
@@ -178,6 +180,7 @@ def test_strip_drag_damps_a_spin_about_a_transverse_axis():
     assert np.allclose(moment, 0.0)
 
 
+@pytest.mark.slow
 def test_the_bottle_tumbles_off_its_aim_and_the_oracle_still_catches_it():
     scenario = without_robot_safety(Scenario.for_object("bottle"))
     cell = build_cell(scenario)
@@ -188,6 +191,7 @@ def test_the_bottle_tumbles_off_its_aim_and_the_oracle_still_catches_it():
     assert math.dist(result.outcome.crossing_xy_m, throw.aim_xy_m) > 0.05
 
 
+@pytest.mark.slow
 def test_the_example_script_throws_every_object():
     import subprocess
     import sys

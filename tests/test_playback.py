@@ -57,6 +57,7 @@ def test_html_is_written_atomically(tmp_path):
 
 @pytest.mark.browser
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
+@pytest.mark.slow
 def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     path, _ = recorded_html
     shot = tmp_path / "shot.png"
@@ -69,6 +70,7 @@ def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     assert pink.sum() > 20, "Piglet and its trace are not in view"
 
 
+@pytest.mark.slow
 def test_a_simulated_page_is_titled_with_its_throw_and_has_a_legend(tmp_path):
     from drake_catch.commands import main
     from drake_catch.playback import LEGEND

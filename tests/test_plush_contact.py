@@ -56,6 +56,7 @@ def test_winkler_peak_force_against_an_integrated_impact():
         c * x_max ** 2, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_undamped_impact_rebounds_fully_and_the_stated_drop_rebounds_at_0_15():
     k = MODEL.stiffness_n_m
     elastic = hunt_crossley_impact(k, 0.0, 0.15, 4.0, gravity_m_s2=0.0)
@@ -78,6 +79,7 @@ def collision_contact(path, geometry: str) -> tuple[float, float]:
     return k, d
 
 
+@pytest.mark.slow
 def test_the_model_files_give_the_pair_the_model_asks_for():
     k_basket, d_basket = collision_contact(BASKET_SDF, "bottom_collision")
     assert d_basket == 0.0
@@ -135,6 +137,7 @@ def test_a_tennis_ball_dropped_as_the_itf_drops_it_rebounds_nearly_as_on_concret
 
 
 @pytest.mark.parametrize("speed_m_s", [math.sqrt(2 * 9.81), 7.0])
+@pytest.mark.slow
 def test_a_drop_onto_the_basket_rebounds_as_the_model_says(speed_m_s):
     rebound, compression = drop_onto_basket(speed_m_s)
     model = hunt_crossley_impact(MODEL.stiffness_n_m, MODEL.dissipation_s_m, 0.15, speed_m_s)

@@ -89,6 +89,7 @@ def latest_published(estimate, track: Track, cutoff_s: float):
     return latest
 
 
+@pytest.mark.slow  # the session's 121 s of recorded sensor throws
 def test_ekf_error_300_ms_before_arrival_is_near_its_measured_value_and_under_half_the_fits(
         ekf_runs):
     """Both predictors see the same recorded tracks of the default scenario (D435 and
@@ -147,6 +148,7 @@ def _final_and_early_errors(ekf: DragEkf, runs, lead_s: float = 0.3):
     return np.median(final), np.median(early)
 
 
+@pytest.mark.slow  # the session's 121 s of recorded sensor throws
 def test_the_identified_flight_model_beats_the_generic_prior_on_the_same_tracks(ekf_runs):
     """The EKF with the flight model `identify-flight` measured (identified_flight.yaml)
     against the default's generic one (Cd 0.8-1.2, 0.3 m/s^2/sqrt(Hz)), on the same

@@ -50,6 +50,7 @@ def test_empty_static_or_nan_frames_give_no_detection(points):
     assert isinstance(result, NoDetection) and result.capture_time_s == 0.5
 
 
+@pytest.mark.slow  # the session's 121 s of recorded sensor throws
 def test_filter_picks_piglet_in_95_percent_of_frames_where_it_was_detected(ekf_runs):
     _, runs = ekf_runs
     detected = picked = 0
@@ -66,6 +67,7 @@ def test_filter_picks_piglet_in_95_percent_of_frames_where_it_was_detected(ekf_r
     assert picked / detected >= 0.95, (picked, detected)
 
 
+@pytest.mark.slow  # the session's 121 s of recorded sensor throws
 def test_clutter_is_static_and_the_thrower_appears(ekf_runs):
     _, runs = ekf_runs
     sources = {}

@@ -139,6 +139,7 @@ def test_a_file_without_the_body_asked_for_lists_what_it_has(tmp_path, lab):
         find_flights(read_recording(write_qualisys(tmp_path / "q.tsv", t, p)))
 
 
+@pytest.mark.slow
 def test_the_command_writes_its_report_and_bad_input_exits_2(tmp_path, lab):
     t, p, _, _ = lab
     folder = tmp_path / "recordings"

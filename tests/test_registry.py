@@ -100,6 +100,7 @@ def test_a_name_is_registered_once_and_entries_are_checked():
     assert "colour" in LOCALIZERS and isinstance(LOCALIZERS["colour"], LocalizerEntry)
 
 
+@pytest.mark.slow
 def test_a_registered_predictor_runs_in_the_closed_loop(plugin):
     from drake_catch.cell import build_cell
     from drake_catch.experiments.records import throw_record
@@ -119,6 +120,7 @@ def test_a_registered_predictor_runs_in_the_closed_loop(plugin):
     assert record["final_intercept_error_m"] < 2.0
 
 
+@pytest.mark.slow
 def test_a_registered_predictor_is_a_cli_choice(plugin, capsys):
     from drake_catch.commands import main
 
@@ -127,6 +129,7 @@ def test_a_registered_predictor_is_a_cli_choice(plugin, capsys):
     assert record["predictor"] == "two_point"
 
 
+@pytest.mark.slow
 def test_a_predictor_from_an_entry_point_runs_in_an_experiments_workers(plugin, tmp_path):
     site, _ = plugin
     environment = {**os.environ, "PYTHONPATH": str(site)}

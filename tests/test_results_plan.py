@@ -141,6 +141,7 @@ def test_bad_plan_input_gets_one_line_and_exit_2(argv, fragment, tmp_path, capsy
     assert len(err) == 1 and fragment in err[0], err
 
 
+@pytest.mark.slow
 def test_playbacks_are_written_again_from_the_records_and_listed(tmp_path, capsys):
     folder = tmp_path / "tof"
     assert main(["experiment", "tof", "--out", str(folder), "--throws-per-distance", "1",

@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 PROBE = """
 import sys
 from drake_catch.cell import build_cell
@@ -15,6 +17,7 @@ print(sorted(m for m in sys.modules if m.startswith("drake_catch.learning")))
 """
 
 
+@pytest.mark.slow
 def test_a_cnn_cell_builds_without_importing_drake_catch_learning():
     result = subprocess.run([sys.executable, "-c", PROBE], capture_output=True, text=True,
                             check=True)
@@ -30,6 +33,7 @@ def test_the_networks_package_imports_nothing_of_learning():
     assert result.stdout.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_a_colour_and_ekf_throw_runs_without_importing_torch():
     """The registry builds a localiser or predictor only when named: no CNN, no torch."""
     probe = """

@@ -14,6 +14,8 @@ from drake_catch.sensors.camera_model import sphere_outside_view
 from drake_catch.world.contact import body_in_contact
 from tests.conftest import without_robot_safety
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 YAML = dump_scenario(Scenario())
 
 

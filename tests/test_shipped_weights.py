@@ -19,6 +19,8 @@ from drake_catch.networks.track_features import track_to_array
 from drake_catch.networks.weights import DEFAULT_WEIGHTS, load_weights
 from drake_catch.world.aerodynamics import propagate_to_plane
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 
 @pytest.fixture(scope="module")
 def fresh_frames(tmp_path_factory):

@@ -43,6 +43,7 @@ def test_the_side_camera_locates_piglet_near_the_plane():
     assert abs(error[2]) < 0.06
 
 
+@pytest.mark.slow
 def test_a_throw_with_the_side_camera_fuses_its_detections():
     scenario = without_robot_safety(Scenario())
     scenario.perception.localizer, scenario.predictor.name = "colour", "ekf"

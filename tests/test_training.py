@@ -15,6 +15,8 @@ from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 
 def _write_tracks(folder, seeds, camera_noise_m: float, source: str):
     """Tracks of seeded throws: the drag flight sampled as the two sensors would.

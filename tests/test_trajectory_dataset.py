@@ -11,6 +11,8 @@ from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate_to_plane
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 
 @pytest.fixture(scope="module")
 def throws(tmp_path_factory):

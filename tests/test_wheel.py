@@ -21,6 +21,8 @@ import tomllib
 
 from behaviour_records import CASES, RECORDS_FILE
 
+pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+
 ROOT = Path(__file__).resolve().parents[1]
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 SHIPPED_SUFFIXES = (".sdf", ".urdf", ".pt", ".xml")
