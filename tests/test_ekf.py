@@ -283,6 +283,21 @@ def test_a_point_near_home_is_published_once_the_deadline_comes():
     assert POLICY.should_publish((0.0, 0.28), 0.27, 0.15, 0.0, False)
 
 
+def test_every_threshold_of_the_policy_is_inclusive():
+    """At exactly each threshold the documented side wins (sigma <= publish_intercept_std_m
+    publishes; sigma <= deadline_max_std_m may; slack <= deadline_margin_s is the deadline).
+    Found by mutation testing: each `<=` turned into `<` survived the tests above."""
+    config = EkfConfig()
+    assert POLICY.should_publish((0.0, 0.1), 9.0, config.publish_intercept_std_m, 0.0, False)
+    assert POLICY.should_publish((0.0, 0.1), 9.0, config.deadline_max_std_m, 0.0, True)
+    # No travel, and times exact in binary: the slack is exactly the margin at 0.375 s.
+    exact = dataclasses.replace(POLICY, config=EkfConfig(deadline_margin_s=0.125),
+                                latency_s=0.25, travel_time_s=lambda start, goal, tol: 0.0)
+    std_m = 0.5 * (config.publish_intercept_std_m + config.deadline_max_std_m)
+    assert exact.should_publish((0.0, 0.3), 0.375, std_m, 0.0, False)
+    assert not exact.should_publish((0.0, 0.3), 0.375 + 2.0 ** -20, std_m, 0.0, False)
+
+
 def test_the_sigma_policy_publishes_only_below_its_threshold():
     policy = dataclasses.replace(POLICY, config=EkfConfig(publish_policy="sigma"))
     assert not policy.should_publish((0.0, 0.1), 0.3, 0.15, 0.0, True)
