@@ -27,3 +27,17 @@ def write_bytes_atomically(path: Path, data: bytes) -> None:
 
 def write_text_atomically(path: Path, text: str) -> None:
     write_bytes_atomically(path, text.encode("utf-8"))
+
+
+def refresh_file(path: Path, refresh) -> str:
+    """Rewrites a text file with `refresh(text)` if that changes it; returns the old text.
+
+    For the files whose generated blocks (the README's headline, the results page's
+    studies) are made again from the committed results.
+    """
+    text = Path(path).read_text(encoding="utf-8")
+    new = refresh(text)
+    if new != text:
+        write_text_atomically(Path(path), new)
+    return text
+

@@ -12,9 +12,9 @@ import io
 from drake_catch.experiments.overrides import NAMED_PARAMETERS
 from drake_catch.experiments.pipelines import PAPER_CATCH_RATE, PAPER_THROWS
 from drake_catch.experiments.statistics import wilson_interval
+from drake_catch.scenario.reference import split_unit
 
 INTERVAL_NOTE = "95 % Wilson intervals"
-UNIT_SUFFIXES = {"_s": "s", "_m": "m", "_hz": "Hz", "_deg": "deg", "_m_s": "m/s"}
 
 
 def _pyplot():
@@ -50,11 +50,8 @@ def paper_point(pipeline: str) -> tuple[float, float, float] | None:
 
 def key_label(param: str) -> str:
     """A swept key in words with its unit: `latency_s` -> 'latency [s]'."""
-    key = param.rsplit(".", 1)[-1]
-    for suffix, unit in UNIT_SUFFIXES.items():
-        if key.endswith(suffix):
-            return f"{key[:-len(suffix)].replace('_', ' ')} [{unit}]"
-    return key.replace("_", " ")
+    stem, unit = split_unit(param.rsplit(".", 1)[-1])
+    return stem.replace("_", " ") + (f" [{unit}]" if unit else "")
 
 
 def parameter_label(param: str) -> str:

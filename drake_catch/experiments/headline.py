@@ -19,7 +19,7 @@ from drake_catch.experiments.pipelines import (
     PAPER_THROWS,
 )
 from drake_catch.experiments.statistics import wilson_interval
-from drake_catch.files import write_text_atomically
+from drake_catch.files import refresh_file
 from drake_catch.scenario import scenario_from_text
 
 BLOCK = re.compile(r"(<!-- headline: (?P<folder>[^ ]+) -->\n)(?P<table>.*?)(<!-- /headline -->)",
@@ -75,10 +75,7 @@ def main(argv: list[str]) -> int:
         print("usage: python -m drake_catch.experiments.headline README.md", file=sys.stderr)
         return 2
     path = Path(argv[0])
-    text = path.read_text()
-    new = refreshed(text, path.resolve().parent)
-    if new != text:
-        write_text_atomically(path, new)
+    text = refresh_file(path, lambda old: refreshed(old, path.resolve().parent))
     print(f"{path}: {len(BLOCK.findall(text))} headline table(s) made from their summaries")
     return 0
 

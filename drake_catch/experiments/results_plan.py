@@ -21,7 +21,7 @@ from pydrake.common.yaml import yaml_load_typed
 from drake_catch import __version__
 from drake_catch.arguments import UsageError
 from drake_catch.assets import checkout_folder
-from drake_catch.files import write_text_atomically
+from drake_catch.files import refresh_file
 
 SUMMARY = "summary.json"
 # Keys of a summary that say how, not what: who made it, with which options, what it reused.
@@ -207,10 +207,7 @@ def main(argv: list[str]) -> int:
               file=sys.stderr)
         return 2
     path = Path(argv[0])
-    text = path.read_text(encoding="utf-8")
-    new = refreshed(text, checkout_folder("examples").parent)
-    if new != text:
-        write_text_atomically(path, new)
+    text = refresh_file(path, lambda old: refreshed(old, checkout_folder("examples").parent))
     print(f"{path}: {len(STUDIES_BLOCK.findall(text))} studies table(s) made from the plan")
     return 0
 

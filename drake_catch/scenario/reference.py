@@ -41,12 +41,17 @@ class KeyReference:
     about: str
 
 
-def unit_of(name: str) -> str:
-    """The unit a key's name states, or '' (counts, flags, names, ratios)."""
+def split_unit(name: str) -> tuple[str, str]:
+    """(the name without its unit suffix, the unit), or (name, '') where it states none."""
     for suffix, unit in UNIT_SUFFIXES:
         if name.endswith(suffix):
-            return unit
-    return ""
+            return name[:-len(suffix)], unit
+    return name, ""
+
+
+def unit_of(name: str) -> str:
+    """The unit a key's name states, or '' (counts, flags, names, ratios)."""
+    return split_unit(name)[1]
 
 
 def field_comment(cls: type, name: str) -> str:
