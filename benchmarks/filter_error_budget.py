@@ -21,37 +21,14 @@ import argparse
 import numpy as np
 
 from drake_catch.contracts import Sensor, Track
-from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, world_to_paper_vector
-from drake_catch.learning.trajectory_data import TrajectoryDataConfig, TrajectorySampler
+from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+from drake_catch.learning.watched_flight import watched_sampler
 from drake_catch.prediction.ekf import DragEkf
-from drake_catch.scenario import Scenario
 from drake_catch.scenario.objects import OBJECTS
 from drake_catch.world.aerodynamics import propagate_to_plane
 
 LEADS_S = (0.4, 0.3, 0.2, 0.1)
 FILTER_LEADS_S = (0.3, 0.2)
-
-
-def watched_sampler(name: str, seed: int, localizer: str):
-    """A dataset sampler whose simulations log (t, centre of mass, velocity) in the paper frame."""
-    sampler = TrajectorySampler(Scenario.for_object(name),
-                                TrajectoryDataConfig(seed=seed, localizer=localizer))
-    cell, path = sampler.cell, []
-    simulate = cell.simulate
-
-    def watched(throw, **_):
-        path.clear()
-
-        def look(root):
-            context = cell.plant.GetMyContextFromRoot(root)
-            pose = cell.plant.EvalBodyPoseInWorld(context, cell.piglet)
-            velocity = cell.plant.EvalBodySpatialVelocityInWorld(context, cell.piglet)
-            path.append((root.get_time(), *world_to_paper_point(pose.translation()),
-                         *world_to_paper_vector(velocity.translational())))
-        return simulate(throw, observer=look)
-
-    cell.simulate = watched
-    return sampler, path
 
 
 def throw_budget(sampler, path, index: int, ekf: DragEkf, nominal_k: float) -> dict:

@@ -9,11 +9,16 @@ def run_cli(*args, cwd=None, timeout=900):
                           capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
-def assert_one_line_error(result, fragment):
+def assert_refused(code: int, stderr: str, fragment: str) -> None:
     """Bad input: exit code 2 and one line on stderr that names it, no traceback."""
-    assert result.returncode == 2, result.stderr
-    assert fragment in result.stderr, result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+    assert code == 2, stderr
+    assert fragment in stderr, stderr
+    assert len(stderr.strip().splitlines()) == 1 and "Traceback" not in stderr, stderr
+
+
+def assert_one_line_error(result: subprocess.CompletedProcess, fragment: str) -> None:
+    """assert_refused for a run_cli or run_main result; nothing on stdout either."""
+    assert_refused(result.returncode, result.stderr, fragment)
 
 
 def run_main(*args) -> subprocess.CompletedProcess:

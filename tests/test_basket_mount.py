@@ -12,7 +12,7 @@ from drake_catch.robot_safety import EndEffectorWrenchEstimator
 from drake_catch.scenario import SPRUNG_MOVING_MASS_KG, BasketMountConfig, Scenario
 from drake_catch.world.models import add_robot
 from drake_catch.world.plush_contact import PlushContactModel, combined_pair
-from tests.conftest import simulate_seed, without_robot_safety
+from tests.simulation import simulate_seed, without_robot_safety
 
 FLANGE_STROKE_M = 0.08  # drake_catch/world/model_files.py
 BASKET_SDF_CONTACT = (20000.0, 0.0)  # the cup's own stiffness and dissipation

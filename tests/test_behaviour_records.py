@@ -10,7 +10,7 @@ import math
 
 import pytest
 
-from behaviour_records import CASES, RECORDS_FILE, simulate_case
+from tests.behaviour_records import CASES, RECORDS_FILE, simulate_case
 
 RECORDED = json.loads(RECORDS_FILE.read_text())
 

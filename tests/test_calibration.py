@@ -18,8 +18,7 @@ from drake_catch.lab.calibration import (
 from drake_catch.scenario import CalibrationErrorConfig, Scenario, load_scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
 from drake_catch.world.mounting import believed_pose, camera_pose_in_paper, radar_pose_in_paper
-
-from cli_runner import run_cli
+from tests.cli_runner import assert_one_line_error, run_cli, run_main
 
 
 def test_kabsch_recovers_a_known_rigid_transform():
@@ -138,10 +137,7 @@ def test_calibrate_command_corrects_a_grossly_mis_mounted_radar(tmp_path):
 ])
 def test_calibrate_bad_arguments(tmp_path, args, expected):
     argv = ["calibrate", "--out", str(tmp_path / "x.yaml"), *args]
-    result = run_cli(*argv)
-    assert result.returncode == 2
-    assert expected in result.stderr and "Traceback" not in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 or "usage" in result.stderr
+    assert_one_line_error(run_main(*argv), expected)
 
 
 def test_a_calibration_error_beyond_the_mounting_is_refused(tmp_path):
@@ -149,6 +145,4 @@ def test_a_calibration_error_beyond_the_mounting_is_refused(tmp_path):
     scenario.write_text("camera:\n  calibration_error:\n    translation_m: [0.5, 0, 0]\n")
     result = run_cli("calibrate", "--scenario", str(scenario), "--out",
                      str(tmp_path / "x.yaml"))
-    assert result.returncode == 2
-    assert "calibration_error.translation_m" in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1
+    assert_one_line_error(result, "calibration_error.translation_m")

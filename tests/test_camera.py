@@ -13,8 +13,7 @@ from drake_catch.sensors.camera_model import (
     blur_kernel,
     depth_noise_field,
 )
-
-from sensor_rig import make_camera_rig
+from tests.sensor_rig import make_camera_rig
 
 DATASHEET_RMS_M = {2.0: 0.017, 4.0: 0.066}  # docs/sources.md, f = 385 px
 

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from drake_catch.judge import ThrowOutcome
-
-from cli_runner import run_cli, run_main
+from tests.cli_runner import assert_one_line_error, run_cli, run_main
+from tests.playback_pages import decoded_commands
 
 
 @pytest.fixture(scope="module")
@@ -133,10 +133,7 @@ def test_scenario_file(tmp_path):
 ])
 def test_bad_input_gets_one_line_and_exit_2(args, fragment):
     result = run_main(*args)
-    assert result.returncode == 2
-    assert fragment in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1
-    assert "Traceback" not in result.stderr
+    assert_one_line_error(result, fragment)
     assert result.stdout == ""
 
 
@@ -171,9 +168,8 @@ def test_bad_scenario_file_gets_one_line(tmp_path, text, fragment):
     scenario = tmp_path / "bad.yaml"
     scenario.write_text(text)
     result = run_cli("simulate", "--scenario", str(scenario))
-    assert result.returncode == 2
-    assert fragment in result.stderr and str(scenario) in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1
+    assert_one_line_error(result, fragment)
+    assert str(scenario) in result.stderr
 
 
 def test_unwritable_html_path(tmp_path):
@@ -183,12 +179,10 @@ def test_unwritable_html_path(tmp_path):
     try:
         if os.access(locked, os.W_OK):  # root ignores permissions: use a folder path instead
             result = run_cli("simulate", "--html", str(tmp_path))
-            assert "is a folder, expected a file path" in result.stderr
+            assert_one_line_error(result, "is a folder, expected a file path")
         else:
             result = run_cli("simulate", "--html", str(locked / "out.html"))
-            assert "not writable" in result.stderr
-        assert result.returncode == 2
-        assert len(result.stderr.strip().splitlines()) == 1
+            assert_one_line_error(result, "not writable")
     finally:
         locked.chmod(0o700)
 
@@ -221,8 +215,6 @@ def test_sensor_pipeline_json_and_frames(tmp_path):
     kinds = {name.split("_")[1] for name in written}
     assert kinds == {"colour.png", "depth.png", "mask.png"}
     assert len(written) >= 3 * 20  # a frame every 33 ms for the whole throw
-    from test_playback import decoded_commands
-
     commands = decoded_commands(html.read_text())
     assert b"/drake_catch/detections/camera/" in commands
     assert b"/drake_catch/detections/radar/" in commands

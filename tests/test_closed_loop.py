@@ -9,7 +9,7 @@ from drake_catch.cell import build_cell
 from drake_catch.frames import world_to_paper_point
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import propagate
-from tests.conftest import without_robot_safety
+from tests.simulation import without_robot_safety
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

@@ -11,8 +11,7 @@ import pytest
 from drake_catch.cell import build_cell
 from drake_catch.experiments.pipelines import apply_pipeline
 from drake_catch.scenario import load_scenario
-
-from conftest import simulate_seed, without_robot_safety
+from tests.simulation import simulate_seed, without_robot_safety
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

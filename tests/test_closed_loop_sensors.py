@@ -7,8 +7,7 @@ import pytest
 
 from drake_catch.cell import build_cell
 from drake_catch.scenario import Scenario, load_scenario
-
-from conftest import SENSOR_SEEDS, simulate_seed, without_robot_safety
+from tests.simulation import SENSOR_SEEDS, simulate_seed, without_robot_safety
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

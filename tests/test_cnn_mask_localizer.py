@@ -19,6 +19,7 @@ from drake_catch.perception.cnn_mask_localizer import (
 )
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig
 from drake_catch.world.mounting import believed_pose, camera_mount
+from tests.cli_runner import assert_refused
 
 
 def test_segmenter_keeps_the_input_resolution_and_refuses_odd_sizes():
@@ -95,9 +96,8 @@ def test_weights_of_another_network_are_refused_in_one_line(tmp_path):
 def test_the_cli_refuses_wrong_weights_for_cnn_mask(capsys):
     code = main(["simulate", "--localizer", "cnn_mask", "--predictor", "ekf",
                  "--localizer-weights", str(DEFAULT_WEIGHTS["predictor"])])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and len(error.splitlines()) == 1
-    assert "holds a predictor network; expected a segmenter" in error
+    assert_refused(code, capsys.readouterr().err,
+                   "holds a predictor network; expected a segmenter")
 
 
 @pytest.fixture(scope="module")
@@ -143,8 +143,7 @@ def test_a_dataset_without_masks_is_refused_by_name(plain_frames, tmp_path, caps
     (old / "manifest.json").write_text(json.dumps(manifest))
     code = main(["train", "segmenter", "--data", str(old), "--weights", str(tmp_path / "s.pt"),
                  "--epochs", "1", "--quiet"])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and "carry no Piglet mask" in error and len(error.splitlines()) == 1
+    assert_refused(code, capsys.readouterr().err, "carry no Piglet mask")
 
 
 def test_evaluate_localizers_writes_its_report_and_refuses_a_long_exposure(tmp_path, capsys):

@@ -16,8 +16,7 @@ from drake_catch.commands.diagram import (
     wiring_dot,
 )
 from drake_catch.scenario import Scenario
-
-from browser import screenshot
+from tests.browser import screenshot
 
 needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="needs Graphviz's dot")
 

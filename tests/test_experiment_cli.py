@@ -11,8 +11,7 @@ import pytest
 
 from drake_catch import __version__
 from drake_catch.experiments.journal import Journal
-
-from cli_runner import assert_one_line_error, run_cli, run_main
+from tests.cli_runner import assert_one_line_error, run_cli, run_main
 
 EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256",
               "weights_sha256"}

@@ -9,8 +9,7 @@ from drake_catch.experiments.journal import Journal
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.statistics import paired_comparisons, sign_test
 from drake_catch.experiments.verification import same_throw
-
-from cli_runner import assert_one_line_error, run_cli
+from tests.cli_runner import assert_one_line_error, run_cli
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

@@ -18,8 +18,7 @@ from drake_catch.lab.flight_identification import (
 )
 from drake_catch.prediction.ekf import DragEkf
 from drake_catch.scenario import EkfConfig
-
-from cli_runner import run_cli
+from tests.cli_runner import assert_one_line_error, run_cli
 
 G = 9.81
 CAMERA_AT = (0.0, 0.0, 0.0)
@@ -162,6 +161,5 @@ def test_a_noisy_flight_picks_the_grids_top_acceleration_and_says_so():
 def test_identify_flight_bad_input_exits_2_with_one_line(tmp_path, arguments, message):
     result = run_cli("identify-flight", "--out", str(tmp_path / "out.yaml"), *arguments,
                      cwd=tmp_path)
-    assert result.returncode == 2
-    assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert_one_line_error(result, message)
     assert not (tmp_path / "out.yaml").exists()

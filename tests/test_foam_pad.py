@@ -5,7 +5,6 @@ import re
 
 import pytest
 from scipy.integrate import quad
-from test_plush_contact import collision_contact, drop_onto_basket
 
 from drake_catch.assets import MODELS_DIR
 from drake_catch.control.home_pose import make_robot_plant
@@ -13,6 +12,7 @@ from drake_catch.scenario import ScenarioError, load_scenario
 from drake_catch.world.foam_pad import FoamPadModel
 from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDFS
 from drake_catch.world.plush_contact import combined_pair, hunt_crossley_impact
+from tests.contact_drops import collision_contact, drop_onto_basket
 
 PAD = FoamPadModel()
 PADDED_SDF = BASKET_SDFS["rigid", True]

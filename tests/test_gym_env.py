@@ -7,8 +7,7 @@ from gymnasium.utils.env_checker import check_env
 
 import drake_catch.gym  # noqa: F401  (registers DrakeCatch-v0)
 from drake_catch.scenario import Scenario
-
-from conftest import without_robot_safety
+from tests.simulation import without_robot_safety
 
 # A tuning-block throw that colour + EKF catches in the closed loop (0.6.0), whose
 # crossing (about X -0.05, Y 0.43 m) is 13 cm from home (0, 0.3).

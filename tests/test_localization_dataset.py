@@ -14,6 +14,7 @@ from pydrake.math import RigidTransform
 from drake_catch.commands import main
 from drake_catch.learning.shards import load_split, read_manifest
 from drake_catch.scenario import DepthCameraConfig
+from tests.cli_runner import assert_refused
 
 pytestmark = pytest.mark.slow  # rendered datasets: CI's slow stage
 
@@ -124,9 +125,8 @@ def test_killed_generation_resumes_to_the_same_frames(tmp_path, small_dataset):
 def test_resume_with_other_settings_is_refused(small_dataset, capsys):
     code = main(["dataset", "localization", "--out", str(small_dataset), "--samples", "24",
                  "--seed", "6", "--quiet"])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and len(error.splitlines()) == 1
-    assert "manifest.json: holds a dataset with another config" in error
+    assert_refused(code, capsys.readouterr().err,
+                   "manifest.json: holds a dataset with another config")
 
 
 def test_localizer_augmentation_mirrors_the_label_with_the_frame(small_dataset):

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from independent_flight import euler_crossing
 
 from drake_catch.commands import main
 from drake_catch.learning.evaluation import predictor_outputs
@@ -28,6 +27,7 @@ from drake_catch.learning.shards import load_splits, read_manifest
 from drake_catch.learning.trajectory_data import prefix_samples
 from drake_catch.networks.weights import MODELS_DIR, load_weights
 from drake_catch.scenario import PredictorConfig, Scenario
+from tests.independent_flight import euler_crossing
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

@@ -15,7 +15,7 @@ from drake_catch.scenario import Scenario, ScenarioError, load_scenario, validat
 from drake_catch.scenario.objects import OBJECTS
 from drake_catch.world.aerodynamics import drag_constant_per_m
 from drake_catch.world.models import add_thrown_object
-from tests.conftest import throw_for_seed, without_robot_safety
+from tests.simulation import throw_for_seed, without_robot_safety
 
 # (mass [kg], radius [m]) from their sources: ITF Appendix I (56.0-59.4 g, 6.54-6.86 cm);
 # a 7 cm, 35 kg/m^3 foam sphere.

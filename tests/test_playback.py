@@ -1,6 +1,5 @@
 """The Meshcat recording written as a self-contained HTML page."""
 
-import base64
 import re
 import shutil
 
@@ -12,14 +11,8 @@ from pydrake.geometry import Meshcat
 from drake_catch.cell import build_cell
 from drake_catch.playback import INTERCEPT_PATH, PLANE_PATH, TRACE_PATH, write_html_atomically
 from drake_catch.scenario import Scenario
-
-from browser import screenshot
-
-
-def decoded_commands(html: str) -> bytes:
-    """The msgpack commands the page replays, concatenated (base64 data URLs)."""
-    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
-    return b"".join(base64.b64decode(blob) for blob in blobs)
+from tests.browser import screenshot
+from tests.playback_pages import decoded_commands
 
 
 @pytest.fixture(scope="module")

@@ -1,20 +1,11 @@
 """Piglet's contact model: its numbers by hand, its ODE, the model files, and a Drake drop."""
 
 import math
-import re
 
-import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
 from scipy.integrate import solve_ivp
 
-from drake_catch.assets import MODELS_DIR
-from drake_catch.world.models import BASKET_CENTER_FRAME, BASKET_SDF, PIGLET_SDF
+from drake_catch.world.models import BASKET_SDF, PIGLET_SDF
 from drake_catch.world.plush_contact import (
     PlushContactModel,
     combined_pair,
@@ -22,11 +13,9 @@ from drake_catch.world.plush_contact import (
     hunt_crossley_impact,
     own_values_for_pair,
 )
+from tests.contact_drops import collision_contact, drop_onto_basket
 
 MODEL = PlushContactModel()
-# Piglet's body collision sphere in its link frame (models/piglet.sdf).
-BODY_SPHERE_CENTER_B = np.array([-0.015, 0.0, 0.0])
-TENNIS_BALL_RADIUS_M = 0.0335  # models/tennis_ball.sdf
 
 
 def test_modulus_and_winkler_force_by_hand():
@@ -70,15 +59,6 @@ def test_undamped_impact_rebounds_fully_and_the_stated_drop_rebounds_at_0_15():
         dissipation_for_restitution(k, 0.15, 4.0, 1.2)
 
 
-def collision_contact(path, geometry: str) -> tuple[float, float]:
-    """A model file's point-contact stiffness and dissipation of one collision geometry."""
-    text = path.read_text()
-    block = text[text.index(f'<collision name="{geometry}"'):]
-    k = float(re.search(r"<drake:point_contact_stiffness>([\d.e+]+)<", block).group(1))
-    d = float(re.search(r"<drake:hunt_crossley_dissipation>([\d.e+]+)<", block).group(1))
-    return k, d
-
-
 @pytest.mark.slow
 def test_the_model_files_give_the_pair_the_model_asks_for():
     k_basket, d_basket = collision_contact(BASKET_SDF, "bottom_collision")
@@ -91,42 +71,6 @@ def test_the_model_files_give_the_pair_the_model_asks_for():
                                        k_basket, d_basket)
     assert combined_pair(k_own, d_own, k_basket, d_basket) == pytest.approx(
         (MODEL.stiffness_n_m, MODEL.dissipation_s_m), rel=1e-12)
-
-
-def drop_onto_basket(speed_m_s: float, thrown: str = "piglet",
-                     basket_sdf=BASKET_SDF) -> tuple[float, float]:
-    """Drake drops Piglet (body sphere first) or a ball onto the bottom of an upright basket
-    (the bare cup's bottom, or the padded cup's pad: both 0.10 m below the opening).
-
-    Returns the rebound over the impact speed and the largest compression [m].
-    """
-    builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
-        time_step=0.001, discrete_contact_approximation="lagged"), builder)
-    parser = Parser(plant)
-    basket = parser.AddModels(str(basket_sdf))[0]
-    parser.AddModels(str(PIGLET_SDF if thrown == "piglet" else MODELS_DIR / f"{thrown}.sdf"))
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(BASKET_CENTER_FRAME, basket))
-    plant.Finalize()
-    simulator = Simulator(builder.Build())
-    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    piglet = plant.GetBodyByName(thrown)
-    # Piglet snout up (link x along world z), so the body sphere lands first, under the
-    # centre of mass. The bottom's inner face is 0.10 m below the opening's centre.
-    if thrown == "piglet":
-        R = RotationMatrix.MakeYRotation(-math.pi / 2)
-        touching_z = -0.10 + 0.052 - (R @ BODY_SPHERE_CENTER_B)[2]
-    else:
-        R, touching_z = RotationMatrix(), -0.10 + TENNIS_BALL_RADIUS_M
-    plant.SetFreeBodyPose(context, piglet, RigidTransform(R, [0, 0, touching_z + 1e-4]))
-    plant.SetFreeBodySpatialVelocity(context, piglet, SpatialVelocity(
-        w=np.zeros(3), v=[0, 0, -speed_m_s]))
-    heights, speeds = [], []
-    for step in range(1, 150):
-        simulator.AdvanceTo(step * 0.001)
-        heights.append(plant.EvalBodyPoseInWorld(context, piglet).translation()[2])
-        speeds.append(plant.EvalBodySpatialVelocityInWorld(context, piglet).translational()[2])
-    return max(speeds) / speed_m_s, touching_z - min(heights)
 
 
 def test_a_tennis_ball_dropped_as_the_itf_drops_it_rebounds_nearly_as_on_concrete():

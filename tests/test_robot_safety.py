@@ -12,7 +12,7 @@ from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
 from drake_catch.robot_safety import EndEffectorWrenchEstimator, Violation, first_violation
 from drake_catch.scenario import CollisionBehaviorConfig, Scenario
 from drake_catch.world.models import BASKET_CENTER_FRAME
-from tests.test_panda_model import DH_A, DH_ALPHA, DH_D, craig_transform
+from tests.panda_dh import DH_A, DH_ALPHA, DH_D, craig_transform
 
 ROS2 = CollisionBehaviorConfig()
 V_MAX = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])

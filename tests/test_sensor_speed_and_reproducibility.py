@@ -12,7 +12,7 @@ from drake_catch.scenario import DepthCameraConfig, Scenario, dump_scenario
 from drake_catch.seeds import distance_for_seed
 from drake_catch.sensors.camera_model import sphere_outside_view
 from drake_catch.world.contact import body_in_contact
-from tests.conftest import without_robot_safety
+from tests.simulation import without_robot_safety
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 

@@ -7,10 +7,9 @@ from drake_catch.cell import build_cell
 from drake_catch.contracts import Sensor
 from drake_catch.scenario import Scenario, ScenarioError
 from drake_catch.world.mounting import camera_mount
-from tests.conftest import without_robot_safety
-
-from cli_runner import run_cli
-from sensor_rig import make_camera_rig
+from tests.cli_runner import assert_one_line_error, run_cli
+from tests.sensor_rig import make_camera_rig
+from tests.simulation import without_robot_safety
 
 
 def test_the_side_mount_looks_across_the_plane():
@@ -73,6 +72,4 @@ def test_a_bad_side_camera_key_is_a_one_line_error(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text("side_camera:\n  fps: 60\n  exposure_s: 0.02\n")
     result = run_cli("simulate", "--scenario", str(path), "--throws", "1")
-    assert result.returncode == 2
-    assert "side_camera.exposure_s/depth_exposure_s" in result.stderr
-    assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+    assert_one_line_error(result, "side_camera.exposure_s/depth_exposure_s")

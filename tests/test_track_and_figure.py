@@ -16,8 +16,7 @@ from drake_catch.world.thrower_figure import (
     ThrowerFigure,
     arm_kinematics,
 )
-
-from sensor_rig import make_camera_rig
+from tests.sensor_rig import make_camera_rig
 
 
 def _detection(t, sensor=Sensor.CAMERA, x=0.0):

@@ -14,6 +14,7 @@ from drake_catch.networks.weights import WeightsError, load_weights
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
+from tests.cli_runner import assert_refused
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 
@@ -123,9 +124,7 @@ def test_training_refuses_an_altered_dataset(session_tracks, tmp_path, capsys):
     shard.write_bytes(shard.read_bytes()[:-10])
     code = main(["train", "predictor", "--data", str(broken), "--weights", str(tmp_path / "p.pt"),
                  "--epochs", "1", "--quiet"])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and len(error.splitlines()) == 1
-    assert "validation-00000.npz: checksum differs" in error
+    assert_refused(code, capsys.readouterr().err, "validation-00000.npz: checksum differs")
     assert not (tmp_path / "p.pt").exists()
     code = main(["train", "localizer", "--data", str(session_tracks), "--weights",
                  str(tmp_path / "l.pt"), "--quiet"])
@@ -179,11 +178,9 @@ def test_the_predictor_trains_on_several_datasets_together(session_tracks, noisy
     assert again["history"]["validation_loss"][:1] == both["history"]["validation_loss"]
     code = main(["train", "predictor", "--data", str(session_tracks), str(session_tracks),
                  "--weights", str(tmp_path / "twice.pt"), "--epochs", "1", "--quiet"])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and len(error.splitlines()) == 1 and "is given twice" in error
+    assert_refused(code, capsys.readouterr().err, "is given twice")
     code = main(["train", "localizer", "--data", str(session_tracks), str(noisy_tracks),
                  "--weights", str(tmp_path / "l.pt"), "--quiet"])
-    error = capsys.readouterr().err.strip()
-    assert code == 2 and len(error.splitlines()) == 1
-    assert "the localizer trains on one dataset folder, got 2" in error
+    assert_refused(code, capsys.readouterr().err,
+                   "the localizer trains on one dataset folder, got 2")
     assert not (tmp_path / "twice.pt").exists() and not (tmp_path / "l.pt").exists()

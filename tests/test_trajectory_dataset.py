@@ -2,14 +2,14 @@
 
 import numpy as np
 import pytest
-from independent_flight import euler_crossing
 
-from benchmarks.filter_error_budget import watched_sampler
 from drake_catch.commands import main
 from drake_catch.frames import GRAVITY_M_S2, INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import load_split, read_manifest
+from drake_catch.learning.watched_flight import watched_sampler
 from drake_catch.scenario import Scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate_to_plane
+from tests.independent_flight import euler_crossing
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 
@@ -67,7 +67,7 @@ def test_track_points_lie_on_the_flight_at_their_capture_times(throws):
 
 def test_a_tumbling_bottles_label_is_the_crossing_of_its_simulated_flight():
     # The sampler's simulations log the bottle's centre of mass (its link frame) at every
-    # step, read from the plant (benchmarks/filter_error_budget.py).
+    # step, read from the plant (drake_catch.learning.watched_flight).
     sampler, path = watched_sampler("bottle", seed=5, localizer="colour")
     cell, throws = sampler.cell, []
     sample_throw = cell.sample_throw

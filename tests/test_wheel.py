@@ -19,7 +19,7 @@ import pytest
 import setuptools
 import tomllib
 
-from behaviour_records import CASES, RECORDS_FILE
+from tests.behaviour_records import CASES, RECORDS_FILE
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
 
