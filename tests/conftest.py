@@ -2,6 +2,10 @@
 its home-posture IK and simulator are reused), and the EKF's seeded runs. The helpers they
 use live in tests/simulation.py, which test modules import directly."""
 
+import importlib.util
+import os
+import shutil
+
 import pytest
 
 from drake_catch.cell import build_cell
@@ -19,6 +23,28 @@ def default_cell():
 # (the README's test command) every test that uses one runs on the same worker, so each
 # is built once. Other tests are grouped by module, so module fixtures are built once too.
 _SHARED_FIXTURES = ("ekf_runs", "default_cell")
+
+
+# What a `needs` marker may name, and how each is found: Debian's programs on PATH, the
+# optional Python extras by import. setup.sh installs them all (the programs as root on
+# Debian); CI (.ci/run sets DRAKE_CATCH_REQUIRE_TOOLS=1) fails a test whose tool is
+# missing, anywhere else it is skipped with the reason.
+_TOOLS = {
+    "chromium": ("Debian's chromium", lambda: shutil.which("chromium") is not None),
+    "dot": ("Graphviz's dot", lambda: shutil.which("dot") is not None),
+    "ray": ("the [ray] extra", lambda: importlib.util.find_spec("ray") is not None),
+}
+
+
+def pytest_runtest_setup(item):
+    for marker in item.iter_markers("needs"):
+        for tool in marker.args:
+            what, found = _TOOLS[tool]
+            if found():
+                continue
+            if os.environ.get("DRAKE_CATCH_REQUIRE_TOOLS") == "1":
+                pytest.fail(f"needs {what}, which setup.sh installs: missing under CI")
+            pytest.skip(f"needs {what} (setup.sh installs it)")
 
 
 def pytest_collection_modifyitems(config, items):

@@ -1,7 +1,6 @@
 """`drake-catch diagram`: pictures of the cell that a person reads at 100 % on one screen."""
 
 import re
-import shutil
 
 import numpy as np
 import pytest
@@ -17,8 +16,6 @@ from drake_catch.commands.diagram import (
 )
 from drake_catch.scenario import Scenario
 from tests.browser import screenshot
-
-needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="needs Graphviz's dot")
 
 
 @pytest.fixture(scope="module")
@@ -80,8 +77,7 @@ def _drawn_width_px(shot) -> int:
 
 
 @pytest.mark.browser
-@needs_dot
-@pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
+@pytest.mark.needs("dot", "chromium")
 def test_both_pictures_fit_a_screen_at_100_percent_in_chromium(tmp_path):
     out = tmp_path / "diagrams"
     assert main(["diagram", "--out", str(out), "--localizer", "colour",

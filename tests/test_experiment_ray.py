@@ -13,9 +13,13 @@ from drake_catch.seeds import distance_for_seed
 
 import engine_faults
 
-pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
+pytestmark = [pytest.mark.slow,  # minutes of simulation: CI's slow stage
+              pytest.mark.needs("ray")]
 
-ray = pytest.importorskip("ray")
+try:
+    import ray
+except ImportError:  # the marker above skips, or under CI fails, every test here
+    ray = None
 YAML = dump_scenario(Scenario())
 
 

@@ -1,7 +1,6 @@
 """The Meshcat recording written as a self-contained HTML page."""
 
 import re
-import shutil
 
 import numpy as np
 import pytest
@@ -49,7 +48,7 @@ def test_html_is_written_atomically(tmp_path):
 
 
 @pytest.mark.browser
-@pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
+@pytest.mark.needs("chromium")
 @pytest.mark.slow
 def test_page_renders_offline_in_chromium(recorded_html, tmp_path):
     path, _ = recorded_html
