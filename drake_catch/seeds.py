@@ -10,6 +10,9 @@ from __future__ import annotations
 
 TUNING_BLOCK = range(0, 10_000)
 HELD_OUT_START = 100_000
+# The first 10,000 held-out seeds, which every published experiment draws from: no
+# dataset's throw may be one of them (see is_evaluation_seed).
+HELD_OUT_RESERVED = range(HELD_OUT_START, HELD_OUT_START + 10_000)
 
 
 def block_name(seed: int) -> str:
@@ -17,6 +20,14 @@ def block_name(seed: int) -> str:
     if seed in TUNING_BLOCK:
         return "tuning"
     return "held-out" if seed >= HELD_OUT_START else "unassigned"
+
+
+def is_evaluation_seed(seed: int) -> bool:
+    """Whether tests, tuning or a published experiment may throw seed `seed`.
+
+    No training dataset may throw one (drake_catch.learning.shards.sample_seed keeps out).
+    """
+    return seed in TUNING_BLOCK or seed in HELD_OUT_RESERVED
 
 
 def distance_for_seed(seed: int, distances_m: list[float]) -> float:

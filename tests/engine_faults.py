@@ -14,8 +14,10 @@ def fake_record(job) -> dict:
 
 
 def fake_throw(job, cells) -> dict:
+    """A record that says which process ran it and whether it had to build the "cell"."""
+    built = job.cell_key not in cells
     cells.setdefault(job.cell_key, os.getpid())
-    return {**fake_record(job), "worker_pid": cells[job.cell_key]}
+    return {**fake_record(job), "worker_pid": os.getpid(), "built_cell": built}
 
 
 def dies_on_seed_3(job, cells) -> dict:

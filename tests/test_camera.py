@@ -63,16 +63,21 @@ def rig():
 
 
 @pytest.mark.parametrize("distance_m", [2.0, 3.0, 4.0, 5.0])
-def test_colour_filter_error_within_twice_rms_plus_2cm(rig, distance_m):
-    """Median over 8 noisy frames of |detection - true centre|, blur off (still toy)."""
+def test_colour_filter_error_on_axis_is_a_few_centimetres(rig, distance_m):
+    """Median over 8 noisy frames of |detection - true centre|, blur off (still toy).
+
+    Measured: 3.1, 3.2, 3.1 and 3.4 cm at 2, 3, 4 and 5 m (the filter finds the toy's
+    visible surface, not its centre), against a D435 depth RMS of 1.7-10 cm there: the
+    median over the mask's pixels averages the depth noise away, so a bias or a noise
+    model of the wrong scale shows here.
+    """
     target = _on_axis(rig, distance_m)
     errors = []
     for seed in range(8):
         detection, _ = rig.detect(target, seed=seed)
         assert isinstance(detection, Detection)
         errors.append(math.dist(detection.position_m, target))
-    bound = 2 * float(DepthCameraConfig().depth_rms_m(np.array(distance_m))) + 0.02
-    assert np.median(errors) <= bound
+    assert 0.02 <= np.median(errors) <= 0.042
 
 
 def test_motion_blur_grows_the_error(rig):

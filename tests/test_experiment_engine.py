@@ -1,7 +1,10 @@
 """The batch engine, its journal, statistics, seed blocks and scenario parameters."""
 
 import json
+import os
+from collections import Counter
 
+import numpy as np
 import pytest
 
 from drake_catch.experiments.engine import run_jobs
@@ -170,8 +173,10 @@ def test_engine_runs_every_job_once_and_resumes(tmp_path):
     first = run_jobs(jobs(range(4)), journal, workers=2, progress=False,
                      function=engine_faults.fake_throw)
     assert [r["seed"] for r in first] == [0, 1, 2, 3]
-    # Each worker built its "cell" once: at most two worker pids for one cell key.
-    assert len({r["worker_pid"] for r in first}) <= 2
+    # Each worker built its "cell" once and reused it for its other throws.
+    pids = {r["worker_pid"] for r in first}
+    assert 1 <= len(pids) <= 2 and os.getpid() not in pids
+    assert Counter(r["worker_pid"] for r in first if r["built_cell"]) == dict.fromkeys(pids, 1)
     again = run_jobs(jobs(range(6)), journal, workers=2, progress=False,
                      function=engine_faults.fake_throw)
     assert [r["seed"] for r in again] == list(range(6))
@@ -212,13 +217,40 @@ def test_engine_refuses_duplicate_jobs(tmp_path):
         run_jobs(jobs([1, 1]), Journal(tmp_path / "r.jsonl"), progress=False)
 
 
-def test_the_shipped_networks_training_throws_avoid_the_held_out_seeds():
-    # The model cards' datasets: localisation seeds 1 (6296 frames) and 3 (3000 frames),
-    # trajectories seed 1 (459 throws); each sample's throw seed is sample_seed(seed, i).
+# Every dataset the shipped networks' cards name (models/*.md, docs/learned-pipeline.md):
+# localisation seeds 1, 3, 11 and 13, trajectory seeds 1, 21, 31, 41, 51 and 61.
+SHIPPED_DATASETS = {1: 6296, 3: 3000, 11: 4000, 13: 10000, 21: 459, 31: 459, 41: 459,
+                    51: 459, 61: 459}
+
+
+def _first_word(seed: int, index: int) -> int:
+    """What sample_seed returned before it kept out of the evaluation seeds."""
+    return int(np.random.SeedSequence([seed, index]).generate_state(1)[0])
+
+
+def test_a_dataset_sample_never_throws_an_evaluation_seed():
     from drake_catch.learning.shards import sample_seed
-    used = {sample_seed(seed, i) for seed, count in ((1, 6296), (3, 3000)) for i in range(count)}
-    held_out_in_reports = range(HELD_OUT_START, HELD_OUT_START + 10_000)
-    assert not used & set(held_out_in_reports)
+    from drake_catch.seeds import HELD_OUT_RESERVED, TUNING_BLOCK, is_evaluation_seed
+
+    # Two samples whose first word is a held-out and a tuning seed (found by search):
+    # sample_seed takes SeedSequence's next word instead.
+    assert _first_word(7, 498323) == 101610 and 101610 in HELD_OUT_RESERVED
+    assert _first_word(7, 386738) == 3150 and 3150 in TUNING_BLOCK
+    for index in (498323, 386738):
+        chosen = sample_seed(7, index)
+        assert not is_evaluation_seed(chosen)
+        assert chosen == int(np.random.SeedSequence([7, index]).generate_state(2)[1])
+    assert is_evaluation_seed(100_000) and is_evaluation_seed(109_999)
+    assert not is_evaluation_seed(110_000) and not is_evaluation_seed(10_000)
+
+
+def test_the_shipped_networks_datasets_are_unchanged_by_that_rule():
+    # None of their samples' first words was an evaluation seed, so the rule re-makes
+    # the same throws: the cards' provenance holds.
+    from drake_catch.learning.shards import sample_seed
+
+    for seed, count in SHIPPED_DATASETS.items():
+        assert all(sample_seed(seed, i) == _first_word(seed, i) for i in range(count)), seed
 
 
 def test_where_a_swept_curve_reaches_the_papers_rate():

@@ -20,6 +20,7 @@ import numpy as np
 
 from drake_catch.files import write_bytes_atomically
 from drake_catch.learning.errors import DatasetError
+from drake_catch.seeds import is_evaluation_seed
 
 MANIFEST = "manifest.json"
 FORMAT_VERSION = 1
@@ -184,9 +185,23 @@ def load_split(folder: Path, split: str, kind: str) -> dict[str, np.ndarray]:
     return {name: np.concatenate(arrays) for name, arrays in parts.items()}
 
 
+# Words drawn per sample seed; a run of 8 reserved ones has odds of about 1e-43.
+_SEED_WORDS = 8
+
+
 def sample_seed(seed: int, index: int) -> int:
-    """A 32-bit seed for sample `index` of a dataset generated with `seed`."""
-    return int(np.random.SeedSequence([seed, index]).generate_state(1)[0])
+    """A 32-bit seed for sample `index` of a dataset generated with `seed`.
+
+    The first word of SeedSequence([seed, index]) that is not a seed the tests, tuning or
+    published experiments throw (drake_catch.seeds.is_evaluation_seed): a network never
+    trains on a throw it is measured on. About one sample in 200,000 skips a word; none
+    of the shipped networks' datasets did (tests/test_experiment_engine.py).
+    """
+    words = np.random.SeedSequence([seed, index]).generate_state(_SEED_WORDS)
+    for word in words:
+        if not is_evaluation_seed(int(word)):
+            return int(word)
+    raise AssertionError(f"{_SEED_WORDS} reserved seeds in a row for ({seed}, {index})")
 
 
 def split_like_paper(total: int, paper: tuple[int, int, int]) -> tuple[int, int, int]:
