@@ -1,9 +1,9 @@
 """The paper's frame, the cell's layout, and conversions to Drake's z-up world.
 
-The paper (Catal et al., Fig. 2) uses X horizontal, Y vertical, Z depth, and puts the
-interception plane at Z = -0.4 m. Our reading: the frame's origin is at the sensors,
-Y points up and Z points toward the thrower, so the basket works 40 cm behind the
-sensors. X completes a right-handed frame (X = Y x Z).
+The paper (Catal et al., Fig. 2; docs/sources.md, "The paper") uses X horizontal, Y
+vertical, Z depth, and puts the interception plane at Z = -0.4 m. Our reading: the
+frame's origin is at the sensors, Y points up and Z points toward the thrower, so the
+basket works 40 cm behind the sensors. X completes a right-handed frame (X = Y x Z).
 
 Drake's world W: z up, x from the robot toward the thrower, origin on the floor below
 the robot's base. Hence paper Z = world +x, paper Y = world +z, paper X = world +y.

@@ -70,7 +70,7 @@ def test_terminal_velocity():
 
 
 @pytest.mark.parametrize("distance, flight_time, speed, angle", [
-    # docs/sources.md "with drag (calc), Cd 1.0, 0.15 kg, A 0.015 m^2", equal heights.
+    # docs/sources.md, "with drag (calc), equal heights" (Cd 1.0, 0.15 kg, A 0.015 m^2).
     (5.12, 0.974, 8.09, 39.2),
     (6.70, 1.206, 9.61, 42.7),
 ])

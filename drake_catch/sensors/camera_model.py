@@ -1,5 +1,8 @@
 """CameraModel: the D435's imperfections on top of RgbdSensor's ideal render.
 
+Its parameters (DepthCameraConfig) come from Intel's datasheet and depth-quality white
+paper (docs/sources.md, "Intel RealSense D435").
+
 At each frame (default 30 fps) it captures the rendered colour, depth and label images
 and applies, each switchable in DepthCameraConfig:
 - motion blur: Piglet's image-plane velocity (from its true motion) times the colour

@@ -1,5 +1,8 @@
 """RadarModel: the TI IWR1443's detected-object output, frame by frame.
 
+Its parameters (RadarConfig) come from the datasheet and TI's demo documentation
+(docs/sources.md, "TI IWR1443").
+
 Each frame (default 30 fps) lists points (x, y, z, radial velocity, SNR) in the radar's
 own frame (x right, y boresight, z up), as the TI demo's detected-object output does:
 - Piglet, a weak plush reflector: SNR falls as R^-4 from `piglet_snr_at_1m_db`, with
