@@ -165,20 +165,49 @@ def test_the_pink_range_holds_piglet_and_not_skin():
     assert all(inside) and not all(outside)
 
 
-def test_the_colour_filter_finds_piglet_beside_the_throwers_skin(rig):
-    # A synthetic frame: Piglet's pink disc right of centre at 3 m, a skin-coloured hand
-    # of the same size left of centre at 2 m. The detection is the pink disc's
-    # back-projected centre (computed here with the pinhole model), the hand ignored.
+def _piglet_beside(rig, distractor_rgb) -> tuple[object, np.ndarray]:
+    """A synthetic frame: Piglet's pink disc at 3 m right of centre, a disc of another
+    colour and the same size at 2 m left of it; the detection, and Piglet's true centre
+    back-projected with the pinhole model."""
     config = DepthCameraConfig()
     colour = np.full((480, 640, 3), (90, 90, 90), np.uint8)
     depth = np.full((480, 640), 6.0, np.float32)
     rows, cols = np.mgrid[0:480, 0:640]
     pink = (rows - 240) ** 2 + (cols - 420) ** 2 <= 15 ** 2
-    skin = (rows - 240) ** 2 + (cols - 220) ** 2 <= 15 ** 2
+    other = (rows - 240) ** 2 + (cols - 220) ** 2 <= 15 ** 2
     colour[pink], depth[pink] = (245, 107, 173), 3.0
-    colour[skin], depth[skin] = (230, 168, 153), 2.0
-    detection = rig.localizer.locate(CameraFrame(0.5, 15, colour, depth))
-    assert isinstance(detection, Detection) and detection.capture_time_s == 0.5
+    colour[other], depth[other] = distractor_rgb, 2.0
     p_C = np.array([(420 - config.cx_px) * 3.0 / config.focal_px,
                     (240 - config.cy_px) * 3.0 / config.focal_px, 3.0])
-    assert np.allclose(detection.position_m, rig.X_PC @ p_C, atol=0.005)
+    return rig.localizer.locate(CameraFrame(0.5, 15, colour, depth)), rig.X_PC @ p_C
+
+
+# Objects a lab holds, in sRGB, with their OpenCV hue (0-179) and saturation: outside
+# the default range H 155-179, S >= 80, V >= 50 by hue or by saturation.
+@pytest.mark.parametrize("name, rgb", [
+    ("blue", (40, 80, 200)),          # H 113
+    ("violet", (138, 43, 226)),       # H 135
+    ("magenta", (255, 0, 255)),       # H 150, just below the range
+    ("red", (220, 30, 30)),           # H 0
+    ("orange", (255, 140, 0)),        # H 16
+    ("light pink", (255, 182, 193)),  # H 175, S 73: too pale
+    ("pale rose", (240, 200, 210)),   # H 173, S 43
+    ("the thrower's skin", (230, 168, 153)),  # H 6
+])
+def test_the_colour_filter_ignores_hues_outside_its_range(rig, name, rgb):
+    detection, piglet = _piglet_beside(rig, rgb)
+    assert isinstance(detection, Detection), name
+    assert np.allclose(detection.position_m, piglet, atol=0.005), name
+
+
+@pytest.mark.parametrize("name, rgb", [
+    ("hot pink", (255, 105, 180)),  # H 165
+    ("deep pink", (255, 20, 147)),  # H 164
+    ("crimson", (220, 20, 60)),     # H 174
+])
+def test_a_pink_or_crimson_object_in_view_pulls_the_colour_filter_off(rig, name, rgb):
+    # The paper's filter keeps every pixel in the range and takes the median: an object
+    # of Piglet's own hues is part of its "Piglet" (a known limit of the baseline).
+    detection, piglet = _piglet_beside(rig, rgb)
+    assert not (isinstance(detection, Detection)
+                and np.allclose(detection.position_m, piglet, atol=0.05)), name
