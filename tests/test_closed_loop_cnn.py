@@ -59,9 +59,14 @@ def test_the_learned_pipelines_catch_near_their_measured_rate(pipeline, record_p
     assert np.median(errors) <= 1.25 * measured_error_m
 
 
-@pytest.mark.parametrize("localizer, predictor", [
-    ("colour", "ballistic"), ("colour", "cnn"), ("cnn", "ballistic"), ("cnn", "cnn"),
-    ("cnn_mask", "ekf")])
+# Seed 4 from the CLI, measured at the 0.13.0 work: camera detections and the final
+# estimate's distance from the true crossing [m].
+CLI_SEED_4 = {("colour", "ballistic"): (18, 0.159), ("colour", "cnn"): (18, 0.093),
+              ("cnn", "ballistic"): (18, 0.155), ("cnn", "cnn"): (18, 0.124),
+              ("cnn_mask", "ekf"): (18, 0.049)}
+
+
+@pytest.mark.parametrize("localizer, predictor", list(CLI_SEED_4))
 def test_every_localiser_and_predictor_pair_runs_from_the_cli(localizer, predictor):
     result = subprocess.run(
         [sys.executable, "-m", "drake_catch", "simulate", "--localizer", localizer,
@@ -70,4 +75,6 @@ def test_every_localiser_and_predictor_pair_runs_from_the_cli(localizer, predict
     assert result.returncode == 0, result.stderr
     throw = json.loads(result.stdout)["throws"][0]
     assert (throw["localizer"], throw["predictor"]) == (localizer, predictor)
-    assert throw["detections_camera"] > 3 and throw["final_intercept_error_m"] is not None
+    detections, error_m = CLI_SEED_4[(localizer, predictor)]
+    assert throw["detections_camera"] >= 0.75 * detections
+    assert throw["final_intercept_error_m"] <= 1.25 * error_m

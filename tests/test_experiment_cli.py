@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -84,6 +85,29 @@ def test_a_rerun_of_a_finished_experiment_simulates_nothing(catch_rate_run):
     assert result.returncode == 0, result.stderr
     assert (out / "records.jsonl").read_bytes() == before  # no throw appended
     assert "catch-rate: 100%" in result.stderr and "4/4" in result.stderr
+
+
+def test_an_experiment_with_a_throw_error_exits_1_and_says_where_it_is(catch_rate_run,
+                                                                       tmp_path):
+    # A copy of the finished run whose journal holds one throw that raised: the re-run
+    # reuses every record, reports the rest and exits 1 (not 0, not 2).
+    import shutil
+
+    out = tmp_path / "with_error"
+    shutil.copytree(catch_rate_run[0], out)
+    lines = (out / "records.jsonl").read_text().splitlines()
+    record = json.loads(lines[0])
+    record.update(status="error", outcome="error", caught=False, error="RuntimeError: diverged")
+    (out / "records.jsonl").write_text("\n".join([json.dumps(record), *lines[1:]]) + "\n")
+    result = run_main("experiment", "catch-rate", "--out", str(out), "--throws-per-distance",
+                      "1", "--pipelines", "oracle", "colour+ekf", "--seed", "1000",
+                      "--playbacks", "0", "-q")
+    assert result.returncode == 1, result.stderr
+    assert (f"drake-catch: 1 throws could not be simulated; their error records are in "
+            f"{out / 'records.jsonl'}") in result.stderr
+    # The throw that raised counts as not caught, in the summary as in the report.
+    assert re.search(r"^oracle +caught 1/2 ", result.stdout, re.M), result.stdout
+    assert re.search(r"^colour\+ekf +caught 2/2 ", result.stdout, re.M), result.stdout
 
 
 @pytest.mark.slow
