@@ -234,3 +234,70 @@ def test_a_lab_folder_of_motive_takes_gives_every_flight_and_skips_a_take_withou
     # None flies: one line, exit 2.
     assert main(["evaluate-predictors", str(empty), "--out", str(out)]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def _evaluate(folder, out, *options) -> dict:
+    from tests.cli_runner import run_main
+
+    result = run_main("evaluate-predictors", str(folder), "--out", str(out), "--plane",
+                      f"x={PLANE_X_M}", "--noise-m", "0", "--drag-per-m", "0.06", *options)
+    assert result.returncode == 0, result.stderr
+    return json.loads((out / "results.json").read_text())
+
+
+def test_rate_latency_and_the_cnn_predictor_from_the_command(tmp_path, lab):
+    t, p, _, _ = lab
+    recording = write_generic(tmp_path / "a.csv", t, p)
+    every = ("--predictors", "ekf", "ballistic", "cnn")
+    late = _evaluate(recording, tmp_path / "late", *every, "--rate-hz", "60",
+                     "--latency-s", "0.15", "--lead-s", "0.1")
+    early = _evaluate(recording, tmp_path / "early", *every, "--rate-hz", "60",
+                      "--lead-s", "0.25")
+    slow = _evaluate(recording, tmp_path / "slow", "--predictors", "ekf", "--lead-s", "0.1")
+    assert late["sampling"]["rate_hz"] == 60 and late["sampling"]["latency_s"] == 0.15
+    for at_60, at_30 in zip(late["flights"], slow["flights"]):
+        # One detection per sensor period over the free flight up to the crossing.
+        assert abs(at_60["detections"] - 60 * at_60["duration_s"]) <= 1.5
+        assert abs(at_30["detections"] - 30 * at_30["duration_s"]) <= 1.5
+    # 100 ms ahead with 150 ms of latency sees exactly what 250 ms ahead without does.
+    for with_latency, without in zip(late["flights"], early["flights"]):
+        for name in ("ekf", "ballistic", "cnn"):
+            assert with_latency["errors_m"][name]["0.1"] == without["errors_m"][name]["0.25"]
+    # Noise-free samples of the EKF's own drag law: micrometres. The shipped CNN predictor
+    # (trained on the simulated cell's throws) answers every flight, 21 and 30 cm off
+    # these lab throws at 60 Hz, measured; the ballistic fit 14 and 15 cm.
+    errors = {name: [f["errors_m"][name]["0.1"] for f in late["flights"]]
+              for name in ("ekf", "ballistic", "cnn")}
+    assert max(errors["ekf"]) < 1e-4
+    assert all(e is not None and e <= 1.25 * 0.30 for e in errors["cnn"])
+    assert all(e is not None and e <= 1.25 * 0.151 for e in errors["ballistic"])
+
+
+def test_motive_lengths_in_centimetres_give_the_same_crossings(tmp_path, lab):
+    t, p, throws, _ = lab
+    metres = write_motive(tmp_path / "m.csv", t, p)
+    text = metres.read_text().replace("Length Units,Meters", "Length Units,Centimeters")
+    lines = text.splitlines()
+    for i in range(7, len(lines)):  # the data rows: frame, time, then lengths
+        cells = lines[i].split(",")
+        lines[i] = ",".join(cells[:2] + [c if c == "" or 5 <= j <= 8 else
+                                         f"{100 * float(c):.4f}"
+                                         for j, c in enumerate(cells[2:], start=2)])
+    centimetres = tmp_path / "cm.csv"
+    centimetres.write_text("\n".join(lines) + "\n")
+    flights = find_flights(read_recording(centimetres, body="piglet"), PLANE)
+    assert len(flights) == 2
+    for flight, throw in zip(flights, throws):
+        assert np.allclose(flight.crossing_xy_m, _paper_crossing(throw), atol=1e-3)
+
+
+def test_a_bad_recording_is_refused_by_its_path(tmp_path):
+    from tests.cli_runner import assert_one_line_error, run_main
+
+    bad = tmp_path / "bad.csv"
+    bad.write_text("# up: +z\nt [s],x [m],y [m]\n0,1,2\n")
+    assert_one_line_error(run_main("evaluate-predictors", str(bad), "--out",
+                                   str(tmp_path / "out")), str(bad))
+    missing = tmp_path / "missing.csv"
+    assert_one_line_error(run_main("evaluate-predictors", str(missing), "--out",
+                                   str(tmp_path / "out")), str(missing))

@@ -42,12 +42,15 @@ def test_cnn_localiser_next_to_the_colour_filter(fresh_frames, record_property):
     for key, value in metrics.items():
         record_property(key, value)
     print("\nCNN localiser on fresh frames:", metrics)
-    assert metrics["frames_with_piglet"] >= 40
-    # Measured with 0.11.0's weights on these 80 frames: 11.6 cm (the colour filter 7.2 cm,
-    # the training mean 102 cm); a quarter more fails.
+    # Measured with 0.11.0's weights on these 80 frames (62 with Piglet in view): the CNN
+    # 11.6 cm, the colour filter 7.2 cm and 95 % of the frames, the training mean 102 cm,
+    # Piglet's presence right in all 80; a quarter more error (or less found) fails.
+    assert metrics["frames_with_piglet"] >= 0.75 * 62
     assert metrics["cnn_median_error_m"] <= 1.25 * 0.116
-    assert metrics["presence_accuracy"] > 0.85
-    assert metrics["colour_filter_median_error_m"] is not None
+    assert metrics["presence_accuracy"] >= 0.95
+    assert metrics["colour_filter_median_error_m"] <= 1.25 * 0.072
+    assert metrics["colour_filter_detection_rate"] >= 0.75 * 0.95
+    assert metrics["trivial_median_error_m"] >= 0.75 * 1.02
 
 
 @pytest.fixture(scope="module")
@@ -77,6 +80,10 @@ def test_cnn_predictor_beats_the_ballistic_fit(session_prefixes, record_property
         record_property(key, value)
     print("\nCNN predictor on the session's tracks:", metrics)
     assert metrics["tracks"] == 20
+    # Measured on these 768 prefixes: the CNN 6.9 cm (6.3 cm 300 ms before the crossing),
+    # the ballistic fit 68.6 cm (35.3 cm), the training mean 10.9 cm: the README's 6.9 cm.
+    assert metrics["cnn_median_error_m"] <= 1.25 * 0.069
+    assert metrics["cnn_median_error_300ms_before_m"] <= 1.25 * 0.063
     assert metrics["cnn_median_error_m"] < metrics["trivial_median_error_m"]
     # The paper's finding: the CNN predicts better than the ballistic fit.
     assert (metrics["cnn_median_error_where_ballistic_answers_m"]
