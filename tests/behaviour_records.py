@@ -6,7 +6,7 @@ tests/behaviour_records.py` simulates them and writes tests/data/behaviour_recor
 tests/test_behaviour_records.py simulates them again and compares every field. The
 first eight were recorded before the layering of issue 30 moved any code (drake-catch
 0.13.0, 183748c); the last four (issue 32: one throw of every pipeline in the fast suite)
-after issue 31. The script records only the cases the file lacks; `--all` records every
+after issue 31; the measured-latency case (issue 36) after issue 32's work. The script records only the cases the file lacks; `--all` records every
 case again.
 """
 
@@ -28,6 +28,8 @@ class Case:
     localizer: str | None
     predictor: str | None
     seed: int
+    # Dotted scenario keys set after the file is loaded, as an experiment's --param does.
+    overrides: tuple[tuple[str, str], ...] = ()
 
 
 CASES = (
@@ -45,11 +47,15 @@ CASES = (
     Case("cnn_ballistic", "", "cnn", "ballistic", 3),
     Case("cnn_mask_ekf", "", "cnn_mask", "ekf", 0),
     Case("cnn_mask_cnn", "", "cnn_mask", "cnn", 1),
+    # Issue 36: our chain's measured latency, behind the README's 98.5 %.
+    Case("identified_flight_measured_latency", "examples/scenarios/identified_flight.yaml",
+         "colour", "ekf", 2, (("predictor.latency.preset", "measured"),)),
 )
 
 
 def case_scenario(case: Case):
     """The case's scenario with its pipeline flags applied, as `simulate` would."""
+    from drake_catch.experiments.overrides import set_parameter
     from drake_catch.scenario import Scenario, load_scenario
 
     scenario = load_scenario(ROOT / case.scenario_file) if case.scenario_file else Scenario()
@@ -57,6 +63,8 @@ def case_scenario(case: Case):
         scenario.predictor.name = case.predictor
     if case.localizer:
         scenario.perception.localizer = case.localizer
+    for key, value in case.overrides:
+        scenario = set_parameter(scenario, key, value)
     return scenario
 
 

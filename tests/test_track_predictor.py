@@ -148,3 +148,24 @@ def test_an_estimator_without_an_answer_publishes_nothing():
     feed(predictor, simulator, context, [(0.0, detections(4)), (0.1, detections(5))], 0.2)
     assert estimator.seen == [4, 5]
     assert isinstance(intercept(predictor, context), NoEstimate)
+
+
+def test_the_measured_preset_takes_our_chains_3_to_4_ms_and_keeps_up_with_the_camera():
+    # Preset "measured" (the README's 98.5 % runs on it): 2.9-4.0 ms per estimate, one at
+    # a time. A new track every 10 ms is never skipped, and each estimate is published
+    # the preset's 2.9-4.0 ms after the check that computed it (checks every 5 ms).
+    estimator = ScriptedEstimator()
+    predictor, simulator, context = predictor_with(estimator, preset="measured")
+    published = {}
+    for i in range(10):
+        predictor.GetInputPort("track").FixValue(context, detections(4 + i))
+        for step in range(1, 11):  # look every millisecond until the next track
+            simulator.AdvanceTo(0.01 * i + 0.001 * step)
+            estimate = intercept(predictor, context)
+            if isinstance(estimate, InterceptEstimate):
+                published.setdefault(estimate.computed_time_s, estimate.available_time_s)
+    assert estimator.seen == list(range(4, 14))
+    delays = [available - computed for computed, available in published.items()]
+    assert len(delays) == 10
+    assert all(0.0029 - 1e-12 <= d <= 0.0040 + 1e-12 for d in delays), delays
+    assert len({round(d, 9) for d in delays}) > 1  # drawn, not fixed
