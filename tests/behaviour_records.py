@@ -5,9 +5,9 @@ pipeline flags the CLI would apply, and one seed of the tuning block. `python
 tests/behaviour_records.py` simulates them and writes tests/data/behaviour_records.json;
 tests/test_behaviour_records.py simulates them again and compares every field. The
 first eight were recorded before the layering of issue 30 moved any code (drake-catch
-0.13.0, 183748c); the last four (issue 32: one throw of every pipeline in the fast suite)
-after issue 31; the measured-latency case (issue 36) after issue 32's work. The script records only the cases the file lacks; `--all` records every
-case again.
+0.13.0, 183748c); the next four (issue 32: one throw of every pipeline in the fast suite)
+after issue 31; the measured-latency case (issue 36) after issue 32's work. The script
+records only the cases the file lacks; `--all` records every case again.
 """
 
 from __future__ import annotations
