@@ -163,3 +163,29 @@ def test_identify_flight_bad_input_exits_2_with_one_line(tmp_path, arguments, me
                      cwd=tmp_path)
     assert_one_line_error(result, message)
     assert not (tmp_path / "out.yaml").exists()
+
+
+@pytest.mark.slow  # three simulated throws through the sensors, about 30 s
+def test_identify_flight_writes_a_scenario_that_loads_back_with_the_identified_filter(
+        tmp_path, capsys):
+    import re
+
+    from drake_catch.commands import main
+    from drake_catch.scenario import Scenario, dump_scenario, load_scenario
+
+    out = tmp_path / "identified.yaml"
+    assert main(["identify-flight", "--out", str(out), "--throws", "3", "--seed", "1000"]) == 0
+    printed = capsys.readouterr().out
+    drag = float(re.search(r"drag: k = ([\d.]+) 1/m", printed).group(1))
+    prior = float(re.search(r"drag prior 1-sigma (\d+) %", printed).group(1)) / 100
+    assert out.read_text().startswith(
+        "# predictor.ekf from `drake-catch identify-flight --throws 3 --seed 1000`\n")
+    loaded = load_scenario(out)
+    ekf = loaded.predictor.ekf
+    assert ekf.drag_per_m == pytest.approx(drag, abs=5e-5)
+    assert ekf.drag_prior_relative_std == pytest.approx(prior, abs=5e-3)
+    assert ekf.drag_per_m != Scenario().predictor.ekf.drag_per_m
+    # Everything but the filter is the scenario it was measured in (the defaults here).
+    default = Scenario()
+    default.predictor.ekf = ekf
+    assert dump_scenario(loaded) == dump_scenario(default)
