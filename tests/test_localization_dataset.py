@@ -88,7 +88,9 @@ def test_colour_filter_labels_follow_the_colour_filter(tmp_path, small_dataset):
     np.testing.assert_array_equal(colour["label_present"], found)
     np.testing.assert_array_equal(colour["label_P"][found], colour["colour_filter_P"][found])
     error = np.linalg.norm(colour["colour_filter_P"][found] - colour["truth_P"][found], axis=1)
-    assert (error < 0.2).all()
+    # Measured on these six frames: 6.1-9.7 cm, median 6.7 cm (the filter sees the toy's
+    # surface, the camera's calibration error moves it).
+    assert (error < 1.25 * 0.097).all() and np.median(error) < 1.25 * 0.067
 
 
 def test_killed_generation_resumes_to_the_same_frames(tmp_path, small_dataset):
@@ -210,7 +212,7 @@ def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
     X_PC = RigidTransform(np.array(manifest["config"]["X_PC_true"]))
     camera = DepthCameraConfig()
     radius_m = 0.0335  # the ITF ball's, models/tennis_ball.sdf
-    seen = 0
+    seen, errors = 0, []
     for i in np.nonzero(data["truth_present"])[0]:
         x, y, z = X_PC.inverse() @ data["truth_P"][i].astype(float)
         u, v = camera.focal_px * x / z + camera.cx_px, camera.focal_px * y / z + camera.cy_px
@@ -220,7 +222,8 @@ def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
             assert 0.6 < data["visible_px"][i] / disc_px < 1.4
             seen += 1
             # The colour filter with the ball's yellow range finds it.
-            error = np.linalg.norm(data["colour_filter_P"][i] - data["truth_P"][i])
-            assert error < 0.1
-    assert seen >= 3
+            errors.append(np.linalg.norm(data["colour_filter_P"][i] - data["truth_P"][i]))
+    # Measured: 10 frames with the whole ball in view, 4.2-8.7 cm off, median 5.4 cm.
+    assert seen >= 0.75 * 10
+    assert max(errors) < 1.25 * 0.087 and np.median(errors) < 1.25 * 0.054
     assert OBJECTS["tennis_ball"].hsv_lower[0] == 27  # the range the scenario applied
