@@ -1,6 +1,10 @@
 """The batch engine on Ray: a local Ray instance started here gives the same records."""
 
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -24,11 +28,18 @@ YAML = dump_scenario(Scenario())
 
 
 @pytest.fixture(scope="module")
-def local_ray():
+def faults_dir(tmp_path_factory):
+    """Where engine_faults.dies_once_on_seed_3 leaves its marker, for Ray's workers too."""
+    return tmp_path_factory.mktemp("engine_faults")
+
+
+@pytest.fixture(scope="module")
+def local_ray(faults_dir):
     # Ray's workers import the tests' fault-injecting job functions from this folder.
     path = os.pathsep.join([str(Path(__file__).parent), os.environ.get("PYTHONPATH", "")])
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level="ERROR",
-             runtime_env={"env_vars": {"PYTHONPATH": path}})
+             runtime_env={"env_vars": {"PYTHONPATH": path,
+                                       "ENGINE_FAULTS_DIR": str(faults_dir)}})
     yield ray
     ray.shutdown()
 
@@ -50,3 +61,43 @@ def test_a_ray_actor_that_dies_twice_gives_an_error_record(local_ray, tmp_path):
                        progress=False, function=engine_faults.dies_on_seed_3)
     assert [r["status"] for r in records] == ["ok", "ok", "ok", "error", "ok"]
     assert "worker died twice" in records[3]["error"]
+
+
+def test_a_ray_actor_that_dies_once_is_replaced_and_its_throw_retried(local_ray, faults_dir,
+                                                                     tmp_path):
+    jobs = [ThrowJob(YAML, "oracle", 5.12, seed) for seed in range(5)]
+    records = run_jobs(jobs, Journal(tmp_path / "r.jsonl"), ray_address="auto",
+                       progress=False, function=engine_faults.dies_once_on_seed_3)
+    assert [r["status"] for r in records] == ["ok"] * 5 and records[3]["seed"] == 3
+    assert (faults_dir / "seed3.died").exists()  # it did die, once
+
+
+def test_the_command_on_ray_resumes_after_a_kill_without_losing_or_repeating(local_ray,
+                                                                              tmp_path):
+    # The CLI's --ray path at the cluster's HOST:PORT, in its own process, killed once
+    # two records are in; the re-run (on the same cluster) finishes the other four.
+    address = local_ray.get_runtime_context().gcs_address
+    args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
+            str(tmp_path), "--throws-per-distance", "3", "--pipelines", "oracle", "--seed",
+            "1000", "--ray", address, "--playbacks", "0", "-q"]
+    process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               start_new_session=True)
+    journal = tmp_path / "records.jsonl"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and process.poll() is None:
+        if journal.exists() and journal.read_text().count("\n") >= 2:
+            break
+        time.sleep(0.05)
+    assert process.poll() is None, "finished before it could be killed"
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    kept = journal.read_bytes()
+    assert 2 <= kept.count(b"\n") < 6
+    result = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    data = journal.read_bytes()
+    assert data.startswith(kept[:kept.rindex(b"\n") + 1])
+    records = Journal(journal).load()
+    keys = [r["job"] for r in records]
+    assert len(keys) == len(set(keys)) == 6 and all(r["status"] == "ok" for r in records)
+    assert "oracle" in result.stdout and "caught" in result.stdout
