@@ -1,5 +1,7 @@
 """DrakeCatch-v0: Gymnasium's own checker, exact reset, the actions' effect, the reward."""
 
+import json
+
 import gymnasium
 import numpy as np
 import pytest
@@ -122,3 +124,38 @@ def test_the_example_script_plays_a_throw(tmp_path):
                              str(scenario)], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     assert "seed 1000: caught" in result.stdout
+
+
+def test_reset_with_a_seed_throws_what_simulate_with_that_seed_throws():
+    from tests.cli_runner import run_main
+
+    env = gymnasium.make("DrakeCatch-v0", observation="state", action="velocity")
+    observation, info = env.reset(seed=7)
+    result = run_main("simulate", "--seed", "7", "--json")
+    assert result.returncode == 0, result.stderr
+    throw = json.loads(result.stdout)["throws"][0]
+    assert info["throw_seed"] == throw["seed"] == 7
+    # Piglet's state at the reset is the release of simulate's throw (paper frame).
+    np.testing.assert_allclose(observation[:3], throw["release_position_m"], atol=1e-9)
+    velocity = observation[3:6]
+    assert np.linalg.norm(velocity) == pytest.approx(throw["release_speed_m_s"], rel=1e-9)
+    elevation_deg = np.degrees(np.arctan2(velocity[1], np.hypot(velocity[0], velocity[2])))
+    assert elevation_deg == pytest.approx(throw["release_angle_deg"], abs=1e-6)
+
+
+def test_a_velocity_action_is_rate_limited_at_13_m_s2_like_every_command():
+    # A step from rest to Franka's 1.7 m/s along X: the controller's commanded basket
+    # velocity grows by 13 m/s^2 x 1 ms per tick, so it takes 0.131 s to get there.
+    env = gymnasium.make("DrakeCatch-v0", observation="state", action="velocity")
+    env.reset(seed=4)
+    controller = env.unwrapped.cell.diagram.GetSubsystemByName("velocity_controller")
+    context = controller.GetMyContextFromRoot(env.unwrapped.simulator.get_context())
+    start_s = context.get_time()
+    for _ in range(20):
+        env.step(np.array([1.7, 0.0]))
+        commanded = np.array(controller.GetOutputPort("V_WC_desired").Eval(context))[3:]
+        elapsed_s = context.get_time() - start_s
+        speed = np.linalg.norm(commanded)
+        assert speed <= min(13.0 * (elapsed_s + 0.0011), 1.7) + 1e-4, (elapsed_s, speed)
+        assert speed >= min(13.0 * (elapsed_s - 0.0011), 1.7) - 1e-3, (elapsed_s, speed)
+    assert speed == pytest.approx(1.7, abs=1e-3)
