@@ -90,3 +90,27 @@ def test_paper_latency_keeps_one_estimate_in_flight():
     assert 4 <= state.cycles <= 5
     latencies = [e.available_time_s - e.computed_time_s for e in state.pending]
     assert all(0.128 <= x <= 0.176 for x in latencies)
+
+
+def test_the_oracle_freezes_its_last_estimate_once_piglet_touches_anything():
+    # In flight it follows the toy; after the first contact (a bounce off the rim turns
+    # the velocity) it publishes nothing new: the basket keeps the last free-flight goal.
+    p0, v0 = np.array([0.05, 0.4, 6.3]), np.array([0.1, 5.5, -7.2])
+    oracle, context = _run(PredictorConfig(latency=INSTANT, rate_hz=1000.0), p0, v0,
+                           until_s=0.0105)
+    before = oracle.GetOutputPort("intercept").Eval(context)
+    assert isinstance(before, InterceptEstimate)
+    cycles = oracle.publisher_state(context).cycles
+    bounced = [SpatialVelocity(), SpatialVelocity(w=[0, 0, 0],
+                                                  v=paper_to_world_vector([1.5, 3.0, -4.0]))]
+    oracle.GetInputPort("body_spatial_velocities").FixValue(context, bounced)
+    oracle.GetInputPort("piglet_contact").FixValue(context, [1.0])
+    simulator = Simulator(oracle, context)
+    simulator.AdvanceTo(0.05)
+    after = oracle.GetOutputPort("intercept").Eval(context)
+    assert after == before and oracle.publisher_state(context).done
+    assert oracle.publisher_state(context).cycles == cycles
+    # Without the contact flag the same bounced state would move the goal.
+    moved, moved_context = _run(PredictorConfig(latency=INSTANT, rate_hz=1000.0), p0,
+                                [1.5, 3.0, -4.0], until_s=0.0105)
+    assert moved.GetOutputPort("intercept").Eval(moved_context).point_m != before.point_m
