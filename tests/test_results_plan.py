@@ -152,3 +152,86 @@ def test_playbacks_are_written_again_from_the_records_and_listed(tmp_path, capsy
     assert len(pages) == 1 and pages[0].startswith("oracle_seed1000_")  # the first caught
     report = (folder / "report.md").read_text()
     assert f"(playbacks/{pages[0]})" in report and "experiment playbacks DIR" in report
+
+
+# Studies with their records (a latency study's report is written as it runs).
+EXPERIMENT_FOLDERS = sorted(p.parent.name for p in RESULTS.glob("*/records.jsonl"))
+
+
+def _rebuilt_summary(name: str, tmp_path: Path, capsys) -> tuple[dict, Path]:
+    """The study's summary as `report DIR` makes it again from the committed records."""
+    copy = tmp_path / name
+    shutil.copytree(RESULTS / name, copy)
+    (copy / "summary.json").unlink()
+    assert main(["report", str(copy)]) == 0
+    capsys.readouterr()
+    return json.loads((copy / "summary.json").read_text()), copy
+
+
+@pytest.mark.parametrize("name", [
+    pytest.param(name, marks=() if name == "all_pipelines" else pytest.mark.slow)
+    for name in EXPERIMENT_FOLDERS])
+def test_report_remakes_the_committed_summary_and_report_from_the_records(name, tmp_path,
+                                                                          capsys):
+    # The README's headline (all_pipelines) in the fast suite, every other study in the
+    # slow stage: no simulation, only the records.
+    summary, copy = _rebuilt_summary(name, tmp_path, capsys)
+    committed = json.loads((RESULTS / name / "summary.json").read_text())
+    assert differences(committed, summary) == []
+    assert (copy / "report.md").read_text() == (RESULTS / name / "report.md").read_text()
+
+
+def _caught_counts(node, found: set) -> set:
+    """Every (caught, throws) pair of a summary, wherever its rows keep them."""
+    if isinstance(node, dict):
+        if isinstance(node.get("caught"), int) and isinstance(node.get("throws"), int):
+            found.add((node["caught"], node["throws"]))
+        for value in node.values():
+            _caught_counts(value, found)
+    elif isinstance(node, list):
+        for value in node:
+            _caught_counts(value, found)
+    return found
+
+
+def _study_names(text: str) -> list[str]:
+    """The committed studies a text names by path, examples/results/NAME (not a tag's)."""
+    names = re.findall(r"(?<![:/])examples/results/([a-z0-9_]+)", text)
+    return [n for n in dict.fromkeys(names) if (RESULTS / n / "summary.json").exists()]
+
+
+def _quoted_rows(page: Path):
+    """(row, the studies it draws on) for each table row: those the row names, else those
+    the paragraph above its table names."""
+    paragraph, above, rows = [], "", []
+    for line in page.read_text().splitlines():
+        if line.startswith("|"):
+            if paragraph:
+                above, paragraph = " ".join(paragraph), []
+            rows.append((line, _study_names(line) or _study_names(above)))
+        elif line.strip():
+            paragraph.append(line)
+        elif paragraph:
+            above, paragraph = " ".join(paragraph), []
+    return rows
+
+
+def test_a_docs_table_row_that_names_a_committed_study_quotes_its_summary():
+    # A row drawing on studies of the tree with "caught/throws" over one of their throw
+    # counts must show one of their summaries' counts. Rows over a subset of the throws
+    # (other totals) and rows of tagged studies (v0.13.0:...) are not checked here.
+    # 69 rows of the README and the docs are checked (at the issue-36 work).
+    checked = []
+    for page in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        for line, names in _quoted_rows(page):
+            counts = set()
+            for name in names:
+                _caught_counts(json.loads((RESULTS / name / "summary.json").read_text()), counts)
+            quoted = re.search(r"\b(\d+)/(\d+)\b", line)
+            if not counts or not quoted:
+                continue
+            caught, throws = int(quoted.group(1)), int(quoted.group(2))
+            if throws in {n for _, n in counts}:
+                checked.append((page.name, (caught, throws) in counts, line[:90], names))
+    assert len(checked) >= 60
+    assert [row for row in checked if not row[1]] == []
