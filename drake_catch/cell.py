@@ -13,7 +13,7 @@
     VelocityController (1 kHz) -> DifferentialIkCommander -> InverseDynamicsController
       -> Saturation -> plant;    AirDrag -> plant;    CatchJudge reads everything
       (the arm's generalized contact forces too: Franka's safety layer, robot_safety)
-    SceneGraph queries -> ContactSensor (Piglet touches anything) -> CatchJudge, Oracle
+    plant contact results -> ContactSensor (Piglet touches anything) -> CatchJudge, Oracle
     MeshcatVisualizer + PlaybackMarkers (optional), FrameWriter (optional)
 
 As Drake's MakeHardwareStation does, build_cell is a short sequence of named steps,

@@ -11,7 +11,6 @@ from drake_catch.experiments.pipelines import apply_pipeline
 from drake_catch.scenario import DepthCameraConfig, Scenario, dump_scenario
 from drake_catch.seeds import distance_for_seed
 from drake_catch.sensors.camera_model import sphere_outside_view
-from drake_catch.world.contact import body_in_contact
 from tests.simulation import without_robot_safety
 
 pytestmark = pytest.mark.slow  # minutes of simulation: CI's slow stage
@@ -61,9 +60,13 @@ def test_skipping_frames_without_piglet_changes_no_detection(seed):
     assert every == skipped
 
 
-def test_contact_sensor_agrees_with_the_plants_contact_results_at_every_step():
+def test_contact_sensor_agrees_with_scenegraphs_penetration_query_at_every_step():
+    # The sensor reads the plant's contact results; SceneGraph's point-pair query on
+    # Piglet's collision geometries (what the sensor asked before) must say the same.
     cell = build_cell(without_robot_safety(Scenario()))
     sensor = cell.diagram.GetSubsystemByName("piglet_contact")
+    scene_graph = cell.diagram.GetSubsystemByName("scene_graph")
+    ids = set(cell.plant.GetCollisionGeometriesForBody(cell.piglet))
     cell.reset(cell.sample_throw(6.70, 1003))
     simulator = cell.simulator()
     simulator.Initialize()
@@ -73,9 +76,9 @@ def test_contact_sensor_agrees_with_the_plants_contact_results_at_every_step():
         simulator.AdvanceTo(t)
         root = simulator.get_context()
         ours = sensor.get_output_port().Eval(sensor.GetMyContextFromRoot(root))[0] > 0.5
-        plants = body_in_contact(cell.plant.get_contact_results_output_port().Eval(
-            cell.plant.GetMyContextFromRoot(root)), int(cell.piglet.index()))
-        assert ours == plants, t
+        query = scene_graph.get_query_output_port().Eval(scene_graph.GetMyContextFromRoot(root))
+        pairs = query.ComputePointPairPenetration()
+        assert ours == any(p.id_A in ids or p.id_B in ids for p in pairs), t
         steps_in_contact += ours
     assert steps_in_contact > 100  # caught: the toy rests in the basket
 

@@ -72,9 +72,8 @@ def add_world(builder: DiagramBuilder, scenario: Scenario, q_home: np.ndarray,
     thrown = plant.GetBodyByName(scenario.throw.object, instances.thrown_object)
     k_drag = nominal_drag_per_m(scenario)
     _add_air_drag(builder, plant, thrown, scenario)
-    contact = builder.AddNamedSystem("piglet_contact", ContactSensor(
-        plant.GetCollisionGeometriesForBody(thrown)))
-    builder.Connect(scene_graph.get_query_output_port(), contact.get_input_port())
+    contact = builder.AddNamedSystem("piglet_contact", ContactSensor(thrown.index()))
+    builder.Connect(plant.get_contact_results_output_port(), contact.get_input_port())
     render = (add_render_scene(builder, plant, scenario.throw.object,
                                scenario.robot.basket_mount) if with_render_scene else None)
     figure = _add_thrower_figure(builder, scene_graph, render)

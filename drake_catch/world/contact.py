@@ -1,16 +1,14 @@
-"""Whether Piglet touches anything: a contact sensor on SceneGraph's geometry queries.
+"""Whether Piglet touches anything: read from the plant's own contact results.
 
-The cell uses point contact only, so Piglet is in contact exactly when one of its
-collision geometries penetrates another geometry that collision filters allow: the
-point pairs MultibodyPlant turns into contact forces. Asking SceneGraph for those pairs
-is a broad-phase query; asking the discrete plant for its contact results instead would
-solve the step's contact problem again at every reading.
+The cell uses point contact only, so Piglet is in contact exactly when one of the
+point pairs MultibodyPlant turns into contact forces involves it. The plant computes
+those pairs for its step anyway (its output ports are evaluated from the current state,
+not sampled), so reading its contact results costs no second geometry query.
 """
 
 from __future__ import annotations
 
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import QueryObject
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -25,16 +23,18 @@ def body_in_contact(contacts: ContactResults, body_index: int) -> bool:
 
 
 class ContactSensor(LeafSystem):
-    """Input `query_object`; output `in_contact` (1.0 while the body touches anything)."""
+    """Whether one body touches anything, from the plant's contact results.
 
-    def __init__(self, geometry_ids):
+    Input `contact_results`; output `in_contact`, 1.0 while the body touches anything.
+    """
+
+    def __init__(self, body_index):
         super().__init__()
-        self._ids = frozenset(geometry_ids)
-        self._query = self.DeclareAbstractInputPort("query_object",
-                                                    AbstractValue.Make(QueryObject()))
+        self._body = int(body_index)
+        self._contacts = self.DeclareAbstractInputPort(
+            "contact_results", AbstractValue.Make(ContactResults()))
         self.DeclareVectorOutputPort("in_contact", 1, self._calc_in_contact)
 
     def _calc_in_contact(self, context, output: BasicVector) -> None:
-        pairs = self._query.Eval(context).ComputePointPairPenetration()
-        touching = any(pair.id_A in self._ids or pair.id_B in self._ids for pair in pairs)
+        touching = body_in_contact(self._contacts.Eval(context), self._body)
         output.SetAtIndex(0, 1.0 if touching else 0.0)
