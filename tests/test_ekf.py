@@ -464,3 +464,39 @@ def test_the_centre_spread_widens_camera_points_only():
     np.testing.assert_allclose(spread._covariance(camera) - plain._covariance(camera),
                                spread_m**2 * np.eye(3))
     np.testing.assert_allclose(spread._covariance(radar), plain._covariance(radar))
+
+
+def test_the_registrys_ekf_publishes_what_the_filter_computes_from_the_same_track():
+    # build_ekf_predictor (the cell's factory, the scenario's policy and latency) and
+    # offline_ekf (evaluate-predictors') against DragEkf run on the track directly.
+    from drake_catch.contracts import InterceptEstimate
+    from drake_catch.prediction.ekf import build_ekf_predictor, offline_ekf
+    from drake_catch.registry import PredictorBuildContext
+    from drake_catch.scenario import Scenario
+
+    scenario = Scenario()
+    scenario.predictor.latency.preset = "fixed"  # 0 s: published at its check
+    config = scenario.predictor
+    throw = _flight(3)
+    detections = _detections(throw, K, TIMES, 0.005, np.random.default_rng(2))
+    track = Track(tuple(detections))
+    expected = DragEkf(config.ekf, K).intercept(track, config.min_points)
+    assert expected is not None and expected.std_m < config.ekf.publish_intercept_std_m
+
+    context = PredictorBuildContext(scenario, K, None, lambda *_: 0.0)
+    predictor = build_ekf_predictor(context)
+    simulator = Simulator(predictor)
+    root = simulator.get_mutable_context()
+    predictor.GetInputPort("track").FixValue(root, track)
+    simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
+    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    assert isinstance(estimate, InterceptEstimate) and estimate.predictor == "ekf"
+    assert estimate.point_m == pytest.approx(expected.point_m, abs=1e-9)
+    assert estimate.arrival_time_s == pytest.approx(expected.arrival_time_s, abs=1e-9)
+
+    offline = offline_ekf(K, config.min_points)
+    assert offline(track).point_m == pytest.approx(expected.point_m, abs=1e-9)
+    assert offline(Track(tuple(detections[:config.min_points - 1]))) is None
+    # With another drag the offline filter answers elsewhere: k reaches it.
+    assert offline_ekf(2 * K, config.min_points)(track).point_m != pytest.approx(
+        expected.point_m, abs=1e-4)
