@@ -500,3 +500,45 @@ def test_the_registrys_ekf_publishes_what_the_filter_computes_from_the_same_trac
     # With another drag the offline filter answers elsewhere: k reaches it.
     assert offline_ekf(2 * K, config.min_points)(track).point_m != pytest.approx(
         expected.point_m, abs=1e-4)
+
+
+def _filtered(x, sigmas, time_s=0.3):
+    from drake_catch.prediction.ekf import FilterResult
+
+    return FilterResult(time_s, np.asarray(x, float), np.diag(np.square(sigmas)), 12, 0)
+
+
+def test_the_intercepts_sigma_is_the_spread_of_sampled_states_flown_to_the_plane():
+    # Monte Carlo, independent of the filter's finite differences: states drawn from
+    # N(x, P) and each flown to the plane with its own drag (world.aerodynamics); the
+    # worst axis's spread of the crossings against intercept_std_m.
+    from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+    from drake_catch.world.aerodynamics import propagate_to_plane
+
+    ekf = DragEkf(EkfConfig(), K)
+    x = [0.05, 1.6, 3.2, 0.1, 1.5, -7.5, K]
+    sigmas = [0.02, 0.03, 0.04, 0.08, 0.12, 0.15, 0.1 * K]
+    result = _filtered(x, sigmas)
+    rng = np.random.default_rng(11)
+    crossings = []
+    for sample in rng.multivariate_normal(result.x, result.P, 2000):
+        crossing = propagate_to_plane(sample[:3], sample[3:6], sample[6],
+                                      INTERCEPTION_PLANE_Z_M, step_s=0.005)
+        crossings.append(crossing.position_m[:2])
+    sampled = float(np.max(np.std(np.array(crossings), axis=0)))
+    # Measured: 8.16 cm stated, 8.25 cm sampled (2000 states: 1.6 % sampling error).
+    assert ekf.intercept_std_m(result) == pytest.approx(sampled, rel=0.06)
+    # The prediction carries that sigma and the crossing's velocity.
+    prediction = ekf.prediction(result)
+    assert prediction.std_m == ekf.intercept_std_m(result)
+    own = propagate_to_plane(result.x[:3], result.x[3:6], K, INTERCEPTION_PLANE_Z_M,
+                             step_s=0.02)
+    np.testing.assert_allclose(prediction.velocity_m_s, own.velocity_m_s, atol=1e-9)
+    assert prediction.arrival_time_s == pytest.approx(0.3 + own.time_to_cross_s, abs=1e-9)
+
+
+def test_no_prediction_for_no_state_or_a_toy_flying_away():
+    ekf = DragEkf(EkfConfig(), K)
+    assert ekf.prediction(None) is None
+    away = _filtered([0.0, 1.5, 3.0, 0.1, 1.0, 0.5, K], [0.02] * 7)
+    assert ekf.prediction(away) is None
