@@ -542,3 +542,40 @@ def test_no_prediction_for_no_state_or_a_toy_flying_away():
     assert ekf.prediction(None) is None
     away = _filtered([0.0, 1.5, 3.0, 0.1, 1.0, 0.5, K], [0.02] * 7)
     assert ekf.prediction(away) is None
+
+
+def test_the_prediction_step_is_the_exact_white_noise_acceleration_model_without_drag():
+    # With k = 0 and no uncertainty in k, the flight is a parabola and the covariance of
+    # a white-noise acceleration of PSD q^2 has a closed form over any dt:
+    # Phi = [[I, dt I], [0, I]], Q = q^2 [[dt^3/3 I, dt^2/2 I], [dt^2/2 I, dt I]].
+    config = dataclasses.replace(EkfConfig(), drag_random_walk=0.0)
+    ekf = DragEkf(config, K)
+    x0 = np.array([0.1, 1.2, 3.0, 0.2, 2.5, -7.0, 0.0])
+    P0 = np.diag([0.02, 0.03, 0.04, 0.1, 0.2, 0.3, 0.0]) ** 2
+    P0[0, 3] = P0[3, 0] = 0.5 * 0.02 * 0.1  # a correlation, carried by Phi
+    dt = 0.137  # 14 of the filter's sub-steps, the last one shorter
+    x, P = ekf._predict(x0, P0, dt)
+    np.testing.assert_allclose(x[:3], x0[:3] + x0[3:6] * dt + 0.5 * GRAVITY_P_M_S2 * dt**2,
+                               atol=1e-12)
+    np.testing.assert_allclose(x[3:6], x0[3:6] + GRAVITY_P_M_S2 * dt, atol=1e-12)
+    I3, Z3 = np.eye(3), np.zeros((3, 3))
+    Phi = np.block([[I3, dt * I3], [Z3, I3]])
+    q2 = config.process_acceleration_psd ** 2
+    Q = q2 * np.block([[dt**3 / 3 * I3, dt**2 / 2 * I3], [dt**2 / 2 * I3, dt * I3]])
+    np.testing.assert_allclose(P[:6, :6], Phi @ P0[:6, :6] @ Phi.T + Q, rtol=1e-9,
+                               atol=1e-15)
+    # The drag's random walk adds rw^2 dt to k's variance, whatever else happens.
+    walk = DragEkf(dataclasses.replace(EkfConfig(), drag_random_walk=0.02), K)
+    assert walk._predict(x0, P0, dt)[1][6, 6] == pytest.approx(0.02**2 * dt, rel=1e-12)
+
+
+def test_the_prediction_step_flies_the_drag_flight_of_the_world_model():
+    # With drag: the filter's RK4 at 10 ms sub-steps against world.aerodynamics.propagate
+    # at 1 ms (its own integrator), 0.25 s of flight at 9 m/s.
+    ekf = DragEkf(EkfConfig(), K)
+    x0 = np.array([0.1, 1.2, 3.0, 0.2, 4.5, -7.6, K])
+    x, _ = ekf._predict(x0, np.eye(7) * 1e-4, 0.25)
+    p, v = propagate(x0[:3], x0[3:6], K, 0.25, step_s=0.001)
+    np.testing.assert_allclose(x[:3], p, atol=1e-8)
+    np.testing.assert_allclose(x[3:6], v, atol=1e-7)
+    assert x[6] == K
