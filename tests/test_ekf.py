@@ -579,3 +579,38 @@ def test_the_prediction_step_flies_the_drag_flight_of_the_world_model():
     np.testing.assert_allclose(x[:3], p, atol=1e-8)
     np.testing.assert_allclose(x[3:6], v, atol=1e-7)
     assert x[6] == K
+
+
+def test_a_camera_detection_is_moved_from_the_surface_to_the_centre_along_its_ray():
+    # The camera sees the toy's near surface: the filter moves the point 4 cm (the
+    # default offset) away from the sensor along the line of sight; a radar point, a
+    # detection without the sensor's position, or a zero offset stay where they are.
+    ekf = DragEkf(EkfConfig(), K)
+    sensor_m, seen_m = np.array([0.0, 0.1, -0.2]), np.array([0.3, 1.3, 3.8])
+    ray = (seen_m - sensor_m) / np.linalg.norm(seen_m - sensor_m)
+    for sensor in (Sensor.CAMERA, Sensor.SIDE_CAMERA):
+        d = Detection(0.1, tuple(seen_m), sensor, sensor_position_m=tuple(sensor_m))
+        np.testing.assert_allclose(ekf._position_measurement(d, np.zeros(7)),
+                                   seen_m + 0.04 * ray, atol=1e-12)
+    radar = Detection(0.1, tuple(seen_m), Sensor.RADAR, sensor_position_m=tuple(sensor_m))
+    unplaced = Detection(0.1, tuple(seen_m), Sensor.CAMERA)
+    flat = DragEkf(dataclasses.replace(EkfConfig(), camera_surface_offset_m=0.0), K)
+    camera = Detection(0.1, tuple(seen_m), Sensor.CAMERA, sensor_position_m=tuple(sensor_m))
+    for filter_, d in ((ekf, radar), (ekf, unplaced), (flat, camera)):
+        np.testing.assert_array_equal(filter_._position_measurement(d, np.zeros(7)), seen_m)
+
+
+def test_the_measurement_covariance_per_sensor():
+    # The detection's own covariance (5 cm without one); the radar's scaled by
+    # radar_covariance_scale (4); a camera's widened by camera_centre_spread_m^2.
+    config = dataclasses.replace(EkfConfig(), camera_centre_spread_m=0.02)
+    ekf = DragEkf(config, K)
+    stated = np.diag([1e-4, 4e-4, 9e-4])
+    p = (0.0, 1.0, 3.0)
+    radar = Detection(0.1, p, Sensor.RADAR, tuple(stated.ravel()))
+    camera = Detection(0.1, p, Sensor.CAMERA, tuple(stated.ravel()))
+    bare = Detection(0.1, p, Sensor.RADAR)
+    np.testing.assert_allclose(ekf._covariance(radar), 4.0 * stated)
+    np.testing.assert_allclose(ekf._covariance(camera), stated + 0.02**2 * np.eye(3))
+    np.testing.assert_allclose(ekf._covariance(bare), 4.0 * 0.05**2 * np.eye(3))
+    assert config.radar_covariance_scale == 4.0
