@@ -614,3 +614,28 @@ def test_the_measurement_covariance_per_sensor():
     np.testing.assert_allclose(ekf._covariance(camera), stated + 0.02**2 * np.eye(3))
     np.testing.assert_allclose(ekf._covariance(bare), 4.0 * 0.05**2 * np.eye(3))
     assert config.radar_covariance_scale == 4.0
+
+
+def test_the_filter_ends_when_its_flight_reaches_the_plane_and_drops_points_behind_it():
+    # A started filter: a point at or behind the robot (within 20 cm in front of the
+    # plane) is rejected and changes nothing else; a detection after the filtered flight
+    # has crossed the plane ends the filter, and nothing after it is fused.
+    from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+    from drake_catch.prediction.ekf import FilterState
+
+    ekf = DragEkf(EkfConfig(), K)
+    throw = _flight(4)
+    state = FilterState()
+    for d in _detections(throw, K, TIMES[:12], 0.003, np.random.default_rng(4)):
+        state = ekf.step(state, d)
+    assert state.x is not None and not state.over
+    behind = Detection(float(TIMES[12]), (0.0, 1.0, INTERCEPTION_PLANE_Z_M + 0.19),
+                       Sensor.CAMERA, tuple((1e-4 * np.eye(3)).ravel()))
+    after = ekf.step(state, behind)
+    assert after.rejected == state.rejected + 1 and after.used == state.used
+    np.testing.assert_array_equal(after.x, state.x)
+    late = Detection(3.0, (0.0, 1.0, 2.0), Sensor.CAMERA, tuple((1e-4 * np.eye(3)).ravel()))
+    ended = ekf.step(after, late)
+    assert ended.over and ended.used == after.used
+    np.testing.assert_array_equal(ended.x, after.x)
+    assert ekf.step(ended, late).used == ended.used  # over: nothing more is fused
