@@ -1,7 +1,10 @@
 """The drake-catch command, run in a subprocess as a user runs it."""
 
+import os
+import signal
 import subprocess
 import sys
+import time
 
 
 def run_cli(*args, cwd=None, timeout=900):
@@ -17,7 +20,7 @@ def assert_refused(code: int, stderr: str, fragment: str) -> None:
 
 
 def assert_one_line_error(result: subprocess.CompletedProcess, fragment: str) -> None:
-    """assert_refused for a run_cli or run_main result; nothing on stdout either."""
+    """assert_refused for a run_cli or run_main result."""
     assert_refused(result.returncode, result.stderr, fragment)
 
 
@@ -37,3 +40,20 @@ def run_main(*args) -> subprocess.CompletedProcess:
             code = exit_.code if isinstance(exit_.code, int) else 1
     return subprocess.CompletedProcess(["drake-catch", *args], code, out.getvalue(),
                                        err.getvalue())
+
+
+def kill_after_records(argv: list[str], journal, records: int = 2,
+                       timeout_s: float = 300.0) -> bytes:
+    """Starts a command (argv, in its own process group), kills the group with SIGKILL
+    once `journal` holds `records` lines, and returns the journal as the kill left it."""
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               start_new_session=True)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and process.poll() is None:
+        if journal.exists() and journal.read_text().count("\n") >= records:
+            break
+        time.sleep(0.05)
+    assert process.poll() is None, "finished before it could be killed"
+    os.killpg(process.pid, signal.SIGKILL)  # the command and its workers
+    process.wait()
+    return journal.read_bytes()

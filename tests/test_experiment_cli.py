@@ -1,18 +1,15 @@
 """`drake-catch experiment ...` and `drake-catch report`, run as a user runs them."""
 
 import json
-import os
 import re
-import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
 from drake_catch import __version__
 from drake_catch.experiments.journal import Journal
-from tests.cli_runner import assert_one_line_error, run_cli, run_main
+from tests.cli_runner import assert_one_line_error, kill_after_records, run_cli, run_main
 
 EXTRA_KEYS = {"job", "status", "pipeline", "param", "value", "version", "scenario_sha256",
               "weights_sha256"}
@@ -157,18 +154,8 @@ def test_an_experiment_killed_mid_way_resumes_without_losing_or_repeating(tmp_pa
     args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
             str(tmp_path), "--throws-per-distance", "3", "--pipelines", "oracle", "--seed", "1000",
             "--workers", "1", "--playbacks", "0"]
-    process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               start_new_session=True)
     journal = tmp_path / "records.jsonl"
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and process.poll() is None:
-        if journal.exists() and journal.read_text().count("\n") >= 2:
-            break
-        time.sleep(0.05)
-    assert process.poll() is None, "finished before it could be killed"
-    os.killpg(process.pid, signal.SIGKILL)  # the command and its worker
-    process.wait()
-    kept = journal.read_bytes()
+    kept = kill_after_records(args, journal)
     assert 2 <= kept.count(b"\n") < 6
     result = subprocess.run(args, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr

@@ -1,10 +1,8 @@
 """The batch engine on Ray: a local Ray instance started here gives the same records."""
 
 import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -14,6 +12,7 @@ from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal
 from drake_catch.scenario import Scenario, dump_scenario
 from drake_catch.seeds import distance_for_seed
+from tests.cli_runner import kill_after_records
 
 import engine_faults
 
@@ -80,18 +79,8 @@ def test_the_command_on_ray_resumes_after_a_kill_without_losing_or_repeating(loc
     args = [sys.executable, "-m", "drake_catch", "experiment", "catch-rate", "--out",
             str(tmp_path), "--throws-per-distance", "3", "--pipelines", "oracle", "--seed",
             "1000", "--ray", address, "--playbacks", "0", "-q"]
-    process = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               start_new_session=True)
     journal = tmp_path / "records.jsonl"
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and process.poll() is None:
-        if journal.exists() and journal.read_text().count("\n") >= 2:
-            break
-        time.sleep(0.05)
-    assert process.poll() is None, "finished before it could be killed"
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
-    kept = journal.read_bytes()
+    kept = kill_after_records(args, journal)
     assert 2 <= kept.count(b"\n") < 6
     result = subprocess.run(args, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
