@@ -31,6 +31,7 @@ PAPER_ORIGIN_IN_WORLD_M = np.array([1.0, 0.0, 1.10])
 
 # Columns: paper X, Y, Z axes expressed in world.
 _R_WP = RotationMatrix(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+_R_PW = _R_WP.inverse()
 
 # Pose of the paper frame P in world W.
 X_WP = RigidTransform(_R_WP, PAPER_ORIGIN_IN_WORLD_M)
@@ -57,7 +58,7 @@ def paper_to_world_vector(v_P: np.ndarray) -> np.ndarray:
 
 def world_to_paper_vector(v_W: np.ndarray) -> np.ndarray:
     """Free vector from world axes to paper axes."""
-    return _R_WP.inverse() @ np.asarray(v_W, dtype=float)
+    return _R_PW @ np.asarray(v_W, dtype=float)
 
 
 def plane_point_to_world(xy_P: np.ndarray) -> np.ndarray:
