@@ -37,6 +37,7 @@ from drake_catch.frames import (
 from drake_catch.robot_safety import (
     EndEffectorWrenchEstimator,
     Violation,
+    exceeds_lower,
     first_violation,
 )
 from drake_catch.scenario import JudgeConfig
@@ -55,14 +56,7 @@ _LEFT_BASKET_DISTANCE_M = 0.25
 
 @dataclass(frozen=True)
 class JudgeState:
-    """Everything the judge has seen so far.
-
-    In the context the fields that change every tick (`TICK_FIELDS`: the last sample,
-    the nearest approach to the plane, the peaks) live in a discrete state vector, and
-    this dataclass holds the rest, replaced only when one of them changes: rebuilding a
-    27-field frozen dataclass every millisecond was a fifth of the judge's time.
-    `CatchJudge.judge_state` puts the two back together.
-    """
+    """Everything the judge has seen so far (lives in the context)."""
 
     previous_time_s: float = -1.0
     previous_piglet_P: tuple[float, float, float] | None = None
@@ -94,52 +88,6 @@ class JudgeState:
     def __deepcopy__(self, memo) -> JudgeState:
         # Frozen and made of immutable values: Drake's state copies can share it.
         return self
-
-
-# The per-tick fields of JudgeState, in the order of the judge's discrete state vector,
-# with their lengths. None (before the first sample) is NaN there.
-TICK_FIELDS = (
-    ("previous_time_s", 1), ("previous_piglet_P", 3), ("previous_piglet_velocity_P", 3),
-    ("previous_basket_P", 3), ("nearest_plane_gap_m", 1), ("nearest_piglet_xy_m", 2),
-    ("nearest_basket_xy_m", 2), ("peak_joint_speed_ratio", 7),
-    ("peak_joint_speed_ratio_in_flight", 7), ("peak_external_torque_nm", 7),
-    ("peak_external_wrench", 6),
-)
-_TICK_SLICES: dict[str, slice] = {}
-TICK_SIZE = 0
-for _name, _length in TICK_FIELDS:
-    _TICK_SLICES[_name] = slice(TICK_SIZE, TICK_SIZE + _length)
-    TICK_SIZE += _length
-_PREVIOUS_TIME = _TICK_SLICES["previous_time_s"].start
-_PREVIOUS_PIGLET = _TICK_SLICES["previous_piglet_P"]
-_PREVIOUS_VELOCITY = _TICK_SLICES["previous_piglet_velocity_P"]
-_PREVIOUS_BASKET = _TICK_SLICES["previous_basket_P"]
-_NEAREST_GAP = _TICK_SLICES["nearest_plane_gap_m"].start
-_NEAREST_PIGLET = _TICK_SLICES["nearest_piglet_xy_m"]
-_NEAREST_BASKET = _TICK_SLICES["nearest_basket_xy_m"]
-_PEAK_SPEED = _TICK_SLICES["peak_joint_speed_ratio"]
-_PEAK_SPEED_IN_FLIGHT = _TICK_SLICES["peak_joint_speed_ratio_in_flight"]
-_PEAK_TORQUE = _TICK_SLICES["peak_external_torque_nm"]
-_PEAK_WRENCH = _TICK_SLICES["peak_external_wrench"]
-
-
-def initial_tick_vector() -> np.ndarray:
-    """The per-tick fields of a fresh JudgeState, as the judge's discrete state."""
-    fresh = JudgeState()
-    tick = np.zeros(TICK_SIZE)
-    for name, where in _TICK_SLICES.items():
-        value = getattr(fresh, name)
-        tick[where] = np.nan if value is None else value
-    return tick
-
-
-def _tick_field(tick: np.ndarray, name: str):
-    """One per-tick field back as JudgeState holds it: a float, a tuple, or None."""
-    where = _TICK_SLICES[name]
-    if where.stop - where.start == 1:
-        return float(tick[where.start])
-    values = tick[where]
-    return None if np.isnan(values).any() else tuple(values.tolist())
 
 
 @dataclass(frozen=True)
@@ -203,22 +151,14 @@ class CatchJudge(LeafSystem):
         self._external_torque = self.DeclareVectorInputPort("panda_external_torque",
                                                             len(self._v_max))
         self._state = self.DeclareAbstractState(AbstractValue.Make(JudgeState()))
-        self._tick = self.DeclareDiscreteState(initial_tick_vector())
-        self._lower_torque, self._upper_torque, self._lower_force, self._upper_force = (
-            np.asarray(getattr(config.collision_behavior, name), dtype=float)
-            for name in ("lower_torque_thresholds", "upper_torque_thresholds",
-                         "lower_force_thresholds", "upper_force_thresholds"))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
 
     # --- reading the verdict -------------------------------------------------------
     def judge_state(self, context) -> JudgeState:
-        """Everything seen so far: the event fields and the per-tick vector together."""
-        events = context.get_abstract_state(self._state).get_value()
-        tick = context.get_discrete_state(self._tick).get_value()
-        return replace(events, **{name: _tick_field(tick, name) for name, _ in TICK_FIELDS})
+        return context.get_abstract_state(self._state).get_value()
 
     def decided(self, context) -> bool:
-        return context.get_abstract_state(self._state).get_value().outcome is not None
+        return self.judge_state(context).outcome is not None
 
     def monitor(self, root_context) -> EventStatus:
         """For Simulator.set_monitor: stops the simulation once the throw is decided."""
@@ -278,8 +218,6 @@ class CatchJudge(LeafSystem):
         if s.outcome is not None:
             return
         t = context.get_time()
-        tick = context.get_discrete_state(self._tick).get_value()
-        new_tick = tick.copy()
         poses = self._poses.Eval(context)
         velocities = self._velocities.Eval(context)
         X_WP = poses[self._piglet]
@@ -287,9 +225,6 @@ class CatchJudge(LeafSystem):
         piglet_P = world_to_paper_point(X_WP.translation())
         basket_P = world_to_paper_point(X_WC.translation())
         piglet_v_P = world_to_paper_vector(velocities[self._piglet].translational())
-        seen_before = not math.isnan(tick[_PREVIOUS_PIGLET.start])
-        previous_piglet_P = tick[_PREVIOUS_PIGLET]
-        previous_time_s = float(tick[_PREVIOUS_TIME])
         changes: dict = {}
         touching = (s.first_contact_time_s is None
                     and self._contact.Eval(context)[0] > 0.5)
@@ -298,61 +233,61 @@ class CatchJudge(LeafSystem):
 
         # Plane crossing, interpolated between samples.
         gap = abs(piglet_P[2] - INTERCEPTION_PLANE_Z_M)
-        if gap < tick[_NEAREST_GAP] and s.crossing_time_s is None:
-            new_tick[_NEAREST_GAP] = gap
-            new_tick[_NEAREST_PIGLET] = piglet_P[:2]
-            new_tick[_NEAREST_BASKET] = basket_P[:2]
-        if (s.crossing_time_s is None and seen_before
-                and previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M >= piglet_P[2]):
-            z0, z1 = previous_piglet_P[2], piglet_P[2]
+        if gap < s.nearest_plane_gap_m and s.crossing_time_s is None:
+            changes.update(nearest_plane_gap_m=gap,
+                           nearest_piglet_xy_m=(float(piglet_P[0]), float(piglet_P[1])),
+                           nearest_basket_xy_m=(float(basket_P[0]), float(basket_P[1])))
+        if (s.crossing_time_s is None and s.previous_piglet_P is not None
+                and s.previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M >= piglet_P[2]):
+            z0, z1 = s.previous_piglet_P[2], piglet_P[2]
             w = (z0 - INTERCEPTION_PLANE_Z_M) / (z0 - z1)
-            p = (1 - w) * previous_piglet_P + w * piglet_P
-            b = (1 - w) * tick[_PREVIOUS_BASKET] + w * basket_P
-            changes.update(crossing_time_s=(1 - w) * previous_time_s + w * t,
+            p = (1 - w) * np.asarray(s.previous_piglet_P) + w * piglet_P
+            b = (1 - w) * np.asarray(s.previous_basket_P) + w * basket_P
+            changes.update(crossing_time_s=(1 - w) * s.previous_time_s + w * t,
                            crossing_piglet_xy_m=(float(p[0]), float(p[1])),
                            crossing_basket_xy_m=(float(b[0]), float(b[1])))
-        elif (touching and s.crossing_time_s is None and seen_before
-              and previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M):
+        elif (touching and s.crossing_time_s is None and s.previous_piglet_P is not None
+              and s.previous_piglet_P[2] > INTERCEPTION_PLANE_Z_M):
             # Stopped before the plane: continue the free flight from the last state.
-            crossing = propagate_to_plane(previous_piglet_P, tick[_PREVIOUS_VELOCITY],
+            crossing = propagate_to_plane(np.asarray(s.previous_piglet_P),
+                                          np.asarray(s.previous_piglet_velocity_P),
                                           self._k, INTERCEPTION_PLANE_Z_M, max_time_s=0.5)
             if crossing is not None:
                 changes.update(
-                    crossing_time_s=previous_time_s + crossing.time_to_cross_s,
+                    crossing_time_s=s.previous_time_s + crossing.time_to_cross_s,
                     crossing_piglet_xy_m=(float(crossing.position_m[0]),
                                           float(crossing.position_m[1])),
                     crossing_basket_xy_m=(float(basket_P[0]), float(basket_P[1])))
 
         # When the basket first reached the published goal.
-        if s.goal_reached_time_s is None:
-            estimate = self._intercept.Eval(context)
-            if (isinstance(estimate, InterceptEstimate) and math.dist(
-                    estimate.point_m, basket_P[:2]) <= self._config.goal_tolerance_m):
+        estimate = self._intercept.Eval(context)
+        if s.goal_reached_time_s is None and isinstance(estimate, InterceptEstimate):
+            if math.dist(estimate.point_m, basket_P[:2]) <= self._config.goal_tolerance_m:
                 changes["goal_reached_time_s"] = t
 
         # Peak joint speeds relative to Franka's limits.
         panda_state = self._panda_state.Eval(context)
         q, v = panda_state[:len(self._v_max)], panda_state[len(self._v_max):]
         ratio = np.abs(v) / self._v_max
-        np.maximum(tick[_PEAK_SPEED], ratio, out=new_tick[_PEAK_SPEED])
+        changes["peak_joint_speed_ratio"] = tuple(
+            np.maximum(s.peak_joint_speed_ratio, ratio).tolist())
         if s.first_contact_time_s is None and not touching:
-            np.maximum(tick[_PEAK_SPEED_IN_FLIGHT], ratio, out=new_tick[_PEAK_SPEED_IN_FLIGHT])
+            changes["peak_joint_speed_ratio_in_flight"] = tuple(
+                np.maximum(s.peak_joint_speed_ratio_in_flight, ratio).tolist())
 
         # What Franka's safety layer sees: external torques and wrench while in contact.
         tau_ext = self.external_torque(context)
         wrench = self._wrench_of(q, tau_ext)
-        abs_tau, abs_wrench = np.abs(tau_ext), np.abs(wrench)
-        np.maximum(tick[_PEAK_TORQUE], abs_tau, out=new_tick[_PEAK_TORQUE])
-        np.maximum(tick[_PEAK_WRENCH], abs_wrench, out=new_tick[_PEAK_WRENCH])
-        if not s.contact_flagged and ((abs_tau > self._lower_torque).any()
-                                      or (abs_wrench > self._lower_force).any()):
-            changes["contact_flagged"] = True
+        changes["peak_external_torque_nm"] = tuple(
+            np.maximum(s.peak_external_torque_nm, np.abs(tau_ext)).tolist())
+        changes["peak_external_wrench"] = tuple(
+            np.maximum(s.peak_external_wrench, np.abs(wrench)).tolist())
+        thresholds = self._config.collision_behavior
+        changes["contact_flagged"] = s.contact_flagged or exceeds_lower(tau_ext, wrench,
+                                                                       thresholds)
         violation = s.violation
-        if violation is None and ((np.abs(v) > self._v_max).any()
-                                  or (abs_tau > self._upper_torque).any()
-                                  or (abs_wrench > self._upper_force).any()):
-            violation = first_violation(v, self._v_max, tau_ext, wrench,
-                                        self._config.collision_behavior)
+        if violation is None:
+            violation = first_violation(v, self._v_max, tau_ext, wrench, thresholds)
             if violation is not None:
                 changes.update(violation=violation, violation_time_s=t)
 
@@ -372,10 +307,7 @@ class CatchJudge(LeafSystem):
         rest_since = None
         if resting:
             rest_since = s.at_rest_since_s if s.at_rest_since_s is not None else t
-        if rest_since != s.at_rest_since_s:
-            changes["at_rest_since_s"] = rest_since
-        if inside and not s.entered_basket:
-            changes["entered_basket"] = True
+        changes.update(at_rest_since_s=rest_since, entered_basket=s.entered_basket or inside)
         outcome = None
         if self._config.robot_safety and violation is not None:
             outcome = "reflex"
@@ -390,13 +322,10 @@ class CatchJudge(LeafSystem):
         if outcome is not None:
             changes.update(outcome=outcome, decided_time_s=t)
 
-        new_tick[_PREVIOUS_TIME] = t
-        new_tick[_PREVIOUS_PIGLET] = piglet_P
-        new_tick[_PREVIOUS_VELOCITY] = piglet_v_P
-        new_tick[_PREVIOUS_BASKET] = basket_P
-        state.get_mutable_discrete_state(self._tick).set_value(new_tick)
-        if changes:
-            state.get_mutable_abstract_state(self._state).set_value(replace(s, **changes))
+        changes.update(previous_time_s=t, previous_piglet_P=tuple(piglet_P.tolist()),
+                       previous_piglet_velocity_P=tuple(piglet_v_P.tolist()),
+                       previous_basket_P=tuple(basket_P.tolist()))
+        state.get_mutable_abstract_state(self._state).set_value(replace(s, **changes))
 
 
 def add_judge(builder: DiagramBuilder, world: CellWorld, robot_plant: MultibodyPlant,
