@@ -8,7 +8,10 @@ to the drake_catch module it belongs to; a library's (numpy, OpenCV, torch, Drak
 bindings) goes to the drake_catch module that called it, split by the callers' shares. What
 remains in `Simulator.AdvanceTo` itself is Drake's C++: the plant's step, SceneGraph's
 queries, the VTK renders and every C++ system. Prints a table per pipeline and the real-
-time factor of the profiled throw (profiling slows the Python part). Asserts nothing.
+time factor of the profiled throw (profiling slows the Python part), and the own time of
+Drake's heaviest C++ calls per simulated millisecond (the profiler only adds a constant
+per call to those, so they are the floor a faster Python could not go below). Asserts
+nothing.
 """
 
 from __future__ import annotations
@@ -70,7 +73,20 @@ def grouped_seconds(stats: pstats.Stats) -> dict[str, float]:
     return dict(groups)
 
 
-def profile_pipeline(pipeline: str, seed: int) -> tuple[dict[str, float], float, float]:
+def drake_calls(stats: pstats.Stats) -> list[tuple[str, int, float]]:
+    """Drake's built-in (C++) functions: (name, calls, own seconds), heaviest first.
+
+    A port's `Eval` holds the C++ work it triggers: the first Eval of the plant's contact
+    results in a step runs the step's geometry query and contact solve.
+    """
+    calls = []
+    for (filename, _, name), (_, count, own, _, _) in stats.stats.items():
+        if filename == "~" and "pydrake." in name:
+            calls.append((name.removeprefix("<built-in method ").removesuffix(">"), count, own))
+    return sorted(calls, key=lambda call: -call[2])
+
+
+def profile_pipeline(pipeline: str, seed: int) -> tuple[pstats.Stats, float, float]:
     scenario = apply_pipeline(Scenario(), pipeline)
     cell = build_cell(scenario)
     distances = scenario.throw.distances_m
@@ -82,7 +98,7 @@ def profile_pipeline(pipeline: str, seed: int) -> tuple[dict[str, float], float,
     result = cell.simulate(throw)
     profiler.disable()
     wall = time.perf_counter() - start
-    return grouped_seconds(pstats.Stats(profiler)), wall, result.outcome.decided_time_s
+    return pstats.Stats(profiler), wall, result.outcome.decided_time_s
 
 
 def main() -> None:
@@ -91,9 +107,12 @@ def main() -> None:
                                                            "colour+cnn", "cnn+cnn"])
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--top", type=int, default=12)
+    parser.add_argument("--top-drake", type=int, default=4,
+                        help="Drake C++ calls to list per pipeline")
     args = parser.parse_args()
     for pipeline in args.pipelines:
-        groups, wall, simulated = profile_pipeline(pipeline, args.seed)
+        stats, wall, simulated = profile_pipeline(pipeline, args.seed)
+        groups = grouped_seconds(stats)
         total = sum(groups.values())
         print(f"\n## {pipeline}: seed {args.seed}, {simulated:.2f} s simulated in {wall:.2f} s "
               f"under the profiler (real-time factor {simulated / wall:.2f})\n")
@@ -104,6 +123,16 @@ def main() -> None:
         rest = sum(seconds for _, seconds in ranked[args.top:])
         print(f"| the other {len(ranked) - args.top} modules | {rest:.2f} | "
               f"{100 * rest / total:.0f} % |")
+        milliseconds = 1000.0 * simulated
+        print("\n| Drake C++ call (own time) | calls | us per call | us per simulated ms |\n"
+              "|---|---|---|---|")
+        heaviest = drake_calls(stats)[:args.top_drake]
+        for name, count, own in heaviest:
+            print(f"| `{name}` | {count} | {1e6 * own / count:.0f} | "
+                  f"{1e6 * own / milliseconds:.0f} |")
+        floor = sum(own for _, _, own in heaviest) / simulated
+        print(f"\nThose {len(heaviest)} calls alone: {floor:.2f} s of wall time per simulated "
+              f"second, a real-time factor of at most {1.0 / floor:.2f} with no Python at all.")
 
 
 if __name__ == "__main__":
