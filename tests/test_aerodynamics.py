@@ -81,3 +81,38 @@ def test_launch_solution_matches_the_sources_drag_calculation(distance, flight_t
     assert math.degrees(math.atan2(v[1], -v[2])) == pytest.approx(angle, abs=0.1)
     p, _ = propagate([0, 0, distance], v, k, flight_time)
     assert np.allclose(p, 0.0, atol=1e-6)
+
+
+def test_a_vertical_drag_flight_matches_its_closed_form_up_and_down():
+    # Straight up with quadratic drag and gravity: with c = sqrt(g k) and
+    # phi0 = atan(v0 sqrt(k / g)), v(t) = sqrt(g / k) tan(phi0 - c t) and
+    # y(t) = ln(cos(phi0 - c t) / cos(phi0)) / k until the apex; from rest,
+    # v(t) = -sqrt(g / k) tanh(c t) and y(t) = -ln(cosh(c t)) / k. RK4 at 5 ms is
+    # within 1e-9 m of both, so every coefficient of its stages matters.
+    k, g = drag_constant_per_m(CONFIG, 0.15), 9.81
+    c, v_terminal = math.sqrt(g * k), math.sqrt(g / k)
+    v0, t = 7.0, 0.45
+    phi0 = math.atan(v0 / v_terminal)
+    assert phi0 - c * t > 0  # still rising
+    p, v = propagate([0.2, 1.0, 3.0], [0.0, v0, 0.0], k, t)
+    assert p == pytest.approx([0.2, 1.0 + math.log(math.cos(phi0 - c * t) / math.cos(phi0)) / k,
+                               3.0], abs=1e-9)
+    assert v == pytest.approx([0.0, v_terminal * math.tan(phi0 - c * t), 0.0], abs=1e-9)
+    p, v = propagate([0.0, 2.0, 0.0], [0.0, 0.0, 0.0], k, 0.8)
+    assert p[1] == pytest.approx(2.0 - math.log(math.cosh(c * 0.8)) / k, abs=1e-9)
+    assert v[1] == pytest.approx(-v_terminal * math.tanh(c * 0.8), abs=1e-9)
+
+
+def test_a_level_drag_flight_without_gravity_along_it_slows_as_one_over_time():
+    # Along a horizontal axis the drag alone acts on that component only when the
+    # others are zero: v(t) = v0 / (1 + k v0 t), x(t) = ln(1 + k v0 t) / k. Gravity
+    # adds a vertical speed, so this holds over a short time to 1e-4 m (checked
+    # against the full flight's own steps at 1 ms).
+    k = drag_constant_per_m(CONFIG, 0.15)
+    for axis in (0, 2):
+        v0 = np.zeros(3)
+        v0[axis] = -9.0
+        coarse, _ = propagate(np.zeros(3), v0, k, 0.05)
+        fine, _ = propagate(np.zeros(3), v0, k, 0.05, step_s=0.001)
+        assert coarse == pytest.approx(fine, abs=1e-10)
+        assert coarse[axis] == pytest.approx(-math.log(1 + k * 9.0 * 0.05) / k, abs=1e-4)

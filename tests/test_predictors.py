@@ -163,3 +163,94 @@ def test_the_identified_flight_model_beats_the_generic_prior_on_the_same_tracks(
     # before the crossing 3.1 cm against 4.6 cm.
     assert final <= 0.033 and early <= 0.036, (final, early)
     assert final <= 0.8 * default_final and early <= 0.8 * default_early
+
+
+def test_the_drag_free_state_after_a_time_is_the_parabola():
+    # Written out per axis: x and z move uniformly, y falls by g t^2 / 2.
+    from drake_catch.prediction.ballistic import drag_free_state_after
+
+    p0, v0, t = np.array([0.1, 1.2, 4.0]), np.array([0.3, 2.5, -9.0]), 0.3
+    p, v = drag_free_state_after(p0, v0, t)
+    np.testing.assert_allclose(p, [0.1 + 0.3 * t, 1.2 + 2.5 * t - GRAVITY_M_S2 * t**2 / 2,
+                                   4.0 - 9.0 * t], atol=1e-12)
+    np.testing.assert_allclose(v, [0.3, 2.5 - GRAVITY_M_S2 * t, -9.0], atol=1e-12)
+
+
+def test_a_fit_needs_detections_at_two_different_times():
+    from drake_catch.prediction.ballistic import fit_ballistic
+
+    same_time = Track((Detection(0.2, (0.0, 1.0, 3.0), Sensor.CAMERA),
+                       Detection(0.2, (0.01, 1.0, 3.0), Sensor.RADAR)))
+    assert fit_ballistic(same_time) is None
+    assert ballistic_intercept(same_time) is None
+
+
+def test_a_flight_that_does_not_approach_the_plane_has_no_intercept():
+    # Standing still in depth, or receding slowly (under 1 m/s), crosses nothing.
+    for vz in (0.0, 0.5):
+        track = Track(tuple(Detection(t, (0.0, 1.0 - GRAVITY_M_S2 * t * t / 2, 3.0 + vz * t),
+                                      Sensor.CAMERA) for t in (0.0, 0.05, 0.1, 0.15)))
+        assert ballistic_intercept(track) is None
+
+
+def test_the_robust_fit_works_from_three_points_and_drops_an_outlier_late_in_the_flight():
+    throw = sample_throw(ThrowConfig(), 5.12, [0.0, 0.3], 0.0, seed=2)
+    three = _track(throw, 0.0, [0.5, 0.55, 0.6])
+    fit, inliers = robust_ballistic_fit(three)
+    assert fit is not None and inliers.all()
+    # Times far from zero: the residuals are taken from the fit's own start time.
+    track = _track(throw, 0.0, 0.5 + np.arange(0.0, 0.4, 1 / 30))
+    bad = Detection(0.7, (0.6, 0.0, 0.0), Sensor.RADAR)
+    mixed = Track(tuple(sorted(track.detections + (bad,), key=lambda d: d.capture_time_s)))
+    (p0, v0, t0), inliers = robust_ballistic_fit(mixed)
+    assert inliers.sum() == len(track.detections)
+    assert not inliers[[d.position_m for d in mixed.detections].index(bad.position_m)]
+    # The default floor: a point 30 cm off a clean flight is dropped, 20 cm kept.
+    for offset_m, kept in ((0.30, False), (0.20, True)):
+        p = np.add(track.detections[6].position_m, (offset_m, 0.0, 0.0))
+        shifted = Detection(track.detections[6].capture_time_s, tuple(p), Sensor.RADAR)
+        detections = track.detections[:6] + (shifted,) + track.detections[7:]
+        _, inliers = robust_ballistic_fit(Track(detections))
+        assert bool(inliers[6]) is kept
+
+
+def test_the_robust_fit_drops_points_beyond_three_median_residuals():
+    # Alternating 1 cm offsets give a median residual near 1 cm; with no floor, a point
+    # 3.6 cm off lies beyond three medians (dropped), one 2.4 cm off within (kept).
+    times = np.arange(0.0, 0.5, 1 / 30)
+    clean = [(0.01 * (-1) ** i, 1.0 + 3.0 * t - GRAVITY_M_S2 * t * t / 2, 5.0 - 9.0 * t)
+             for i, t in enumerate(times)]
+    for offset_m, kept in ((0.036, False), (0.024, True)):
+        points = list(clean)
+        points[7] = (offset_m, *clean[7][1:])
+        track = Track(tuple(Detection(float(t), p, Sensor.CAMERA) for t, p in zip(times, points)))
+        _, inliers = robust_ballistic_fit(track, floor_m=0.0)
+        assert bool(inliers[7]) is kept
+        assert inliers.sum() == len(times) - (0 if kept else 1)
+
+
+def test_the_registrys_ballistic_publishes_the_fit_of_the_same_track():
+    from pydrake.systems.analysis import Simulator
+
+    from drake_catch.contracts import InterceptEstimate
+    from drake_catch.prediction.ballistic import build_ballistic_predictor, offline_ballistic
+    from drake_catch.registry import PredictorBuildContext
+    from drake_catch.scenario import Scenario
+
+    scenario = Scenario()
+    scenario.predictor.latency.preset = "fixed"  # 0 s: published at its check
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], 0.0, seed=3)
+    times = np.arange(0.0, 0.4, 1 / 30)
+    track = _track(throw, 0.0, times, noise_m=0.01, seed=4)
+    point, arrival = ballistic_intercept(track)
+    predictor = build_ballistic_predictor(PredictorBuildContext(scenario, K, None,
+                                                                lambda *_: 0.0))
+    simulator = Simulator(predictor)
+    root = simulator.get_mutable_context()
+    predictor.GetInputPort("track").FixValue(root, track)
+    simulator.AdvanceTo(float(times[-1]) + 0.02)
+    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    assert isinstance(estimate, InterceptEstimate) and estimate.predictor == "ballistic"
+    assert estimate.point_m == pytest.approx(point, abs=1e-12)
+    assert estimate.arrival_time_s == pytest.approx(arrival, abs=1e-12)
+    assert offline_ballistic(K, 5)(track) == (point, arrival)

@@ -9,7 +9,12 @@ from pydrake.systems.analysis import Simulator
 from drake_catch.cell import build_cell
 from drake_catch.control.home_pose import make_robot_plant
 from drake_catch.frames import ROBOT_BASE_IN_WORLD_M
-from drake_catch.robot_safety import EndEffectorWrenchEstimator, Violation, first_violation
+from drake_catch.robot_safety import (
+    EndEffectorWrenchEstimator,
+    Violation,
+    exceeds_lower,
+    first_violation,
+)
 from drake_catch.scenario import CollisionBehaviorConfig, Scenario
 from drake_catch.world.models import BASKET_CENTER_FRAME
 from tests.panda_dh import DH_A, DH_ALPHA, DH_D, craig_transform
@@ -115,3 +120,20 @@ def test_the_first_violation_is_speed_then_torque_then_force():
     wrench[2] = 41.0
     violation = first_violation(zero7, V_MAX, zero7, wrench, ROS2)
     assert violation.describe() == "external Fz 41.0 N > 40 N"
+
+
+def test_a_moment_is_described_in_newton_metres_from_the_first_moment_component():
+    # Components 0-2 are forces [N], 3-5 moments [N m] (Franka's order).
+    for index, name, unit in ((2, "Fz", "N"), (3, "Mx", "N m"), (5, "Mz", "N m")):
+        described = Violation("cartesian_force", index, -31.25, 30.0).describe()
+        assert described == f"external {name} 31.2 {unit} > 30 {unit}"
+
+
+def test_a_load_exactly_at_a_lower_threshold_is_not_a_contact():
+    # Franka flags a contact when a threshold is exceeded, not reached.
+    lower_torque = np.array(ROS2.lower_torque_thresholds)
+    lower_force = np.array(ROS2.lower_force_thresholds)
+    assert not exceeds_lower(lower_torque, np.zeros(6), ROS2)
+    assert not exceeds_lower(np.zeros(7), lower_force, ROS2)
+    assert exceeds_lower(np.nextafter(lower_torque, np.inf), np.zeros(6), ROS2)
+    assert exceeds_lower(np.zeros(7), -np.nextafter(lower_force, np.inf), ROS2)
