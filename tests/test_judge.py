@@ -373,3 +373,142 @@ def test_an_end_effector_force_over_its_threshold_is_a_reflex():
     assert outcome.outcome == "reflex" and outcome.safety_violation_kind == "cartesian_force"
     assert outcome.safety_violation == "external Fz 45.0 N > 40 N"
     assert outcome.peak_external_wrench[2] == pytest.approx(45.0, abs=1e-6)
+
+
+# --- Edges and components the scenes above leave open (mutation testing, issue 32) ----
+
+def test_in_basket_holds_its_boundaries_and_reads_both_radial_axes():
+    assert in_basket(np.array([BASKET_INNER_RADIUS_M, 0.0, -0.05]))  # on the wall
+    assert in_basket(np.array([0.0, 0.0, -BASKET_DEPTH_M]))  # on the bottom
+    assert in_basket(np.array([0.0, 0.0, 0.04]))  # at the opening's margin
+    # Off along y alone (x and z inside): outside; so is the diagonal beyond the wall.
+    assert not in_basket(np.array([0.0, 0.08, -0.05]))
+    assert not in_basket(np.array([0.054, 0.054, -0.05]))
+
+
+def test_an_undecided_judge_reports_a_timeout_with_no_crossing_and_an_infinite_miss():
+    judge = make_judge(JudgeConfig())
+    outcome = judge.outcome(judge.CreateDefaultContext())
+    assert outcome.outcome == "timeout" and not outcome.caught
+    assert not outcome.crossed_plane and outcome.miss_distance_m == np.inf
+    assert outcome.crossing_xy_m is None and outcome.basket_xy_at_crossing_m is None
+
+
+def test_the_simulator_stops_on_the_judges_termination():
+    from pydrake.systems.analysis import SimulatorStatus
+
+    judge = make_judge(JudgeConfig())  # Piglet at the world origin: on the floor at once
+    simulator = Simulator(judge)
+    simulator.set_monitor(judge.monitor)
+    context = simulator.get_mutable_context()
+    for port, value in (("body_poses", [RigidTransform()] * 3),
+                        ("body_spatial_velocities", [SpatialVelocity.Zero()] * 3),
+                        ("panda_state", np.zeros(14)), ("intercept", NoEstimate()),
+                        ("piglet_contact", [0.0]), ("panda_external_torque", np.zeros(7))):
+        judge.GetInputPort(port).FixValue(context, value)
+    status = simulator.AdvanceTo(1.0)
+    assert status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition
+    assert status.message() == "throw decided"
+    assert status.system().get_name() == judge.get_name()
+    assert judge.outcome(context).outcome == "floor" and context.get_time() < 0.01
+
+
+def test_the_timeout_decides_at_its_own_sample():
+    outcome, _ = run_scene(lambda t: Sample(np.array([0.0, 1.0, 2.0])), 0.1,
+                           JudgeConfig(timeout_s=0.05))
+    assert outcome.outcome == "timeout" and outcome.decided_time_s == pytest.approx(0.05,
+                                                                                   abs=1e-9)
+
+
+def test_the_basket_at_the_crossing_is_interpolated_not_the_nearest_sample():
+    # The basket moves at 1 m/s in X and 0.5 m/s in Y; Piglet crosses at 3/70 s, between
+    # samples: the basket's position there is interpolated as Piglet's is.
+    p0, v = np.array([0.1, 0.2, -0.1]), np.array([0.0, 0.0, -7.0])
+    basket_v = np.array([1.0, 0.5, 0.0])
+
+    def scene(t):
+        return Sample(p0 + v * t, v, basket_P=np.array([0.0, 0.3, -0.4]) + basket_v * t,
+                      basket_v_P=basket_v)
+
+    outcome, _ = run_scene(scene, 0.08)
+    t_cross = 3 / 70
+    assert outcome.basket_xy_at_crossing_m == pytest.approx([t_cross, 0.3 + 0.5 * t_cross],
+                                                            abs=1e-9)
+
+
+def test_a_contact_before_the_plane_records_the_basket_where_it_is_then():
+    # As in the lip contact above, with the basket off-centre in X and Y; and a flight
+    # that would need more than 0.5 s to reach the plane records no crossing at all.
+    basket = np.array([0.12, 0.27, -0.4])
+    p0, v0 = np.array([0.0, 0.4, 0.0]), np.array([0.0, 1.0, -7.0])
+
+    def scene(t, v=v0):
+        if t < 0.03:
+            return Sample(p0 + v * t + 0.5 * G_P * t * t, v + G_P * t, basket_P=basket)
+        return Sample(p0 + v * 0.03 + 0.5 * G_P * 0.03 ** 2, contact=True, basket_P=basket)
+
+    outcome, _ = run_scene(scene, 0.06)
+    assert outcome.crossed_plane
+    assert outcome.basket_xy_at_crossing_m == pytest.approx([0.12, 0.27], abs=1e-12)
+    slow = np.array([0.0, 4.0, -0.6])  # 0.4 m short of the plane at 0.6 m/s: 0.65 s
+    outcome, _ = run_scene(lambda t: scene(t, slow), 0.06)
+    assert outcome.first_contact_time_s is not None and not outcome.crossed_plane
+
+
+def test_the_nearest_approach_is_measured_to_the_plane_itself():
+    # Piglet passes Z = +0.4 (the plane's mirror image) on its way and stops at Z = -0.3,
+    # 10 cm short of the plane, while the basket moves in X: the miss is taken at
+    # Z = -0.3, the sample nearest Z = -0.4.
+    def scene(t):
+        z = max(1.0 - 13.0 * t, -0.3)
+        return Sample(np.array([0.0, 0.3, z]), basket_P=np.array([t, 0.3, -0.4]))
+
+    outcome, _ = run_scene(scene, 0.2)
+    assert not outcome.crossed_plane
+    first_at_stop = np.ceil(1.3 / 13.0 / 0.001) * 0.001
+    assert outcome.basket_xy_at_crossing_m[0] == pytest.approx(first_at_stop, abs=1e-9)
+
+
+@pytest.mark.parametrize("piglet_turns_with_the_basket, caught", [(True, True), (False, False)])
+def test_rest_against_a_basket_turning_about_all_three_axes(piglet_turns_with_the_basket,
+                                                            caught):
+    # w and r with every component non-zero, so every term of w x r counts: |w x r| =
+    # 0.35 m/s (above the 0.15 m/s rest speed), and any one term wrong or swapped moves
+    # the basket's velocity at Piglet by at least 0.42 m/s.
+    basket = np.array([0.0, 0.3, -0.4])
+    w_W, r_W = np.array([6.0, -8.0, 10.0]), np.array([-0.05, 0.03, -0.07])
+    assert in_basket(r_W)  # R_WC_UP: the basket frame has the world's axes
+    inside = np.asarray(world_to_paper_vector(r_W)) + basket
+    v_P = (np.asarray(world_to_paper_vector(np.cross(w_W, r_W)))
+           if piglet_turns_with_the_basket else np.zeros(3))
+    outcome, _ = run_scene(lambda t: Sample(inside, v_P, basket_P=basket, basket_w_W=w_W),
+                           0.4, JudgeConfig(timeout_s=0.4))
+    assert outcome.caught is caught
+
+
+def test_a_relative_speed_exactly_at_the_rest_speed_is_at_rest():
+    basket = np.array([0.0, 0.3, -0.4])
+    config = JudgeConfig(timeout_s=0.4)
+    v_P = np.array([0.0, 0.0, config.rest_speed_m_s])  # world x: exact through the frames
+    assert np.linalg.norm(paper_to_world_vector(v_P)) == config.rest_speed_m_s
+    outcome, _ = run_scene(lambda t: Sample(in_basket_at(basket), v_P, basket_P=basket),
+                           0.4, config)
+    assert outcome.caught
+
+
+def test_the_goal_tolerance_and_the_floor_height_are_inclusive():
+    from drake_catch.frames import world_to_paper_point
+
+    config = JudgeConfig()
+    basket = np.array([0.0, 0.3, -0.4])
+    # The judge reads the basket back from the world; the goal exactly a tolerance away.
+    seen_y = world_to_paper_point(paper_to_world_point(basket))[1]
+    goal = InterceptEstimate("test", 0.0, 0.0, (config.goal_tolerance_m, seen_y), 0.5)
+    outcome, _ = run_scene(lambda t: Sample(np.array([0.0, 1.0, 2.0]), basket_P=basket,
+                                            estimate=goal), 0.01)
+    assert outcome.time_to_goal_s == 0.0
+    # A Piglet whose centre is exactly at the floor height is on the floor.
+    piglet = np.array([0.0, -0.9, 1.0])
+    on_floor = JudgeConfig(floor_height_m=float(paper_to_world_point(piglet)[2]))
+    outcome, _ = run_scene(lambda t: Sample(piglet), 0.01, on_floor)
+    assert outcome.outcome == "floor" and outcome.decided_time_s == 0.0
