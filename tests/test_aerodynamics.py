@@ -116,3 +116,63 @@ def test_a_level_drag_flight_without_gravity_along_it_slows_as_one_over_time():
         fine, _ = propagate(np.zeros(3), v0, k, 0.05, step_s=0.001)
         assert coarse == pytest.approx(fine, abs=1e-10)
         assert coarse[axis] == pytest.approx(-math.log(1 + k * 9.0 * 0.05) / k, abs=1e-4)
+
+
+def test_the_drag_coefficient_scales_the_force_and_the_constant():
+    # Cd 0.8 (not the default 1.0, which hides a division by it).
+    config = AerodynamicsConfig(drag_coefficient=0.8)
+    v = np.array([3.0, -4.0, 12.0])  # |v| = 13 m/s
+    force = drag_force_N(v, config)
+    assert np.linalg.norm(force) == pytest.approx(0.5 * 1.2 * 0.8 * 0.015 * 13.0**2)
+    assert drag_constant_per_m(config, 0.15) == pytest.approx(0.5 * 1.2 * 0.8 * 0.015 / 0.15)
+
+
+def test_a_duration_under_one_step_is_a_single_rk4_step():
+    from drake_catch.world.aerodynamics import _rk4_step
+
+    k = drag_constant_per_m(CONFIG, 0.15)
+    p, v = propagate([0.0, 1.0, 3.0], [0.5, 2.0, -8.0], k, 0.004)
+    assert (*p, *v) == _rk4_step((0.0, 1.0, 3.0, 0.5, 2.0, -8.0), k, 0.004)
+
+
+def test_the_plane_crossing_edges_start_time_limit_floor_and_velocity():
+    # Drag-free, so the crossing is analytic: from Z = 0 at -7 m/s, crossing at 0.4/7 s.
+    p0, v0 = np.array([0.1, 0.4, 0.0]), np.array([0.2, 1.0, -7.0])
+    t = 0.4 / 7.0
+    crossing = propagate_to_plane(p0, v0, 0.0, -0.4)
+    assert crossing.velocity_m_s == pytest.approx([0.2, 1.0 - 9.81 * t, -7.0], abs=1e-9)
+    # Starting on the plane is no crossing (it has happened); nor is one past max_time_s:
+    # within the time limit's own step (10 ms, two whole steps) it still is not reached.
+    assert propagate_to_plane(np.array([0.0, 1.0, -0.4]), v0, 0.0, -0.4) is None
+    assert propagate_to_plane(p0, v0, 0.0, -0.4, max_time_s=0.05) is None
+    late = np.array([0.0, 1.0, -0.4 + 7.0 * 0.012])  # crosses 12 ms later
+    assert propagate_to_plane(late, v0, 0.0, -0.4, max_time_s=0.01) is None
+    assert propagate_to_plane(late, v0, 0.0, -0.4, max_time_s=0.015) is not None
+    # A slow flight needing 3.5 s is beyond the default 3 s.
+    slow = np.array([0.0, 50.0, 3.1])
+    assert propagate_to_plane(slow, np.array([0.0, 0.0, -1.0]), 0.0, -0.4) is None
+    assert propagate_to_plane(slow, np.array([0.0, 0.0, -1.0]), 0.0, -0.4, max_time_s=4.0)
+    # The floor is a height (Y): a flight that drops below it first never arrives, and
+    # a depth (Z) below the floor's value means nothing.
+    low = np.array([0.0, 0.2, 3.0])
+    assert propagate_to_plane(low, np.array([0.0, 0.0, -7.0]), 0.0, -0.4, floor_y_m=-0.5) is None
+    assert propagate_to_plane(low, np.array([0.0, 0.0, -7.0]), 0.0, -0.4,
+                              floor_y_m=-1.0) is not None
+    high = np.array([0.0, 3.0, 3.0])
+    assert propagate_to_plane(high, np.array([0.0, 0.0, -7.0]), 0.0, -0.4,
+                              floor_y_m=1.0) is not None
+
+
+def test_the_drag_free_launch_velocity_is_the_closed_form_without_a_newton_step():
+    p0, target, flight_time = np.array([0.1, 1.2, 6.3]), np.array([0.05, 0.3, -0.4]), 1.1
+    gravity = np.array([0.0, -9.81, 0.0])
+    expected = (target - p0) / flight_time - 0.5 * gravity * flight_time
+    np.testing.assert_allclose(solve_launch_velocity(p0, target, flight_time, 0.0), expected,
+                               rtol=0, atol=1e-14)
+
+
+def test_an_unreachable_target_is_refused_naming_it():
+    # 10 m in 0.1 s against a drag constant of 5 /m: Newton finds no launch velocity.
+    with pytest.raises(ValueError, match=r"^no launch velocity reaches \[10\.123, 1\.0, 0\.0\] "
+                                         r"in 0\.100 s$"):
+        solve_launch_velocity([0.0, 0.0, 0.0], [10.1234, 1.0, 0.0], 0.1, 5.0)
