@@ -1,6 +1,6 @@
 """CatchJudge decisions on fixed inputs: at rest in the basket, on the floor, moving."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 import pytest
@@ -392,6 +392,18 @@ def test_an_undecided_judge_reports_a_timeout_with_no_crossing_and_an_infinite_m
     assert outcome.outcome == "timeout" and not outcome.caught
     assert not outcome.crossed_plane and outcome.miss_distance_m == np.inf
     assert outcome.crossing_xy_m is None and outcome.basket_xy_at_crossing_m is None
+    record = outcome.as_dict()  # the experiment records' form
+    assert record["outcome"] == "timeout" and record["miss_distance_m"] == np.inf
+    assert list(record) == [f.name for f in fields(outcome)]
+
+
+def test_the_cell_names_its_judge_for_the_diagram_and_its_readers():
+    from drake_catch.cell import build_cell
+    from drake_catch.scenario import Scenario
+
+    cell = build_cell(Scenario())
+    assert cell.judge.get_name() == "catch_judge"
+    assert cell.diagram.GetSubsystemByName("catch_judge") is cell.judge
 
 
 def test_the_simulator_stops_on_the_judges_termination():
