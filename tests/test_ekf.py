@@ -590,14 +590,14 @@ def test_a_camera_detection_is_moved_from_the_surface_to_the_centre_along_its_ra
     ray = (seen_m - sensor_m) / np.linalg.norm(seen_m - sensor_m)
     for sensor in (Sensor.CAMERA, Sensor.SIDE_CAMERA):
         d = Detection(0.1, tuple(seen_m), sensor, sensor_position_m=tuple(sensor_m))
-        np.testing.assert_allclose(ekf._position_measurement(d, np.zeros(7)),
+        np.testing.assert_allclose(ekf._position_measurement(d),
                                    seen_m + 0.04 * ray, atol=1e-12)
     radar = Detection(0.1, tuple(seen_m), Sensor.RADAR, sensor_position_m=tuple(sensor_m))
     unplaced = Detection(0.1, tuple(seen_m), Sensor.CAMERA)
     flat = DragEkf(dataclasses.replace(EkfConfig(), camera_surface_offset_m=0.0), K)
     camera = Detection(0.1, tuple(seen_m), Sensor.CAMERA, sensor_position_m=tuple(sensor_m))
     for filter_, d in ((ekf, radar), (ekf, unplaced), (flat, camera)):
-        np.testing.assert_array_equal(filter_._position_measurement(d, np.zeros(7)), seen_m)
+        np.testing.assert_array_equal(filter_._position_measurement(d), seen_m)
 
 
 def test_the_measurement_covariance_per_sensor():
@@ -639,3 +639,268 @@ def test_the_filter_ends_when_its_flight_reaches_the_plane_and_drops_points_behi
     assert ended.over and ended.used == after.used
     np.testing.assert_array_equal(ended.x, after.x)
     assert ekf.step(ended, late).used == ended.used  # over: nothing more is fused
+
+
+# --- The survivors of the EKF's mutation run (issue 32) --------------------------------
+
+def _noisy_track(seed: int = 3, std_m: float = 0.01, times=TIMES, start_s: float = 0.0):
+    throw = _flight(seed)
+    detections = _detections(throw, K, times, std_m, np.random.default_rng(seed))
+    return Track(tuple(dataclasses.replace(d, capture_time_s=d.capture_time_s + start_s)
+                       for d in detections))
+
+
+def test_the_log_likelihood_is_the_joint_gaussian_of_all_the_detections():
+    # Drag-free with no process noise the filter is linear in (p0, v0): the detections
+    # are jointly Gaussian, Y = A z + c + e with z ~ N(x0, P0), and the sum of the
+    # innovations' log densities must be log N(Y; A x0 + c, A P0 A^T + R) (prediction-
+    # error decomposition), computed here in one piece by scipy.
+    from scipy.stats import multivariate_normal
+
+    config = EkfConfig(process_acceleration_psd=0.0, drag_random_walk=0.0, gate_chi2=1e9,
+                       camera_surface_offset_m=0.0, camera_centre_spread_m=0.0)
+    ekf = DragEkf(config, 0.0)
+    rng = np.random.default_rng(5)
+    throw = _flight(6, k=0.0)
+    stds = rng.uniform(0.01, 0.04, len(TIMES))
+    detections = tuple(
+        dataclasses.replace(d, position_m=tuple(np.asarray(d.position_m) + rng.normal(0, s, 3)),
+                            covariance_m2=tuple((s**2 * np.eye(3)).ravel()))
+        for d, s in zip(_detections(throw, 0.0, TIMES, 0.0, rng), stds))
+    result = ekf.run(Track(detections))
+    x0, P0, t0, first = ekf._start(detections[:4])
+    rows, offsets, noise = [], [], []
+    for d, s in zip(detections[first:], stds[first:]):
+        dt = d.capture_time_s - t0
+        rows.append(np.hstack([np.eye(3), dt * np.eye(3)]))
+        offsets.append(0.5 * GRAVITY_P_M_S2 * dt * dt)
+        noise.append(s**2 * np.ones(3))
+    A, c = np.vstack(rows), np.concatenate(offsets)
+    Y = np.concatenate([d.position_m for d in detections[first:]])
+    joint = multivariate_normal(A @ x0[:6] + c, A @ P0[:6, :6] @ A.T + np.diag(np.concatenate(
+        noise)))
+    assert result.used == len(detections) - first and result.rejected == 0
+    assert result.log_likelihood == pytest.approx(joint.logpdf(Y), rel=1e-9)
+
+
+def test_every_entry_point_passes_its_start_size_on():
+    # init_points 6 starts from six camera detections, not the default four: run,
+    # step, follow, intercept, the offline estimator and the registry's predictor must
+    # all give the six-point answer.
+    from drake_catch.prediction.ekf import FilterState, offline_ekf
+
+    ekf = DragEkf(EkfConfig(), K)
+    track = _noisy_track()
+    six, four = ekf.run(track, 6), ekf.run(track)
+    assert not np.allclose(six.x, four.x, atol=1e-9)
+    state = FilterState()
+    for d in track.detections:
+        state = ekf.step(state, d)  # the default: four
+    np.testing.assert_array_equal(state.result().x, four.x)
+    followed = ekf.follow(track, FilterHistory(), 6).latest().result()
+    np.testing.assert_array_equal(followed.x, six.x)
+    expected = ekf.prediction(six)
+    assert ekf.intercept(track, 6).point_m == expected.point_m
+    assert offline_ekf(K, 6)(track).point_m == expected.point_m
+
+
+def test_a_history_keeps_its_states_for_an_equal_track_and_starts_empty():
+    from drake_catch.prediction.ekf import FilterState
+
+    assert FilterHistory().latest() == FilterState()
+    ekf = DragEkf(EkfConfig(), K)
+    track = _noisy_track()
+    history = ekf.follow(track, FilterHistory())
+    copy = Track(tuple(dataclasses.replace(d) for d in track.detections))
+    assert copy.detections[0] is not track.detections[0]
+    assert ekf.follow(copy, history) is history  # nothing filtered again
+
+
+def test_the_start_covariance_is_the_line_fits_closed_form():
+    # For p(t) = p0 + v0 (t - t0) over n points, (A^T A)^-1 has [0,0] = S2 / D and
+    # [1,1] = n / D, D = n S2 - S1^2, with S1, S2 the sums of (t - t0) and (t - t0)^2.
+    # Times start at 0.3 s, so t0 matters; the drag's prior is (0.25 k0)^2.
+    ekf = DragEkf(EkfConfig(camera_centre_spread_m=0.0), K)
+    track = _noisy_track(start_s=0.3)
+    x, P, t0, first = ekf._start(track.detections[:6])
+    assert first == 0 and t0 == pytest.approx(0.3)
+    t = np.array([d.capture_time_s - t0 for d in track.detections[:6]])
+    n, s1, s2 = len(t), t.sum(), (t * t).sum()
+    determinant = n * s2 - s1 * s1
+    variance = 0.01**2
+    expected = np.concatenate([np.full(3, s2 / determinant * variance + 0.1**2),
+                               np.full(3, n / determinant * variance + 2.0**2),
+                               [(0.25 * K) ** 2]])
+    np.testing.assert_allclose(np.diag(P), expected, rtol=1e-9)
+
+
+def test_a_ghost_before_the_flight_is_left_out_of_the_start():
+    # The first detection is 1.5 m off: the robust fit drops it and the filter starts at
+    # the first inlier, its state and time there.
+    ekf = DragEkf(EkfConfig(), K)
+    track = _noisy_track()
+    ghost = dataclasses.replace(track.detections[0],
+                                position_m=tuple(np.add(track.detections[0].position_m,
+                                                        (1.5, 0.0, 0.0))))
+    x, _, t0, first = ekf._start((ghost,) + track.detections[1:10])
+    assert first == 1 and t0 == track.detections[1].capture_time_s
+    assert x[:3] == pytest.approx(track.detections[1].position_m, abs=0.03)
+
+
+def test_the_camera_first_start_counts_camera_detections_and_skips_radar_before_them():
+    # With init_points 3 the flight starts at the third camera detection; with the
+    # radar's wait set to 1 it still starts from the camera alone; radar detections
+    # captured before the first camera one are not fused at the start.
+    track = _noisy_track(std_m=0.002)
+    camera = track.detections
+    ekf = DragEkf(EkfConfig(), K)
+    from drake_catch.prediction.ekf import FilterState
+
+    state = FilterState()
+    for d in camera[:3]:
+        state = ekf.step(state, d, 3)
+    assert state.x is not None and state.used == 3
+    # (No surface offset: these radar points are copies of the camera's.)
+    one_wait = DragEkf(EkfConfig(radar_after_camera_updates=1, camera_surface_offset_m=0.0), K)
+    radar = tuple(dataclasses.replace(d, sensor=Sensor.RADAR, capture_time_s=d.capture_time_s
+                                      - 0.001) for d in camera[:2])
+    state = FilterState()
+    for d in (radar[0], camera[0], radar[1], *camera[1:4]):
+        state = one_wait.step(state, d)
+    assert state.x is not None and state.camera_used == 4 and state.radar_wait == 1
+    # The radar point captured after the first camera one waits for the camera's first
+    # update and is then fused (used 4 camera + 1 radar); the one before it is never.
+    assert state.used == 5
+    # With no wait, both sensors start the flight at exactly init_points detections.
+    no_wait = DragEkf(EkfConfig(radar_after_camera_updates=0), K)
+    state = FilterState()
+    for d in (radar[0], camera[0], radar[1], camera[1]):
+        state = no_wait.step(state, d)
+    assert state.x is not None and state.radar_wait == 0
+
+
+def test_a_filtered_flight_that_is_not_coming_in_predicts_nothing():
+    ekf = DragEkf(EkfConfig(), K)
+    for vz in (0.0, 0.5):
+        assert ekf.prediction(_filtered([0.0, 1.0, 3.0, 0.0, 1.0, vz, K], [0.01] * 7)) is None
+    assert ekf.prediction(_filtered([0.0, 1.0, 3.0, 0.0, 1.0, -8.0, K], [0.01] * 7))
+
+
+def test_a_lost_flight_restarts_from_the_run_of_rejections():
+    # Twelve detections of one flight, then detections of another 1 m to the side: the
+    # gate rejects them, and after restart_after_rejections (5) in a row the filter
+    # restarts from those five and follows the new flight.
+    ekf = DragEkf(EkfConfig(), K)
+    first = _noisy_track(seed=3, std_m=0.002, times=TIMES[:12])
+    other = tuple(dataclasses.replace(d, position_m=tuple(np.add(d.position_m, (1.0, 0, 0))))
+                  for d in _noisy_track(seed=3, std_m=0.002).detections[12:])
+    ghost = dataclasses.replace(other[-1], capture_time_s=other[-1].capture_time_s + 0.01,
+                                position_m=tuple(np.add(other[-1].position_m, (0.0, 1.0, 0.0))))
+    result = ekf.run(Track(first.detections + other + (ghost,)))
+    # The run starts afresh after the restart: one more rejection is not a second one.
+    assert result.restarts == 1 and result.rejected == 6
+    assert result.used == 12 + len(other)
+    alone = ekf.run(Track(other[:5]))
+    assert result.x[0] == pytest.approx(alone.x[0], abs=0.1)  # on the new flight
+    assert np.all(np.linalg.eigvalsh(result.P) > 0)
+
+
+def test_the_registrys_ekf_holds_an_uncertain_estimate_until_the_arms_deadline():
+    # Never confident enough for the sigma rule (1 um), always within the deadline's
+    # 10 m: the scenario's deadline policy decides, with the cell's travel time from the
+    # scenario's home and the latency's upper bound.
+    from drake_catch.contracts import InterceptEstimate, NoEstimate
+    from drake_catch.prediction.ekf import build_ekf_predictor
+    from drake_catch.registry import PredictorBuildContext
+
+    scenario = Scenario()
+    scenario.predictor.latency.preset = "fixed"
+    scenario.predictor.ekf.publish_intercept_std_m = 1e-6
+    scenario.predictor.ekf.deadline_max_std_m = 10.0
+    track = _noisy_track()
+    asked = []
+
+    def published(travel_s: float):
+        def travel_time(start, goal, tolerance):
+            asked.append((tuple(start), tolerance))
+            return travel_s
+        predictor = build_ekf_predictor(PredictorBuildContext(scenario, K, None, travel_time))
+        simulator = Simulator(predictor)
+        root = simulator.get_mutable_context()
+        predictor.GetInputPort("track").FixValue(root, track)
+        simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
+        return predictor.GetOutputPort("intercept").Eval(root)
+
+    assert isinstance(published(0.0), NoEstimate)  # the arm has time: wait
+    assert isinstance(published(5.0), InterceptEstimate)  # it must leave now
+    home = tuple(float(v) for v in scenario.robot.home_xy_m)
+    assert asked and all(start == home and tolerance == scenario.predictor.ekf
+                         .arrival_tolerance_m for start, tolerance in asked)
+
+
+def test_a_flight_that_stops_coming_in_restarts_once_from_its_recent_window():
+    # A toy receding at 0.5 m/s (under 1 m/s, so the sign test matters): once the window
+    # of restart_window (8) detections is full, the filter restarts from them, once, and
+    # adds the restart's counts and log-likelihood to its own. A non-finite detection
+    # before and one behind the plane inside the window are rejected by both.
+    from drake_catch.prediction.ekf import FilterState
+
+    ekf = DragEkf(EkfConfig(gate_chi2=1e9), K)
+    times = np.arange(0.0, 0.4, 1 / 30)  # 12 detections
+    points = [(0.0, 1.0 + 2.0 * t - 4.905 * t * t, 2.0 + 0.5 * t) for t in times]
+    covariance = tuple((0.01**2 * np.eye(3)).ravel())
+    detections = [Detection(float(t), p, Sensor.CAMERA, covariance) for t, p in zip(times, points)]
+    detections[5] = dataclasses.replace(detections[5], position_m=(0.0, 1.0, -0.5))  # behind
+    nan = Detection(math.nan, (0.0, 1.0, 2.0), Sensor.CAMERA, covariance)
+    state = ekf.step(FilterState(), nan)
+    for d in detections[:7]:
+        state = ekf.step(state, d)
+    assert state.restarts == 0 and state.rejected == 2 and state.used == 6
+    fused = ekf._fuse(state, detections[7])
+    window = tuple(detections[:8])
+    again = FilterState(late_restart=False)
+    for d in window:
+        again = ekf.step(again, d)
+    state = ekf.step(state, detections[7])
+    assert state.restarts == 1 and not state.late_restart
+    assert state.used == fused.used + again.used and state.rejected == 2 + again.rejected
+    assert again.rejected == 1
+    assert state.log_likelihood == pytest.approx(fused.log_likelihood + again.log_likelihood,
+                                                 rel=1e-12)
+    for d in detections[8:]:
+        state = ekf.step(state, d)
+    assert state.restarts == 1  # once only
+
+
+def test_a_rejection_keeps_the_prediction_and_an_acceptance_ends_the_run_of_rejections():
+    # A ghost 1 m off is gated: the state is the prediction to its time (x and P). Four
+    # ghosts, a good detection, four ghosts: never five in a row, so no restart.
+    from drake_catch.prediction.ekf import FilterState
+
+    ekf = DragEkf(EkfConfig(), K)
+    track = _noisy_track(std_m=0.002)
+    state = FilterState()
+    for d in track.detections[:6]:
+        state = ekf.step(state, d)
+    def ghost(d):
+        return dataclasses.replace(d, position_m=tuple(np.add(d.position_m, (1.0, 0.0, 0.0))))
+    rejected = ekf.step(state, ghost(track.detections[6]))
+    x, P = ekf._predict(state.x, state.P, track.detections[6].capture_time_s - state.time_s)
+    assert rejected.rejected == state.rejected + 1 and rejected.used == state.used
+    np.testing.assert_array_equal(rejected.x, x)
+    np.testing.assert_array_equal(rejected.P, P)
+    sequence = [ghost(d) for d in track.detections[6:10]] + [track.detections[10]] + [
+        ghost(d) for d in track.detections[11:15]]
+    for d in sequence:
+        state = ekf.step(state, d)
+    assert state.restarts == 0 and state.rejected == 8
+
+
+def test_a_detection_with_no_capture_time_is_rejected_wherever_it_comes():
+    ekf = DragEkf(EkfConfig(), K)
+    track = _noisy_track()
+    untimed = dataclasses.replace(track.detections[5], capture_time_s=math.nan)
+    mixed = Track(track.detections[:9] + (untimed,) + track.detections[9:])
+    with_it, without = ekf.run(mixed), ekf.run(track)
+    assert with_it.rejected == without.rejected + 1 and with_it.used == without.used
+    np.testing.assert_array_equal(with_it.x, without.x)

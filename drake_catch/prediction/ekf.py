@@ -177,7 +177,7 @@ class DragEkf:
             P = Phi @ P @ Phi.T + Q
         return x, P
 
-    def _position_measurement(self, d: Detection, x: np.ndarray) -> np.ndarray:
+    def _position_measurement(self, d: Detection) -> np.ndarray:
         """The detection, moved from the visible surface to the toy's centre.
 
         A camera sees the surface that faces it: the median of its pixels lies in front
@@ -359,7 +359,7 @@ class DragEkf:
 
         Its position, then its Doppler; the log-likelihood is the position innovation's.
         """
-        innovation = self._position_measurement(d, x) - x[:3]
+        innovation = self._position_measurement(d) - x[:3]
         R = self._covariance(d)
         S = P[:3, :3] + R
         mahalanobis2 = float(innovation @ np.linalg.solve(S, innovation))
