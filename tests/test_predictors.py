@@ -215,12 +215,12 @@ def test_the_robust_fit_works_from_three_points_and_drops_an_outlier_late_in_the
 
 
 def test_the_robust_fit_drops_points_beyond_three_median_residuals():
-    # Alternating 1 cm offsets give a median residual near 1 cm; with no floor, a point
-    # 3.6 cm off lies beyond three medians (dropped), one 2.4 cm off within (kept).
+    # Alternating 1 cm offsets in X; with no floor, a point 2.8 cm off there lies 3.6
+    # median residuals from the fit (dropped: beyond three), one 2.0 cm off 2.4 (kept).
     times = np.arange(0.0, 0.5, 1 / 30)
     clean = [(0.01 * (-1) ** i, 1.0 + 3.0 * t - GRAVITY_M_S2 * t * t / 2, 5.0 - 9.0 * t)
              for i, t in enumerate(times)]
-    for offset_m, kept in ((0.036, False), (0.024, True)):
+    for offset_m, kept in ((0.028, False), (0.020, True)):
         points = list(clean)
         points[7] = (offset_m, *clean[7][1:])
         track = Track(tuple(Detection(float(t), p, Sensor.CAMERA) for t, p in zip(times, points)))
