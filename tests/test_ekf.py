@@ -794,10 +794,11 @@ def test_a_lost_flight_restarts_from_the_run_of_rejections():
     first = _noisy_track(seed=3, std_m=0.002, times=TIMES[:12])
     other = tuple(dataclasses.replace(d, position_m=tuple(np.add(d.position_m, (1.0, 0, 0))))
                   for d in _noisy_track(seed=3, std_m=0.002).detections[12:])
-    ghost = dataclasses.replace(other[-1], capture_time_s=other[-1].capture_time_s + 0.01,
-                                position_m=tuple(np.add(other[-1].position_m, (0.0, 1.0, 0.0))))
-    result = ekf.run(Track(first.detections + other + (ghost,)))
-    # The run starts afresh after the restart: one more rejection is not a second one.
+    # A ghost right after the restart: the run of rejections starts afresh there, so
+    # one more rejection is not a second restart.
+    ghost = dataclasses.replace(other[4], capture_time_s=other[4].capture_time_s + 0.005,
+                                position_m=tuple(np.add(other[4].position_m, (0.0, 1.0, 0.0))))
+    result = ekf.run(Track(first.detections + other[:5] + (ghost,) + other[5:]))
     assert result.restarts == 1 and result.rejected == 6
     assert result.used == 12 + len(other)
     alone = ekf.run(Track(other[:5]))
@@ -904,3 +905,119 @@ def test_a_detection_with_no_capture_time_is_rejected_wherever_it_comes():
     with_it, without = ekf.run(mixed), ekf.run(track)
     assert with_it.rejected == without.rejected + 1 and with_it.used == without.used
     np.testing.assert_array_equal(with_it.x, without.x)
+
+
+def test_an_identified_drag_replaces_the_nominal_one():
+    from drake_catch.prediction.ekf import prior_drag_per_m
+
+    assert prior_drag_per_m(EkfConfig(drag_per_m=0.05), 0.03) == 0.05
+    assert prior_drag_per_m(EkfConfig(), 0.03) == 0.03
+
+
+def test_the_jacobian_matches_finite_differences_below_one_metre_per_second():
+    x = np.array([0.1, 1.2, 4.0, 0.2, -0.3, 0.4, 0.05])  # |v| = 0.54 m/s
+    numeric = np.zeros((7, 7))
+    for i in range(7):
+        step = np.zeros(7)
+        step[i] = 1e-7
+        numeric[:, i] = (_flow(x + step) - _flow(x - step)) / 2e-7
+    assert np.allclose(_jacobian(x), numeric, atol=1e-8)
+
+
+def test_the_predicted_covariance_is_the_flow_maps_jacobian_with_drag():
+    # No process noise: P after 0.1 s is Phi P Phi^T with Phi the Jacobian of the 0.1 s
+    # drag flight, here by central differences of world.aerodynamics.propagate (k as a
+    # seventh state). The filter holds its Jacobian constant over each 10 ms step, which
+    # is good to about 3 % here (the drag's Jacobian changes with the speed within the
+    # step); a wrong first-order term or a missing step is off by far more.
+    ekf = DragEkf(EkfConfig(process_acceleration_psd=0.0, drag_random_walk=0.0), K)
+    x = np.array([0.1, 1.2, 5.0, 0.3, 4.0, -8.0, 3 * K])
+    P = np.diag([0.02, 0.03, 0.04, 0.5, 0.6, 0.7, 1e-4]) ** 2
+    _, predicted = ekf._predict(x, P, 0.1)
+
+    def flown(state):
+        p, v = propagate(state[:3], state[3:6], state[6], 0.1, step_s=0.001)
+        return np.concatenate([p, v, [state[6]]])
+
+    Phi = np.zeros((7, 7))
+    for i in range(7):
+        step = np.zeros(7)
+        step[i] = 1e-6
+        Phi[:, i] = (flown(x + step) - flown(x - step)) / 2e-6
+    expected = Phi @ P @ Phi.T
+    np.testing.assert_allclose(predicted, expected, rtol=0.04, atol=1e-7)
+
+
+def test_the_start_velocity_floor_is_the_configured_speed_squared():
+    # 1.5 m/s (the default 2.0 squared and doubled are the same 4.0).
+    ekf = DragEkf(EkfConfig(camera_centre_spread_m=0.0, initial_velocity_std_m_s=1.5), K)
+    track = _noisy_track()
+    _, P, t0, _ = ekf._start(track.detections[:6])
+    t = np.array([d.capture_time_s - t0 for d in track.detections[:6]])
+    n, s1, s2 = len(t), t.sum(), (t * t).sum()
+    expected = n / (n * s2 - s1 * s1) * 0.01**2 + 1.5**2
+    np.testing.assert_allclose(np.diag(P)[3:6], expected, rtol=1e-9)
+
+
+def _doppler_case(measured_m_s: float, period_m_s: float = 0.0, std_m_s: float = 0.1):
+    """A started filter's state, and a radar point at its position with this Doppler."""
+    ekf = DragEkf(EkfConfig(), K)
+    x = np.array([0.0, 1.0, 4.0, 0.0, 1.0, -8.0, K])
+    P = np.diag([0.05, 0.05, 0.05, 0.5, 0.5, 0.5, 0.01]) ** 2
+    sensor = (0.0, 0.0, -0.4)
+    d = Detection(0.3, tuple(x[:3]), Sensor.RADAR, tuple((0.05**2 * np.eye(3)).ravel()),
+                  sensor_position_m=sensor,
+                  radial_velocity=RadialVelocity(measured_m_s, std_m_s, period_m_s))
+    u = (x[:3] - sensor) / np.linalg.norm(x[:3] - sensor)
+    return ekf, x, P, d, float(u @ x[3:6])
+
+
+def test_an_aliased_doppler_is_unwrapped_to_the_alias_nearest_the_prediction():
+    ekf, x, P, d, predicted = _doppler_case(0.0)
+    truth = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 0.1, 0.1, 0.0))
+    # Aliased by a period of 0.8 m/s, twice, both ways: the same update as the truth.
+    for shift in (-1.6, 1.6):
+        aliased = dataclasses.replace(d, radial_velocity=RadialVelocity(
+            predicted + 0.1 + shift, 0.1, 0.8))
+        _, x_aliased, P_aliased, _ = ekf._update(x.copy(), P.copy(), aliased)
+        _, x_truth, P_truth, _ = ekf._update(x.copy(), P.copy(), truth)
+        np.testing.assert_allclose(x_aliased, x_truth, atol=1e-9)
+        np.testing.assert_allclose(P_aliased, P_truth, atol=1e-12)
+
+
+def test_a_doppler_far_off_the_prediction_is_gated_either_side():
+    # 5 m/s off with a 0.1 m/s std: the position is fused, the Doppler is not.
+    ekf, x, P, d, predicted = _doppler_case(0.0)
+    no_doppler = dataclasses.replace(d, radial_velocity=None)
+    _, x_position_only, P_position_only, _ = ekf._update(x.copy(), P.copy(), no_doppler)
+    for offset in (-5.0, 5.0):
+        far = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + offset, 0.1, 0.0))
+        accepted, x_far, P_far, _ = ekf._update(x.copy(), P.copy(), far)
+        assert accepted
+        np.testing.assert_array_equal(x_far, x_position_only)
+        np.testing.assert_array_equal(P_far, P_position_only)
+    # 0.2 m/s off (2 sigma of the measurement, less of the innovation) is fused.
+    near = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 0.2, 0.1, 0.0))
+    _, x_near, _, _ = ekf._update(x.copy(), P.copy(), near)
+    assert not np.allclose(x_near[3:6], x_position_only[3:6])
+
+
+def test_the_registrys_ekf_starts_from_the_scenarios_min_points():
+    from drake_catch.contracts import InterceptEstimate
+    from drake_catch.prediction.ekf import build_ekf_predictor
+    from drake_catch.registry import PredictorBuildContext
+
+    scenario = Scenario()
+    scenario.predictor.latency.preset = "fixed"
+    scenario.predictor.min_points = 6
+    track = _noisy_track()
+    predictor = build_ekf_predictor(PredictorBuildContext(scenario, K, None, lambda *_: 0.0))
+    simulator = Simulator(predictor)
+    root = simulator.get_mutable_context()
+    predictor.GetInputPort("track").FixValue(root, track)
+    simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
+    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    ekf = DragEkf(scenario.predictor.ekf, K)
+    assert isinstance(estimate, InterceptEstimate)
+    assert estimate.point_m == ekf.intercept(track, 6).point_m
+    assert estimate.point_m != ekf.intercept(track, 4).point_m
