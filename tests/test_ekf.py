@@ -996,6 +996,12 @@ def test_a_doppler_far_off_the_prediction_is_gated_either_side():
         assert accepted
         np.testing.assert_array_equal(x_far, x_position_only)
         np.testing.assert_array_equal(P_far, P_position_only)
+    # The gate divides by the innovation's variance, measurement included: a Doppler
+    # with a 1 m/s std, 5 m/s off, is still gated though its own variance exceeds the
+    # prediction's along the line of sight (0.25 m^2/s^2).
+    vague = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 5.0, 1.0, 0.0))
+    _, x_vague, _, _ = ekf._update(x.copy(), P.copy(), vague)
+    np.testing.assert_array_equal(x_vague, x_position_only)
     # 0.2 m/s off (2 sigma of the measurement, less of the innovation) is fused.
     near = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 0.2, 0.1, 0.0))
     _, x_near, _, _ = ekf._update(x.copy(), P.copy(), near)
