@@ -839,6 +839,41 @@ def test_the_registrys_ekf_holds_an_uncertain_estimate_until_the_arms_deadline()
                          .arrival_tolerance_m for start, tolerance in asked)
 
 
+def _receding_detections() -> list[Detection]:
+    """12 camera detections of a toy receding at 0.5 m/s in depth, 1 cm noise stated."""
+    times = np.arange(0.0, 0.4, 1 / 30)
+    covariance = tuple((0.01**2 * np.eye(3)).ravel())
+    return [Detection(float(t), (0.0, 1.0 + 2.0 * t - 4.905 * t * t, 2.0 + 0.5 * t),
+                      Sensor.CAMERA, covariance) for t in times]
+
+
+def test_the_late_restart_starts_with_the_callers_start_size():
+    from drake_catch.prediction.ekf import FilterState
+
+    ekf = DragEkf(EkfConfig(gate_chi2=1e9), K)
+    detections = _receding_detections()
+    state = FilterState()
+    for d in detections[:8]:
+        state = ekf.step(state, d, 5)
+    again = FilterState(late_restart=False)
+    for d in detections[:8]:
+        again = ekf.step(again, d, 5)
+    assert state.restarts == 1
+    np.testing.assert_array_equal(state.x, again.x)
+
+
+def test_the_gate_starts_after_gate_after_updates():
+    # Four clean detections start the flight (four updates); a ghost 1 m off comes fifth:
+    # with gate_after_updates 4 it is gated, with 5 it is fused ungated.
+    track = _noisy_track(std_m=0.002)
+    ghost = dataclasses.replace(track.detections[4], position_m=tuple(
+        np.add(track.detections[4].position_m, (1.0, 0.0, 0.0))))
+    for after, accepted in ((4, False), (5, True)):
+        result = DragEkf(EkfConfig(gate_after_updates=after), K).run(
+            Track(track.detections[:4] + (ghost,)))
+        assert (result.used, result.rejected) == ((5, 0) if accepted else (4, 1))
+
+
 def test_a_flight_that_stops_coming_in_restarts_once_from_its_recent_window():
     # A toy receding at 0.5 m/s (under 1 m/s, so the sign test matters): once the window
     # of restart_window (8) detections is full, the filter restarts from them, once, and
@@ -847,12 +882,9 @@ def test_a_flight_that_stops_coming_in_restarts_once_from_its_recent_window():
     from drake_catch.prediction.ekf import FilterState
 
     ekf = DragEkf(EkfConfig(gate_chi2=1e9), K)
-    times = np.arange(0.0, 0.4, 1 / 30)  # 12 detections
-    points = [(0.0, 1.0 + 2.0 * t - 4.905 * t * t, 2.0 + 0.5 * t) for t in times]
-    covariance = tuple((0.01**2 * np.eye(3)).ravel())
-    detections = [Detection(float(t), p, Sensor.CAMERA, covariance) for t, p in zip(times, points)]
+    detections = _receding_detections()
     detections[5] = dataclasses.replace(detections[5], position_m=(0.0, 1.0, -0.5))  # behind
-    nan = Detection(math.nan, (0.0, 1.0, 2.0), Sensor.CAMERA, covariance)
+    nan = Detection(math.nan, (0.0, 1.0, 2.0), Sensor.CAMERA, detections[0].covariance_m2)
     state = ekf.step(FilterState(), nan)
     for d in detections[:7]:
         state = ekf.step(state, d)
