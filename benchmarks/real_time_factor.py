@@ -19,17 +19,17 @@ from drake_catch.cell import build_cell
 from drake_catch.scenario import Scenario
 
 
-def measure(cell, throws: int, record: bool, outcomes: list | None = None) -> list[float]:
-    factors = []
+def measure(cell, throws: int, record: bool) -> tuple[list[float], list]:
+    """Each throw's real-time factor, and its ThrowOutcome."""
+    factors, outcomes = [], []
     for seed in range(throws):
         throw = cell.sample_throw((5.12, 6.70)[seed % 2], seed)
         start = time.perf_counter()
         outcome = cell.simulate(throw, record=record).outcome
         wall = time.perf_counter() - start
         factors.append(outcome.decided_time_s / wall)
-        if outcomes is not None:
-            outcomes.append(outcome)
-    return factors
+        outcomes.append(outcome)
+    return factors, outcomes
 
 
 def at_control_rate(rate_hz: float) -> Scenario:
@@ -57,18 +57,16 @@ def main() -> None:
     plain = build_cell(Scenario())
     build_s = time.perf_counter() - start
     recorded = build_cell(Scenario(), meshcat=Meshcat())
-    outcomes: list = []
-    without = measure(plain, args.throws, record=False, outcomes=outcomes)
-    with_recording = measure(recorded, args.throws, record=True)
+    without, outcomes = measure(plain, args.throws, record=False)
+    with_recording, _ = measure(recorded, args.throws, record=True)
     print(f"build_cell: {build_s:.2f} s")
     print(f"real-time factor without recording: median {statistics.median(without):.2f} "
           f"(min {min(without):.2f}, max {max(without):.2f}) over {args.throws} throws")
     print(f"real-time factor with recording:    median {statistics.median(with_recording):.2f} "
           f"(min {min(with_recording):.2f}, max {max(with_recording):.2f})")
     if args.control_rate_hz is not None:
-        slower: list = []
-        factors = measure(build_cell(at_control_rate(args.control_rate_hz)), args.throws,
-                          record=False, outcomes=slower)
+        factors, slower = measure(build_cell(at_control_rate(args.control_rate_hz)),
+                                  args.throws, record=False)
         print(f"control at 1000 Hz: {summary(without, outcomes)}")
         print(f"control at {args.control_rate_hz:g} Hz: {summary(factors, slower)}")
 

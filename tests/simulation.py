@@ -1,6 +1,9 @@
 """How tests simulate: a seed's throw as the CLI draws it, the safety layer off for tests
-of the catch itself, and a run that keeps every radar frame."""
+of the catch itself, a run that keeps every radar frame, and a predictor on its own."""
 
+from pydrake.systems.analysis import Simulator
+
+from drake_catch.contracts import Track
 from drake_catch.scenario import Scenario
 from drake_catch.seeds import distance_for_seed
 
@@ -47,3 +50,12 @@ def run_recording_radar(cell, throw):
 
     result = cell.simulate(throw, observer=keep_new_frames)
     return result.outcome, frames, picks, cell.final_track(cell.simulator().get_context())
+
+
+def estimate_after(predictor, track: Track, until_s: float):
+    """A predictor system's `intercept` output after simulating it on a fixed track."""
+    simulator = Simulator(predictor)
+    root = simulator.get_mutable_context()
+    predictor.GetInputPort("track").FixValue(root, track)
+    simulator.AdvanceTo(until_s)
+    return predictor.GetOutputPort("intercept").Eval(root)

@@ -8,13 +8,31 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_catch.contracts import Detection, RadialVelocity, Sensor, Track
+from drake_catch.contracts import (
+    Detection,
+    InterceptEstimate,
+    NoEstimate,
+    RadialVelocity,
+    Sensor,
+    Track,
+)
 from drake_catch.control.velocity_controller import time_to_reach_s, travel_time_model
 from drake_catch.frames import GRAVITY_P_M_S2
 from drake_catch.perception.track import insert_in_time_order
-from drake_catch.prediction.ekf import DragEkf, FilterHistory, _flow, _jacobian
+from drake_catch.prediction.ekf import (
+    DragEkf,
+    FilterHistory,
+    FilterResult,
+    FilterState,
+    _flow,
+    _jacobian,
+    build_ekf_predictor,
+    offline_ekf,
+    prior_drag_per_m,
+)
 from drake_catch.prediction.publish_policy import PublishPolicy
 from drake_catch.prediction.track_predictor import TrackPredictor
+from drake_catch.registry import PredictorBuildContext
 from drake_catch.scenario import (
     AerodynamicsConfig,
     ControllerConfig,
@@ -27,6 +45,7 @@ from drake_catch.scenario import (
 )
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate
 from drake_catch.world.thrower import sample_throw
+from tests.simulation import estimate_after
 
 K = drag_constant_per_m(AerodynamicsConfig(), 0.15)
 TIMES = np.arange(0.0, 0.6, 1 / 30)
@@ -46,14 +65,19 @@ def _detections(throw, k, times, std_m, rng, sensor=Sensor.CAMERA):
     return out
 
 
+def central_differences(f, x: np.ndarray, step: float) -> np.ndarray:
+    """The Jacobian of f at x by central differences, one column per component of x."""
+    columns = []
+    for i in range(len(x)):
+        dx = np.zeros(len(x))
+        dx[i] = step
+        columns.append((f(x + dx) - f(x - dx)) / (2 * step))
+    return np.column_stack(columns)
+
+
 def test_jacobian_matches_finite_differences_of_the_flow():
     x = np.array([0.1, 1.2, 4.0, -0.4, 3.1, -7.5, 0.03])
-    numeric = np.zeros((7, 7))
-    for i in range(7):
-        step = np.zeros(7)
-        step[i] = 1e-6
-        numeric[:, i] = (_flow(x + step) - _flow(x - step)) / 2e-6
-    assert np.allclose(_jacobian(x), numeric, atol=1e-7)
+    assert np.allclose(_jacobian(x), central_differences(_flow, x, 1e-6), atol=1e-7)
 
 
 def test_without_drag_or_process_noise_the_filter_is_the_weighted_least_squares_fit():
@@ -469,9 +493,6 @@ def test_the_centre_spread_widens_camera_points_only():
 def test_the_registrys_ekf_publishes_what_the_filter_computes_from_the_same_track():
     # build_ekf_predictor (the cell's factory, the scenario's policy and latency) and
     # offline_ekf (evaluate-predictors') against DragEkf run on the track directly.
-    from drake_catch.contracts import InterceptEstimate
-    from drake_catch.prediction.ekf import build_ekf_predictor, offline_ekf
-    from drake_catch.registry import PredictorBuildContext
     from drake_catch.scenario import Scenario
 
     scenario = Scenario()
@@ -485,11 +506,7 @@ def test_the_registrys_ekf_publishes_what_the_filter_computes_from_the_same_trac
 
     context = PredictorBuildContext(scenario, K, None, lambda *_: 0.0)
     predictor = build_ekf_predictor(context)
-    simulator = Simulator(predictor)
-    root = simulator.get_mutable_context()
-    predictor.GetInputPort("track").FixValue(root, track)
-    simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
-    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    estimate = estimate_after(predictor, track, float(TIMES[-1]) + 0.02)
     assert isinstance(estimate, InterceptEstimate) and estimate.predictor == "ekf"
     assert estimate.point_m == pytest.approx(expected.point_m, abs=1e-9)
     assert estimate.arrival_time_s == pytest.approx(expected.arrival_time_s, abs=1e-9)
@@ -503,8 +520,6 @@ def test_the_registrys_ekf_publishes_what_the_filter_computes_from_the_same_trac
 
 
 def _filtered(x, sigmas, time_s=0.3):
-    from drake_catch.prediction.ekf import FilterResult
-
     return FilterResult(time_s, np.asarray(x, float), np.diag(np.square(sigmas)), 12, 0)
 
 
@@ -621,8 +636,6 @@ def test_the_filter_ends_when_its_flight_reaches_the_plane_and_drops_points_behi
     # plane) is rejected and changes nothing else; a detection after the filtered flight
     # has crossed the plane ends the filter, and nothing after it is fused.
     from drake_catch.frames import INTERCEPTION_PLANE_Z_M
-    from drake_catch.prediction.ekf import FilterState
-
     ekf = DragEkf(EkfConfig(), K)
     throw = _flight(4)
     state = FilterState()
@@ -687,8 +700,6 @@ def test_every_entry_point_passes_its_start_size_on():
     # init_points 6 starts from six camera detections, not the default four: run,
     # step, follow, intercept, the offline estimator and the registry's predictor must
     # all give the six-point answer.
-    from drake_catch.prediction.ekf import FilterState, offline_ekf
-
     ekf = DragEkf(EkfConfig(), K)
     track = _noisy_track()
     six, four = ekf.run(track, 6), ekf.run(track)
@@ -705,8 +716,6 @@ def test_every_entry_point_passes_its_start_size_on():
 
 
 def test_a_history_keeps_its_states_for_an_equal_track_and_starts_empty():
-    from drake_catch.prediction.ekf import FilterState
-
     assert FilterHistory().latest() == FilterState()
     ekf = DragEkf(EkfConfig(), K)
     track = _noisy_track()
@@ -754,8 +763,6 @@ def test_the_camera_first_start_counts_camera_detections_and_skips_radar_before_
     track = _noisy_track(std_m=0.002)
     camera = track.detections
     ekf = DragEkf(EkfConfig(), K)
-    from drake_catch.prediction.ekf import FilterState
-
     state = FilterState()
     for d in camera[:3]:
         state = ekf.step(state, d, 3)
@@ -810,10 +817,6 @@ def test_the_registrys_ekf_holds_an_uncertain_estimate_until_the_arms_deadline()
     # Never confident enough for the sigma rule (1 um), always within the deadline's
     # 10 m: the scenario's deadline policy decides, with the cell's travel time from the
     # scenario's home and the latency's upper bound.
-    from drake_catch.contracts import InterceptEstimate, NoEstimate
-    from drake_catch.prediction.ekf import build_ekf_predictor
-    from drake_catch.registry import PredictorBuildContext
-
     scenario = Scenario()
     scenario.predictor.latency.preset = "fixed"
     scenario.predictor.ekf.publish_intercept_std_m = 1e-6
@@ -826,11 +829,7 @@ def test_the_registrys_ekf_holds_an_uncertain_estimate_until_the_arms_deadline()
             asked.append((tuple(start), tolerance))
             return travel_s
         predictor = build_ekf_predictor(PredictorBuildContext(scenario, K, None, travel_time))
-        simulator = Simulator(predictor)
-        root = simulator.get_mutable_context()
-        predictor.GetInputPort("track").FixValue(root, track)
-        simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
-        return predictor.GetOutputPort("intercept").Eval(root)
+        return estimate_after(predictor, track, float(TIMES[-1]) + 0.02)
 
     assert isinstance(published(0.0), NoEstimate)  # the arm has time: wait
     assert isinstance(published(5.0), InterceptEstimate)  # it must leave now
@@ -848,8 +847,6 @@ def _receding_detections() -> list[Detection]:
 
 
 def test_the_late_restart_starts_with_the_callers_start_size():
-    from drake_catch.prediction.ekf import FilterState
-
     ekf = DragEkf(EkfConfig(gate_chi2=1e9), K)
     detections = _receding_detections()
     state = FilterState()
@@ -879,8 +876,6 @@ def test_a_flight_that_stops_coming_in_restarts_once_from_its_recent_window():
     # of restart_window (8) detections is full, the filter restarts from them, once, and
     # adds the restart's counts and log-likelihood to its own. A non-finite detection
     # before and one behind the plane inside the window are rejected by both.
-    from drake_catch.prediction.ekf import FilterState
-
     ekf = DragEkf(EkfConfig(gate_chi2=1e9), K)
     detections = _receding_detections()
     detections[5] = dataclasses.replace(detections[5], position_m=(0.0, 1.0, -0.5))  # behind
@@ -908,8 +903,6 @@ def test_a_flight_that_stops_coming_in_restarts_once_from_its_recent_window():
 def test_a_rejection_keeps_the_prediction_and_an_acceptance_ends_the_run_of_rejections():
     # A ghost 1 m off is gated: the state is the prediction to its time (x and P). Four
     # ghosts, a good detection, four ghosts: never five in a row, so no restart.
-    from drake_catch.prediction.ekf import FilterState
-
     ekf = DragEkf(EkfConfig(), K)
     track = _noisy_track(std_m=0.002)
     state = FilterState()
@@ -940,20 +933,13 @@ def test_a_detection_with_no_capture_time_is_rejected_wherever_it_comes():
 
 
 def test_an_identified_drag_replaces_the_nominal_one():
-    from drake_catch.prediction.ekf import prior_drag_per_m
-
     assert prior_drag_per_m(EkfConfig(drag_per_m=0.05), 0.03) == 0.05
     assert prior_drag_per_m(EkfConfig(), 0.03) == 0.03
 
 
 def test_the_jacobian_matches_finite_differences_below_one_metre_per_second():
     x = np.array([0.1, 1.2, 4.0, 0.2, -0.3, 0.4, 0.05])  # |v| = 0.54 m/s
-    numeric = np.zeros((7, 7))
-    for i in range(7):
-        step = np.zeros(7)
-        step[i] = 1e-7
-        numeric[:, i] = (_flow(x + step) - _flow(x - step)) / 2e-7
-    assert np.allclose(_jacobian(x), numeric, atol=1e-8)
+    assert np.allclose(_jacobian(x), central_differences(_flow, x, 1e-7), atol=1e-8)
 
 
 def test_the_predicted_covariance_is_the_flow_maps_jacobian_with_drag():
@@ -971,11 +957,7 @@ def test_the_predicted_covariance_is_the_flow_maps_jacobian_with_drag():
         p, v = propagate(state[:3], state[3:6], state[6], 0.1, step_s=0.001)
         return np.concatenate([p, v, [state[6]]])
 
-    Phi = np.zeros((7, 7))
-    for i in range(7):
-        step = np.zeros(7)
-        step[i] = 1e-6
-        Phi[:, i] = (flown(x + step) - flown(x - step)) / 2e-6
+    Phi = central_differences(flown, x, 1e-6)
     expected = Phi @ P @ Phi.T
     np.testing.assert_allclose(predicted, expected, rtol=0.04, atol=1e-7)
 
@@ -1041,20 +1023,12 @@ def test_a_doppler_far_off_the_prediction_is_gated_either_side():
 
 
 def test_the_registrys_ekf_starts_from_the_scenarios_min_points():
-    from drake_catch.contracts import InterceptEstimate
-    from drake_catch.prediction.ekf import build_ekf_predictor
-    from drake_catch.registry import PredictorBuildContext
-
     scenario = Scenario()
     scenario.predictor.latency.preset = "fixed"
     scenario.predictor.min_points = 6
     track = _noisy_track()
     predictor = build_ekf_predictor(PredictorBuildContext(scenario, K, None, lambda *_: 0.0))
-    simulator = Simulator(predictor)
-    root = simulator.get_mutable_context()
-    predictor.GetInputPort("track").FixValue(root, track)
-    simulator.AdvanceTo(float(TIMES[-1]) + 0.02)
-    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    estimate = estimate_after(predictor, track, float(TIMES[-1]) + 0.02)
     ekf = DragEkf(scenario.predictor.ekf, K)
     assert isinstance(estimate, InterceptEstimate)
     assert estimate.point_m == ekf.intercept(track, 6).point_m

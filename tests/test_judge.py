@@ -28,22 +28,27 @@ def make_judge(config: JudgeConfig) -> CatchJudge:
                       EndEffectorWrenchEstimator(robot_plant, BASKET_CENTER_FRAME))
 
 
-def run_judge(p_C, v_piglet=(0, 0, 0), v_basket=(0, 0, 0), until_s=1.0, config=None):
-    config = config or JudgeConfig(timeout_s=0.8)
-    judge = make_judge(config)
+def judge_at_rest_inputs(judge: CatchJudge, poses, velocities):
+    """A simulator of the judge with these bodies, an arm at rest, no goal, no contact."""
     simulator = Simulator(judge)
     simulator.set_monitor(judge.monitor)
     context = simulator.get_mutable_context()
-    poses = [RigidTransform(), RigidTransform(X_WC @ np.asarray(p_C, dtype=float)), X_WC]
-    velocities = [SpatialVelocity(),
-                  SpatialVelocity(w=[0, 0, 0], v=v_piglet),
-                  SpatialVelocity(w=[0, 0, 0], v=v_basket)]
     judge.GetInputPort("body_poses").FixValue(context, poses)
     judge.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
     judge.GetInputPort("panda_state").FixValue(context, np.zeros(14))
     judge.GetInputPort("intercept").FixValue(context, NoEstimate())
     judge.GetInputPort("piglet_contact").FixValue(context, [0.0])
     judge.GetInputPort("panda_external_torque").FixValue(context, np.zeros(7))
+    return simulator, context
+
+
+def run_judge(p_C, v_piglet=(0, 0, 0), v_basket=(0, 0, 0), until_s=1.0, config=None):
+    judge = make_judge(config or JudgeConfig(timeout_s=0.8))
+    poses = [RigidTransform(), RigidTransform(X_WC @ np.asarray(p_C, dtype=float)), X_WC]
+    velocities = [SpatialVelocity(),
+                  SpatialVelocity(w=[0, 0, 0], v=v_piglet),
+                  SpatialVelocity(w=[0, 0, 0], v=v_basket)]
+    simulator, context = judge_at_rest_inputs(judge, poses, velocities)
     simulator.AdvanceTo(until_s)
     return judge.outcome(context)
 
@@ -410,14 +415,8 @@ def test_the_simulator_stops_on_the_judges_termination():
     from pydrake.systems.analysis import SimulatorStatus
 
     judge = make_judge(JudgeConfig())  # Piglet at the world origin: on the floor at once
-    simulator = Simulator(judge)
-    simulator.set_monitor(judge.monitor)
-    context = simulator.get_mutable_context()
-    for port, value in (("body_poses", [RigidTransform()] * 3),
-                        ("body_spatial_velocities", [SpatialVelocity.Zero()] * 3),
-                        ("panda_state", np.zeros(14)), ("intercept", NoEstimate()),
-                        ("piglet_contact", [0.0]), ("panda_external_torque", np.zeros(7))):
-        judge.GetInputPort(port).FixValue(context, value)
+    simulator, context = judge_at_rest_inputs(judge, [RigidTransform()] * 3,
+                                              [SpatialVelocity.Zero()] * 3)
     status = simulator.AdvanceTo(1.0)
     assert status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition
     assert status.message() == "throw decided"

@@ -12,6 +12,7 @@ from drake_catch.prediction.ekf import DragEkf, FilterState
 from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig, load_scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
 from drake_catch.world.thrower import sample_throw
+from tests.simulation import estimate_after
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "examples" / "scenarios"
 
@@ -230,8 +231,6 @@ def test_the_robust_fit_drops_points_beyond_three_median_residuals():
 
 
 def test_the_registrys_ballistic_publishes_the_fit_of_the_same_track():
-    from pydrake.systems.analysis import Simulator
-
     from drake_catch.contracts import InterceptEstimate
     from drake_catch.prediction.ballistic import build_ballistic_predictor, offline_ballistic
     from drake_catch.registry import PredictorBuildContext
@@ -245,11 +244,7 @@ def test_the_registrys_ballistic_publishes_the_fit_of_the_same_track():
     point, arrival = ballistic_intercept(track)
     predictor = build_ballistic_predictor(PredictorBuildContext(scenario, K, None,
                                                                 lambda *_: 0.0))
-    simulator = Simulator(predictor)
-    root = simulator.get_mutable_context()
-    predictor.GetInputPort("track").FixValue(root, track)
-    simulator.AdvanceTo(float(times[-1]) + 0.02)
-    estimate = predictor.GetOutputPort("intercept").Eval(root)
+    estimate = estimate_after(predictor, track, float(times[-1]) + 0.02)
     assert isinstance(estimate, InterceptEstimate) and estimate.predictor == "ballistic"
     assert estimate.point_m == pytest.approx(point, abs=1e-12)
     assert estimate.arrival_time_s == pytest.approx(arrival, abs=1e-12)
