@@ -11,6 +11,7 @@ from drake_catch.sensors.camera_model import (
     add_colour_noise,
     apply_motion_blur,
     blur_kernel,
+    colour_row_time_s,
     depth_noise_field,
 )
 from tests.sensor_rig import make_camera_rig
@@ -135,6 +136,55 @@ def test_blur_kernel_and_compositing():
     assert blurred[10, 20].astype(int).sum() > colour[10, 20].astype(int).sum()
     assert np.array_equal(blurred[20, 5], colour[20, 5])
     assert (blurred_depth == 0).any()  # partial smear: invalid depth
+
+
+def _pink_square():
+    colour = np.full((60, 60, 3), 50, np.uint8)
+    colour[25:35, 25:35] = (240, 100, 170)
+    depth = np.full((60, 60), 5.0, np.float32)
+    depth[25:35, 25:35] = 2.0
+    mask = np.zeros((60, 60), bool)
+    mask[25:35, 25:35] = True
+    return colour, depth, mask
+
+
+def _pink_centroid(colour: np.ndarray) -> np.ndarray:
+    """(column, row) of the red excess over the grey background, weighted."""
+    weight = np.clip(colour[..., 0].astype(float) - 50.0, 0.0, None)
+    rows, cols = np.indices(weight.shape)
+    return np.array([(weight * cols).sum(), (weight * rows).sum()]) / weight.sum()
+
+
+@pytest.mark.parametrize("blur, shift", [((0.0, 0.0), (0.0, 9.0)), ((0.0, 8.0), (-6.0, 4.0)),
+                                         ((5.0, 0.0), (3.0, -7.0))])
+def test_an_out_of_step_colour_image_moves_piglet_and_leaves_its_depth(blur, shift):
+    colour, depth, mask = _pink_square()
+    moved, moved_depth = apply_motion_blur(colour, depth, mask, np.array(blur),
+                                           np.zeros(2), np.array(shift))
+    # The colour's centroid moves by the shift (to the pixel), the depth stays put.
+    assert _pink_centroid(moved) - _pink_centroid(colour) == pytest.approx(shift, abs=0.3)
+    assert np.array_equal(moved_depth, depth)
+    # Where Piglet was and no longer is, the background shows through.
+    column, row = 29 - int(np.sign(shift[0])) * 4, 29 - int(np.sign(shift[1])) * 4
+    if abs(shift[0]) >= 8 or abs(shift[1]) >= 8:
+        assert moved[row, column, 0] < 120
+
+
+def test_without_a_shift_the_blur_is_unchanged():
+    colour, depth, mask = _pink_square()
+    plain = apply_motion_blur(colour, depth, mask, np.array([0.0, 10.0]), np.array([0.0, 4.0]))
+    zero = apply_motion_blur(colour, depth, mask, np.array([0.0, 10.0]), np.array([0.0, 4.0]),
+                             np.zeros(2))
+    assert np.array_equal(plain[0], zero[0]) and np.array_equal(plain[1], zero[1])
+
+
+def test_a_rolling_shutter_exposes_lower_rows_later():
+    config = DepthCameraConfig(rolling_shutter_readout_s=0.030, colour_depth_offset_s=0.002)
+    assert colour_row_time_s(np.array([0]), config) == pytest.approx(0.002)
+    assert colour_row_time_s(np.array([230, 250]), config) == pytest.approx(0.017)
+    assert colour_row_time_s(np.array([479]), config) == pytest.approx(0.002 + 0.030 * 479 / 480)
+    assert colour_row_time_s(np.array([]), config) == pytest.approx(0.002)
+    assert colour_row_time_s(np.array([400]), DepthCameraConfig()) == 0.0
 
 
 @pytest.mark.parametrize("colour, depth, reason", [

@@ -7,7 +7,11 @@ import pytest
 
 from drake_catch.contracts import Detection, Sensor, Track
 from drake_catch.frames import GRAVITY_M_S2
-from drake_catch.prediction.ballistic import ballistic_intercept, robust_ballistic_fit
+from drake_catch.prediction.ballistic import (
+    ballistic_intercept,
+    depth_curve_intercept,
+    robust_ballistic_fit,
+)
 from drake_catch.prediction.ekf import DragEkf, FilterState
 from drake_catch.scenario import AerodynamicsConfig, EkfConfig, ThrowConfig, load_scenario
 from drake_catch.world.aerodynamics import drag_constant_per_m, propagate, propagate_to_plane
@@ -249,3 +253,52 @@ def test_the_registrys_ballistic_publishes_the_fit_of_the_same_track():
     assert estimate.point_m == pytest.approx(point, abs=1e-12)
     assert estimate.arrival_time_s == pytest.approx(arrival, abs=1e-12)
     assert offline_ballistic(K, 5)(track) == (point, arrival)
+
+
+def test_the_depth_reading_recovers_the_exact_intercept_without_noise_or_drag():
+    # Drag-free, Z is linear in time, so Y(Z) is exactly a parabola and X(Z) a line.
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], 0.0, seed=3)
+    track = _track(throw, 0.0, np.arange(0.0, 0.8, 1 / 30))
+    point, arrival = depth_curve_intercept(track)
+    assert np.linalg.norm(np.subtract(point, throw.aim_xy_m)) < 1e-6
+    assert arrival == pytest.approx(throw.intended_flight_time_s, abs=1e-9)
+
+
+def test_the_depth_readings_point_does_not_depend_on_the_timestamps():
+    # The curve lives in space: shifting or warping capture times moves only the arrival
+    # time. A warp (a clock running fast) also moves the time reading's point.
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], K, seed=3)
+    track = _track(throw, K, np.arange(0.0, 0.7, 1 / 30), noise_m=0.01, seed=5)
+    point, arrival = depth_curve_intercept(track)
+    for retime in (lambda t: t + 0.03, lambda t: t + 0.05 * t * t):
+        late = Track(tuple(Detection(retime(d.capture_time_s), d.position_m, d.sensor)
+                           for d in track.detections))
+        late_point, late_arrival = depth_curve_intercept(late)
+        assert late_point == pytest.approx(point, abs=1e-9)
+        assert late_arrival != pytest.approx(arrival, abs=1e-3)
+    warped = Track(tuple(Detection(d.capture_time_s * 1.05, d.position_m, d.sensor)
+                         for d in track.detections))
+    assert depth_curve_intercept(warped)[0] == pytest.approx(point, abs=1e-9)
+    assert np.linalg.norm(np.subtract(ballistic_intercept(warped)[0],
+                                      ballistic_intercept(track)[0])) > 0.01
+
+
+@pytest.mark.parametrize("positions", [
+    [(0.0, 1.0, 3.0), (0.0, 1.1, 3.2), (0.0, 1.2, 3.4), (0.0, 1.3, 3.6)],  # receding
+    [(0.0, 1.0, 3.0), (0.0, 1.1, 2.8), (0.0, 1.2, 3.0), (0.0, 1.3, 2.8)],  # two depths
+    [(0.0, 1.0, 3.0), (0.0, 1.1, 2.8)],  # two points
+])
+def test_the_depth_reading_refuses_what_it_cannot_fit(positions):
+    track = Track(tuple(Detection(0.05 * i, p, Sensor.CAMERA) for i, p in enumerate(positions)))
+    assert depth_curve_intercept(track) is None
+
+
+def test_the_scenario_picks_the_ballistic_reading():
+    from drake_catch.prediction.ballistic import make_ballistic_predictor
+    from drake_catch.scenario import PredictorConfig
+
+    throw = sample_throw(ThrowConfig(), 6.70, [0.0, 0.3], K, seed=3)
+    track = _track(throw, K, np.arange(0.0, 0.7, 1 / 30))
+    for reading, estimate in (("time", ballistic_intercept), ("depth", depth_curve_intercept)):
+        predictor = make_ballistic_predictor(PredictorConfig(ballistic_curve=reading))
+        assert predictor.estimate(track) == estimate(track)

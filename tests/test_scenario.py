@@ -48,6 +48,13 @@ def test_yaml_overrides_and_round_trip(tmp_path):
     ("camera:\n  fps: 120\n  exposure_s: 0.01\n",
      "exposures shorter than the frame period 1/camera.fps = 0.008333 s"),
     ("camera:\n  depth_exposure_s: -0.001\n", "camera.exposure_s/depth_exposure_s"),
+    ("camera:\n  rolling_shutter_readout_s: 0.05\n",
+     "camera.rolling_shutter_readout_s/colour_depth_offset_s = [0.05, 0.0], expected a "
+     "readout from 0 to the frame period"),
+    ("camera:\n  colour_depth_offset_s: -0.04\n",
+     "camera.rolling_shutter_readout_s/colour_depth_offset_s"),
+    ("predictor:\n  ballistic_curve: cubic\n",
+     "predictor.ballistic_curve = 'cubic', expected one of time, depth"),
     ("judge:\n  collision_behavior:\n    upper_torque_thresholds: [35, 35, 32, 30, 29, 27, -24]\n",
      "judge.collision_behavior.upper_torque_thresholds = [35.0, 35.0, 32.0, 30.0, 29.0, 27.0, "
      "-24.0], expected 7 finite positive numbers"),

@@ -1,8 +1,19 @@
 """BallisticPredictor: the paper's baseline least-squares fit of a ballistic curve.
 
-Over all track points of both sensors: first degree in X and Z, second degree in Y with
-gravity known (y = b0 + b1 t - g t^2 / 2). The intercept is where the fit crosses
-Z = -0.4 m. It ignores drag, as the paper's model does.
+The paper (section III.B) fits "a ballistic second degree curve to all available object
+localization points from both the RGBD and radar sensor, using first degree least
+squares regression", and reads the interception point off it "for a fixed depth value
+of -0.4 m". Two readings, both over all track points of both sensors, unweighted:
+
+- `time` (the default): against time, first degree in X and Z, second degree in Y
+  with gravity known (y = b0 + b1 t - g t^2 / 2); the intercept is where the fit
+  crosses Z = -0.4 m;
+- `depth`: the curve in space, Y second degree in the depth Z (its curvature free)
+  and X first degree in Z, evaluated at Z = -0.4 m; the arrival time from a first
+  degree fit of Z against time.
+
+Both ignore drag, as the paper's model does; the `depth` curve's free curvature takes
+up part of it.
 """
 
 from __future__ import annotations
@@ -74,9 +85,33 @@ def ballistic_intercept(track: Track) -> tuple[tuple[float, float], float] | Non
     return (float(x), float(y)), t0 + float(t_cross)
 
 
+def depth_curve_intercept(track: Track) -> tuple[tuple[float, float], float] | None:
+    """The `depth` reading: Y(Z) second degree, X(Z) first, Z(t) first; None if degenerate.
+
+    The crossing must lie ahead of the points (Z decreasing in time) and the depths must
+    span enough to fit a curvature (three distinct values).
+    """
+    t = np.array([d.capture_time_s for d in track.detections])
+    p = np.array([d.position_m for d in track.detections])
+    if len(p) < 3 or np.ptp(t) <= 0 or len(np.unique(p[:, 2])) < 3:
+        return None
+    z = p[:, 2]
+    z_of_t = np.polynomial.polynomial.polyfit(t - t[0], z, 1)
+    if z_of_t[1] >= 0:
+        return None  # not coming toward the robot
+    plane = INTERCEPTION_PLANE_Z_M
+    y = np.polynomial.polynomial.polyval(plane, np.polynomial.polynomial.polyfit(z, p[:, 1], 2))
+    x = np.polynomial.polynomial.polyval(plane, np.polynomial.polynomial.polyfit(z, p[:, 0], 1))
+    arrival = t[0] + (plane - z_of_t[0]) / z_of_t[1]
+    return (float(x), float(y)), float(arrival)
+
+
+BALLISTIC_CURVES = {"time": ballistic_intercept, "depth": depth_curve_intercept}
+
+
 def make_ballistic_predictor(config: PredictorConfig) -> TrackPredictor:
     """The paper's least-squares ballistic fit, refitted on every new detection."""
-    return TrackPredictor("ballistic", config, ballistic_intercept)
+    return TrackPredictor("ballistic", config, BALLISTIC_CURVES[config.ballistic_curve])
 
 
 def build_ballistic_predictor(context) -> TrackPredictor:

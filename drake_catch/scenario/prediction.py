@@ -13,6 +13,8 @@ from drake_catch.scenario.errors import (
 
 LATENCY_PRESETS = ("paper", "measured", "fixed")
 PUBLISH_POLICIES = ("deadline", "sigma")
+# The two readings of the paper's ballistic fit (prediction/ballistic.py).
+BALLISTIC_CURVES = ("time", "depth")
 
 
 @dataclass
@@ -152,6 +154,9 @@ class PredictorConfig:
     # Track predictors publish nothing until they have this many detections.
     min_points: int = 4
     ekf: EkfConfig = field(default_factory=EkfConfig)
+    # The ballistic fit's reading of the paper: time (X, Z linear and Y a parabola under
+    # known gravity, against time) or depth (Y quadratic and X linear in the depth Z).
+    ballistic_curve: str = "time"
     # A systematic error added to every published point (X, Y) [m], e.g. to study a
     # calibration error, or to miss on purpose.
     bias_xy_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
@@ -168,6 +173,7 @@ class PredictorConfig:
         require(len(self.bias_xy_m) == 2, where, f"{key}.bias_xy_m", "two numbers [X, Y]",
                 self.bias_xy_m)
         require_choice(self.name, names, where, f"{key}.name")
+        require_choice(self.ballistic_curve, BALLISTIC_CURVES, where, f"{key}.ballistic_curve")
         self.latency.validate(where, f"{key}.latency")
         self.ekf.validate(where, f"{key}.ekf")
         require(self.min_points >= 2, where, f"{key}.min_points", "at least 2",

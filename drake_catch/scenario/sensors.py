@@ -82,6 +82,12 @@ class DepthCameraConfig:
     motion_blur: bool = True
     exposure_s: float = 0.010
     depth_exposure_s: float = 0.004
+    # The colour module's rolling shutter: row r is exposed offset + r / height * readout
+    # after the depth imagers' global-shutter capture [s]. 0 and 0 (the default): colour
+    # and depth in step. A D435 at 30 fps reads its colour rows over about the frame
+    # period (docs/sources.md, "The paper's lab").
+    rolling_shutter_readout_s: float = 0.0
+    colour_depth_offset_s: float = 0.0
     # Capture-to-host latency (reports: ~9 ms to 60-140 ms).
     latency: bool = True
     capture_latency_s: float = 0.030
@@ -110,6 +116,12 @@ class DepthCameraConfig:
                 f"{key}.exposure_s/depth_exposure_s/capture_latency_s", "numbers >= 0",
                 [self.exposure_s, self.depth_exposure_s, self.capture_latency_s])
         frame_s = 1.0 / self.fps
+        require(0 <= self.rolling_shutter_readout_s <= frame_s
+                and abs(self.colour_depth_offset_s) <= frame_s, where,
+                f"{key}.rolling_shutter_readout_s/colour_depth_offset_s",
+                f"a readout from 0 to the frame period 1/{key}.fps = {frame_s:.4g} s and an "
+                "offset of at most that either way",
+                [self.rolling_shutter_readout_s, self.colour_depth_offset_s])
         require(self.exposure_s < frame_s and self.depth_exposure_s < frame_s, where,
                 f"{key}.exposure_s/depth_exposure_s",
                 f"exposures shorter than the frame period 1/{key}.fps = {frame_s:.4g} s",

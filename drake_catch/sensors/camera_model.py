@@ -11,6 +11,11 @@ and applies, each switchable in DepthCameraConfig:
   exposure smears it partially, stereo matching fails and depth is invalid;
 - invalid depth (0) outside 0.11-10 m and where the scene's depth jumps (object
   edges);
+- colour and depth out of step (off by default): the colour module's rolling shutter
+  exposes row r at `colour_depth_offset_s + r / height * rolling_shutter_readout_s`
+  after the (global-shutter) depth capture, so a moving Piglet's colour image lies
+  where it was then, over the background's depth. The shift uses Piglet's mean row;
+  the shear within it (under 4 ms of readout across its rows) is left out;
 - depth noise: Gaussian with the D435 RMS model sigma = z^2 * subpixel / (f * B);
 - colour noise: Gaussian, in 8-bit levels;
 - capture latency: a frame becomes available `capture_latency_s` after capture.
@@ -121,14 +126,54 @@ def blur_kernel(blur_px: np.ndarray) -> np.ndarray | None:
     return kernel / kernel.sum()
 
 
+def shifted_blur_kernel(blur_px: np.ndarray, shift_px: np.ndarray) -> np.ndarray | None:
+    """A line kernel along blur_px whose centre moves the image by shift_px; None if no-op.
+
+    cv2.filter2D correlates, so the line sits at -shift_px from the kernel's centre. The
+    line is splatted bilinearly from points a quarter pixel apart, so its centroid (the
+    shift) is exact to the subpixel.
+    """
+    if np.hypot(*shift_px) < 0.5:
+        return blur_kernel(blur_px)
+    c = int(math.ceil(max(np.abs(blur_px) / 2.0 + np.abs(shift_px)))) + 1
+    kernel = np.zeros((2 * c + 1, 2 * c + 1), np.float32)
+    centre = np.array([c, c], float) - shift_px
+    steps = max(int(math.ceil(4.0 * float(np.hypot(*blur_px)))), 1)
+    for s in np.linspace(-0.5, 0.5, steps + 1):
+        x, y = centre + s * blur_px
+        x0, y0 = int(math.floor(x)), int(math.floor(y))
+        fx, fy = x - x0, y - y0
+        kernel[y0, x0] += (1 - fx) * (1 - fy)
+        kernel[y0, x0 + 1] += fx * (1 - fy)
+        kernel[y0 + 1, x0] += (1 - fx) * fy
+        kernel[y0 + 1, x0 + 1] += fx * fy
+    return kernel / kernel.sum()
+
+
+def colour_row_time_s(rows: np.ndarray, config: DepthCameraConfig) -> float:
+    """When the colour sensor exposed these rows (their mean), minus the depth capture [s].
+
+    A rolling shutter exposes row r at offset + r / height * readout: the D435's colour
+    module is triggered with the depth imagers' frame, then reads out row by row, while
+    the depth imagers expose every row at once (docs/sources.md,
+    "The paper's lab").
+    """
+    row = float(np.mean(rows)) if len(rows) else 0.0
+    return (config.colour_depth_offset_s
+            + row / config.height * config.rolling_shutter_readout_s)
+
+
 def apply_motion_blur(colour: np.ndarray, depth: np.ndarray, mask: np.ndarray,
-                      blur_px: np.ndarray, depth_blur_px: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
+                      blur_px: np.ndarray, depth_blur_px: np.ndarray,
+                      shift_px: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Smears the masked object along blur_px over its inpainted background.
 
-    Depth becomes invalid where the (shorter) depth exposure smears it partially.
+    `shift_px` moves the object's colour image (not its depth): where the colour was
+    exposed at another time than the depth. Depth becomes invalid where the (shorter)
+    depth exposure smears it partially.
     """
-    kernel = blur_kernel(blur_px)
+    kernel = (blur_kernel(blur_px) if shift_px is None
+              else shifted_blur_kernel(blur_px, shift_px))
     if kernel is None or not mask.any():
         return colour, depth
     pad = kernel.shape[0] + 2
@@ -218,11 +263,16 @@ class CameraModel(SeededSystem):
         """The configured imperfections, applied to one ideal frame."""
         c = self._config
         rng = self.generator(context, index)
-        if c.motion_blur and c.exposure_s > 0:
+        out_of_step = c.rolling_shutter_readout_s > 0 or c.colour_depth_offset_s != 0
+        if (c.motion_blur and c.exposure_s > 0) or out_of_step:
             velocity = self.image_plane_velocity(context)
-            colour, depth = apply_motion_blur(colour, depth, labels == self._label,
-                                              velocity * c.exposure_s,
-                                              velocity * c.depth_exposure_s)
+            mask = labels == self._label
+            shift = (velocity * colour_row_time_s(np.nonzero(mask.any(axis=1))[0], c)
+                     if out_of_step else None)
+            blur = c.exposure_s if c.motion_blur else 0.0
+            depth_blur = c.depth_exposure_s if c.motion_blur else 0.0
+            colour, depth = apply_motion_blur(colour, depth, mask, velocity * blur,
+                                              velocity * depth_blur, shift)
         depth = np.where(np.isfinite(depth), depth, 0.0).astype(np.float32)
         # The D435 drops depth at true discontinuities and out of range: decide where
         # from the scene itself, then add the (per-pixel) noise to what remains.

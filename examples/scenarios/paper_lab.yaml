@@ -1,0 +1,18 @@
+# The paper's lab (issue 33): the default cell with what the paper's own hardware and
+# text say differs from our defaults. Every key here is cited in docs/sources.md,
+# "The paper's lab"; tests/test_paper_lab.py checks that. Franka's safety layer is off,
+# as for the other compared studies.
+camera:
+  # The D435's colour module reads its rows out over about the frame period at 30 fps
+  # (rolling-shutter artefacts scale with the frame rate, not the exposure), triggered
+  # with the depth imagers' global-shutter frame: colour row r is r / 480 x 30 ms later
+  # than the depth.
+  rolling_shutter_readout_s: 0.030
+  # The depth imagers' auto-exposure starts at the stereo module's default, 8.5 ms.
+  depth_exposure_s: 0.0085
+predictor:
+  # The paper's ballistic fit read as a curve in space: Y second degree and X first
+  # degree in the depth Z, evaluated at Z = -0.4 m.
+  ballistic_curve: depth
+judge:
+  robot_safety: false
