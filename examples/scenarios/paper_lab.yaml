@@ -4,10 +4,12 @@
 # as for the other compared studies.
 camera:
   # The D435's colour module reads its rows out over about the frame period at 30 fps
-  # (rolling-shutter artefacts scale with the frame rate, not the exposure), triggered
-  # with the depth imagers' global-shutter frame: colour row r is r / 480 x 30 ms later
-  # than the depth.
+  # (rolling-shutter artefacts scale with the frame rate, not the exposure). Users see
+  # colour and depth in step at the top row of some cameras and at the bottom row of
+  # others: the middle row here, colour row r exposed (r / 480 - 1/2) x 30 ms after the
+  # depth imagers' global-shutter frame.
   rolling_shutter_readout_s: 0.030
+  colour_depth_offset_s: -0.015
   # The depth imagers' auto-exposure starts at the stereo module's default, 8.5 ms.
   depth_exposure_s: 0.0085
 predictor:
