@@ -83,10 +83,12 @@ class DepthCameraConfig:
     exposure_s: float = 0.010
     depth_exposure_s: float = 0.004
     # The colour module's rolling shutter: row r is exposed offset + r / height * readout
-    # after the depth imagers' global-shutter capture [s]. 0 and 0 (the default): colour
-    # and depth in step. A D435 at 30 fps reads its colour rows over about the frame
-    # period (docs/sources.md, "The paper's lab").
+    # after the depth imagers' global-shutter capture. 0 (the default): every row at
+    # once, colour and depth in step. A D435 at 30 fps reads its colour rows over about
+    # the frame period (docs/sources.md, "The paper's lab").
     rolling_shutter_readout_s: float = 0.0
+    # When the colour's first row is exposed, after the depth capture (negative: before);
+    # -readout / 2 puts colour and depth in step at the middle row.
     colour_depth_offset_s: float = 0.0
     # Capture-to-host latency (reports: ~9 ms to 60-140 ms).
     latency: bool = True
