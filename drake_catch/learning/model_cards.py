@@ -492,6 +492,58 @@ def object_localizer_card(report: dict, weights: str) -> str:
     return "\n".join(lines)
 
 
+PAPER_LAB_LOCALIZER = "cnn_localizer_paper_lab.pt"
+
+
+def paper_lab_localizer_card(report: dict) -> str:
+    """The card of the paper's localiser retrained in the paper's lab on colour labels."""
+    s, t = report["summary"], report["test"]
+    stem = PAPER_LAB_LOCALIZER.removesuffix(".pt")
+    lines = [
+        f"# Model card: the paper's CNN localiser in the paper's lab (`{PAPER_LAB_LOCALIZER}`)",
+        "",
+        "The paper's localiser, its network unchanged (`cnn_localizer.md`), trained by the"
+        " paper's recipe in the paper's lab (`examples/scenarios/paper_lab.yaml`: the D435's"
+        " colour rows out of step with its depth, `docs/paper-lab.md`): each frame labelled"
+        " with the colour filter's answer where the colour filter finds Piglet, as the paper"
+        " labelled its frames with its baseline's. The paper's lab selects it"
+        f" (`perception.cnn_weights: models/{PAPER_LAB_LOCALIZER}`).",
+        "",
+        "## Data",
+        "",
+        "`drake-catch dataset localization --labels colour --out DIR --seed 33 --workers 1"
+        " --scenario examples/scenarios/paper_lab.yaml` (the paper's split; a quarter of the"
+        " frames in the plain cell as the closed loop renders it, the rest in 64 random lab"
+        f" conditions): {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames.",
+        "",
+        "## Training",
+        "",
+        f"`drake-catch train localizer --data DIR --weights models/{PAPER_LAB_LOCALIZER}"
+        f" --init-from models/cnn_localizer.pt --augment --learning-rate"
+        f" {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
+        f" {s['time_limit_min']:g} --patience {s['patience']}`",
+        "",
+        "- Fine-tuned (ours): it starts from the default lab's weights, not from random ones,"
+        " at the paper's learning rate, with a time limit (the paper: 200 epochs).",
+        "- Its labels are the colour filter's, errors included: where the colour image lies"
+        " over the background's depth, the label does too. The validation loss is against"
+        " those labels; the test metrics below are against the truth.",
+        *_training_lines(s),
+        f"- The learning curve: `{stem}.png`; everything measured: `{stem}.json`.",
+        "",
+        "## Test metrics (its test split: unseen throws in the paper's lab, against the truth)",
+        "",
+        *_localizer_table(t),
+        "",
+        "## Limits",
+        "",
+        "- Trained for the paper's lab's camera; in the default lab use `cnn_localizer.pt`.",
+        "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def long_predictor_card(report: dict) -> str:
     s, t = report["summary"], report["test"]
     lines = [
@@ -782,6 +834,9 @@ def main() -> None:
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
     written = ["cnn_localizer.md", "cnn_mask_localizer.md", *object_cards, "cnn_predictor.md",
                "cnn_predictor_long.md"]
+    for _weights, report, card in _trained([PAPER_LAB_LOCALIZER]):
+        card.write_text(paper_lab_localizer_card(report))
+        written.append(card.name)
     for weights, report, card in _trained(TRACKS_PREDICTORS):
         card.write_text(tracks_predictor_card(report, weights))
         written.append(card.name)

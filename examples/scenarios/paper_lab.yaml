@@ -12,6 +12,10 @@ camera:
   colour_depth_offset_s: -0.015
   # The depth imagers' auto-exposure starts at the stereo module's default, 8.5 ms.
   depth_exposure_s: 0.0085
+perception:
+  # The paper's CNN localiser retrained in this lab by the paper's recipe, on the colour
+  # filter's labels (models/cnn_localizer_paper_lab.md).
+  cnn_weights: models/cnn_localizer_paper_lab.pt
 predictor:
   # The paper's ballistic fit read as a curve in space: Y second degree and X first
   # degree in the depth Z, evaluated at Z = -0.4 m.
