@@ -15,6 +15,7 @@ nav:
   - Architecture: architecture.md
   - Results: results.md
   - Earlier results: earlier-results.md
+  - The paper's lab: paper-lab.md
   - Experiments: experiments.md
   - Beyond the paper: beyond-the-paper.md
   - Frames, throws and physics: physics.md

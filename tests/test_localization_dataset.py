@@ -227,3 +227,21 @@ def test_another_object_gets_its_own_frames_and_colour_labels(tmp_path):
     assert seen >= 0.75 * 10
     assert max(errors) < 1.25 * 0.087 and np.median(errors) < 1.25 * 0.054
     assert OBJECTS["tennis_ball"].hsv_lower[0] == 27  # the range the scenario applied
+
+
+def test_the_label_check_drops_frames_from_training_and_validation_only(small_dataset):
+    from drake_catch.learning.training import LocalizerTask
+
+    # Truth labels always succeed: nothing is dropped, and no split changes.
+    plain = LocalizerTask(small_dataset)
+    checked = LocalizerTask(small_dataset, label_check_m=0.001)
+    assert checked.dropped_by_check == {"train": 0, "validation": 0}
+    for name in ("train", "validation", "test"):
+        assert len(checked.splits[name].inputs) == len(plain.splits[name].inputs)
+
+
+def test_the_cli_refuses_a_label_check_that_is_not_a_distance(small_dataset, tmp_path, capsys):
+    code = main(["train", "localizer", "--data", str(small_dataset), "--weights",
+                 str(tmp_path / "w.pt"), "--label-check-m", "0", "--epochs", "1", "--quiet"])
+    assert_refused(code, capsys.readouterr().err, "label_check_m = 0.0: expected a distance > 0 m")
+    assert not (tmp_path / "w.pt").exists()

@@ -130,6 +130,10 @@ def add_commands(commands) -> None:
     train.add_argument("--augment", action="store_true", help=(
         "localiser: mirror half the training frames left-right (the label moved with them) "
         "and scale their colour channels at random (ours; off: the paper's recipe)"))
+    train.add_argument("--label-check-m", type=float, default=None, help=(
+        "localiser on colour labels: train only on frames where the colour filter "
+        "succeeded, as a labeller checking it keeps them (Piglet found where in view, "
+        "within this distance of its true centre, nothing where not)"))
     train.add_argument("--init-from", type=Path, help=(
         "start from these weights (same network and input) instead of random ones"))
 
@@ -224,7 +228,7 @@ def run_train(args) -> int:
                               camera_noise_from=args.camera_noise_from,
                               init_from=args.init_from, window=args.window,
                               normalise_inputs=args.normalise_inputs,
-                              augment=args.augment)
+                              augment=args.augment, label_check_m=args.label_check_m)
     try:
         report = train_network(args.network, args.data, args.weights, options)
     except DatasetError as error:

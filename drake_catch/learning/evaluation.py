@@ -25,6 +25,10 @@ def _median(values) -> float | None:
     return float(np.median(values)) if len(values) else None
 
 
+def _share(flags) -> float | None:
+    return float(np.mean(flags)) if len(flags) else None
+
+
 def _p95(values) -> float | None:
     values = np.asarray(values, float)
     return float(np.percentile(values, 95)) if len(values) else None
@@ -73,6 +77,10 @@ def localizer_metrics(model, metadata: dict, test: dict[str, np.ndarray],
         "cnn_median_error_m": _median(cnn_error[truth_present & says_present]),
         "cnn_p95_error_m": _p95(cnn_error[truth_present & says_present]),
         "colour_filter_median_error_m": _median(colour_error[truth_present & colour_found]),
+        "colour_filter_p95_error_m": _p95(colour_error[truth_present & colour_found]),
+        # Gross errors: a detection this far off is another object's (or the background's).
+        "cnn_over_20cm": _share(cnn_error[truth_present & says_present] > 0.2),
+        "colour_filter_over_20cm": _share(colour_error[truth_present & colour_found] > 0.2),
         "trivial_median_error_m": _median(trivial_error[truth_present]),
         "frames_both_detect": int(both.sum()),
         "cnn_median_error_both_m": _median(cnn_error[both]),

@@ -78,6 +78,10 @@ class TrainingOptions:
     normalise_inputs: bool = False
     # Localiser: mirror frames left-right and re-light them at random (ours).
     augment: bool = False
+    # Localiser on colour labels: train and validate only on frames where the colour
+    # filter succeeded, as a labeller checking its answer would keep them: it found
+    # Piglet where Piglet is in view (and nothing where not), within this distance [m].
+    label_check_m: float | None = None
 
 
 @dataclass
@@ -97,15 +101,34 @@ class WholeSampleBatches:
         return split.inputs[index], split.targets[index]
 
 
+def label_succeeded(arrays: dict[str, np.ndarray], tolerance_m: float) -> np.ndarray:
+    """Frames whose label a labeller checking it would keep (`label_check_m`).
+
+    The label agrees with the truth on whether Piglet is in view and, where it is, lies
+    within `tolerance_m` of Piglet's true centre (paper frame).
+    """
+    truth_present = arrays["truth_present"].astype(bool)
+    label_present = arrays["label_present"].astype(bool)
+    error = np.linalg.norm(np.nan_to_num(arrays["label_P"].astype(float) - arrays["truth_P"]),
+                           axis=1)
+    return (truth_present == label_present) & (~truth_present | (error <= tolerance_m))
+
+
 class LocalizerTask(WholeSampleBatches):
     network = "localizer"
     default_batch = 32
 
-    def __init__(self, data: Path, augment: bool = False):
+    def __init__(self, data: Path, augment: bool = False, label_check_m: float | None = None):
         manifest = read_manifest(data)
         self.config = manifest["config"]
         self.augment = augment
         splits = load_splits(data, localization_data.KIND)
+        self.dropped_by_check = {}
+        if label_check_m is not None:
+            for name in ("train", "validation"):
+                keep = label_succeeded(splits[name], label_check_m)
+                self.dropped_by_check[name] = int((~keep).sum())
+                splits[name] = {key: value[keep] for key, value in splits[name].items()}
         self.test_arrays = splits["test"]
         self.validation_arrays = splits["validation"]
         train = splits["train"]
@@ -312,7 +335,10 @@ def train_network(network: str, data: Path | list[Path], out: Path,
     torch.set_num_threads(options.threads or os.cpu_count() or 1)
     torch.manual_seed(options.seed)
     if network == "localizer":
-        task = LocalizerTask(data[0], options.augment)
+        if options.label_check_m is not None and not options.label_check_m > 0:
+            raise DatasetError(f"label_check_m = {options.label_check_m}: expected a distance "
+                               "> 0 m")
+        task = LocalizerTask(data[0], options.augment, options.label_check_m)
     elif network == "segmenter":
         task = SegmenterTask(data[0])
     else:
@@ -328,7 +354,8 @@ def train_network(network: str, data: Path | list[Path], out: Path,
                 "learning_rate": options.learning_rate, "seed": options.seed,
                 "camera_noise_from": str(options.camera_noise_from or ""),
                 "init_from": str(options.init_from or ""), "window": options.window,
-                "normalise_inputs": options.normalise_inputs, "augment": options.augment}
+                "normalise_inputs": options.normalise_inputs, "augment": options.augment,
+                "label_check_m": options.label_check_m}
     if options.init_from is not None:
         initial, _ = load_weights(options.init_from, network, task.input_shape)
         model.load_state_dict(initial.state_dict())
@@ -409,6 +436,7 @@ def train_network(network: str, data: Path | list[Path], out: Path,
         "train_samples": int(len(train.inputs)),
         "augmented_train_tracks": getattr(task, "train_tracks", None),
         "datasets": getattr(task, "datasets", None),
+        "dropped_by_label_check": getattr(task, "dropped_by_check", None) or None,
         "validation_samples": int(len(task.splits["validation"].inputs)),
     }
     metadata = {**task_metadata, "training": summary}

@@ -6,6 +6,15 @@
 # DIR/NAME and {work} a scratch folder beside it. Afterwards each study's summary is
 # compared with the committed one. Newest first; held-out seeds (100000 and up) only.
 studies:
+  - name: paper_lab
+    question: "The paper's lab (issue 33): the paper's three pipelines and colour + EKF on the same held-out throws, the CNN localiser retrained there"
+    made_with: 0.13.0
+    steps:
+      - run: [experiment, compare, --out, "{out}", --throws-per-distance, "100",
+              --entry, colour+ballistic, colour+ballistic, ../scenarios/paper_lab.yaml,
+              --entry, colour+cnn, colour+cnn, ../scenarios/paper_lab.yaml,
+              --entry, cnn+cnn, cnn+cnn, ../scenarios/paper_lab.yaml,
+              --entry, colour+ekf, colour+ekf, ../scenarios/paper_lab.yaml]
   - name: all_pipelines
     question: "Every pipeline, the paper's and ours, on the same 400 held-out throws (safety layer off)"
     made_with: 0.13.0
