@@ -18,14 +18,16 @@ def test_it_is_short():
     assert len(README.splitlines()) <= 300
 
 
-def test_its_headline_table_is_the_committed_studys_summary():
-    (match,) = BLOCK.finditer(README)
-    folder = ROOT / match.group("folder")
-    assert (folder / "summary.json").is_file()
+def test_its_headline_tables_are_the_committed_studies_summaries():
+    default_lab, paper_lab = BLOCK.finditer(README)
+    for match in (default_lab, paper_lab):
+        assert (ROOT / match.group("folder") / "summary.json").is_file()
     assert refreshed(README, ROOT) == README
-    rows = [line for line in match.group("table").splitlines() if line.startswith("| ")]
+    rows = [line for line in default_lab.group("table").splitlines() if line.startswith("| ")]
     assert len(rows) >= 12 and rows[1].startswith("| oracle | 400/400")
-    assert "| colour+ekf | 359/400 (90 %) | 86-92 % |" in match.group("table")
+    assert "| colour+ekf | 359/400 (90 %) | 86-92 % |" in default_lab.group("table")
+    assert paper_lab.group("folder") == "examples/results/paper_lab"
+    assert "| colour+cnn | 119/200 (60 %) | 53-66 % | 75 % | 53-89 % |" in paper_lab.group("table")
 
 
 def test_the_headline_check_sees_a_changed_number():

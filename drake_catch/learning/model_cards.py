@@ -505,8 +505,8 @@ def paper_lab_localizer_card(report: dict) -> str:
         "The paper's localiser, its network unchanged (`cnn_localizer.md`), trained by the"
         " paper's recipe in the paper's lab (`examples/scenarios/paper_lab.yaml`: the D435's"
         " colour rows out of step with its depth, `docs/paper-lab.md`): each frame labelled"
-        " with the colour filter's answer where the colour filter finds Piglet, as the paper"
-        " labelled its frames with its baseline's. The paper's lab selects it"
+        " with the colour filter's answer, as the paper labelled its frames with its"
+        " baseline's, and only where the colour filter succeeded. The paper's lab selects it"
         f" (`perception.cnn_weights: models/{PAPER_LAB_LOCALIZER}`).",
         "",
         "## Data",
@@ -521,19 +521,28 @@ def paper_lab_localizer_card(report: dict) -> str:
         f"`drake-catch train localizer --data DIR --weights models/{PAPER_LAB_LOCALIZER}"
         f" --init-from models/cnn_localizer.pt --augment --learning-rate"
         f" {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
-        f" {s['time_limit_min']:g} --patience {s['patience']}`",
+        f" {s['time_limit_min']:g} --patience {s['patience']} --label-check-m"
+        f" {s['label_check_m']:g}`",
         "",
         "- Fine-tuned (ours): it starts from the default lab's weights, not from random ones,"
         " at the paper's learning rate, with a time limit (the paper: 200 epochs).",
-        "- Its labels are the colour filter's, errors included: where the colour image lies"
-        " over the background's depth, the label does too. The validation loss is against"
-        " those labels; the test metrics below are against the truth.",
+        f"- Checked labels: a frame is kept where the colour filter found Piglet within"
+        f" {100 * s['label_check_m']:.0f} cm of its true centre, or nothing where Piglet is out"
+        " of view, as a labeller checking the filter's answer would keep it;"
+        f" {s['dropped_by_label_check']['train']} training and"
+        f" {s['dropped_by_label_check']['validation']} validation frames were dropped (the"
+        " filter missed, found the background's depth, or saw Piglet where it was not). The"
+        " kept labels keep the filter's small errors (its surface offset, the believed pose);"
+        " the test metrics below are against the truth, on every test frame.",
         *_training_lines(s),
         f"- The learning curve: `{stem}.png`; everything measured: `{stem}.json`.",
         "",
         "## Test metrics (its test split: unseen throws in the paper's lab, against the truth)",
         "",
         *_localizer_table(t),
+        f"| 95th percentile error, the colour filter | | {cm(t['colour_filter_p95_error_m'])} | |",
+        f"| detections over 20 cm off | {pct(t['cnn_over_20cm'])} |"
+        f" {pct(t['colour_filter_over_20cm'])} | |",
         "",
         "## Limits",
         "",
