@@ -120,32 +120,29 @@ def test_out_of_view_and_out_of_range_give_no_detection(rig):
     assert isinstance(rendered, NoDetection) and rendered.reason == "no pixel in range"
 
 
+def _pink_square(size: int = 60):
+    """A grey size x size frame (depth 5 m) with a 10 px pink square (2 m) in the middle."""
+    square = slice(size // 2 - 5, size // 2 + 5)
+    colour = np.full((size, size, 3), 50, np.uint8)
+    colour[square, square] = (240, 100, 170)
+    depth = np.full((size, size), 5.0, np.float32)
+    depth[square, square] = 2.0
+    mask = np.zeros((size, size), bool)
+    mask[square, square] = True
+    return colour, depth, mask
+
+
 def test_blur_kernel_and_compositing():
     assert blur_kernel(np.array([0.4, 0.3])) is None  # under a pixel: no blur
     kernel = blur_kernel(np.array([0.0, 10.0]))
     assert kernel.sum() == pytest.approx(1.0) and kernel.shape[0] >= 10
-    colour = np.full((40, 40, 3), 50, np.uint8)
-    colour[15:25, 15:25] = (240, 100, 170)
-    depth = np.full((40, 40), 5.0, np.float32)
-    depth[15:25, 15:25] = 2.0
-    mask = np.zeros((40, 40), bool)
-    mask[15:25, 15:25] = True
+    colour, depth, mask = _pink_square(40)
     blurred, blurred_depth = apply_motion_blur(colour, depth, mask, np.array([0.0, 10.0]),
                                                np.array([0.0, 4.0]))
     # The smear reaches beyond the object vertically, not sideways.
     assert blurred[10, 20].astype(int).sum() > colour[10, 20].astype(int).sum()
     assert np.array_equal(blurred[20, 5], colour[20, 5])
     assert (blurred_depth == 0).any()  # partial smear: invalid depth
-
-
-def _pink_square():
-    colour = np.full((60, 60, 3), 50, np.uint8)
-    colour[25:35, 25:35] = (240, 100, 170)
-    depth = np.full((60, 60), 5.0, np.float32)
-    depth[25:35, 25:35] = 2.0
-    mask = np.zeros((60, 60), bool)
-    mask[25:35, 25:35] = True
-    return colour, depth, mask
 
 
 def _pink_centroid(colour: np.ndarray) -> np.ndarray:

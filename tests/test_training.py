@@ -184,4 +184,3 @@ def test_the_predictor_trains_on_several_datasets_together(session_tracks, noisy
     assert_refused(code, capsys.readouterr().err,
                    "the localizer trains on one dataset folder, got 2")
     assert not (tmp_path / "twice.pt").exists() and not (tmp_path / "l.pt").exists()
-

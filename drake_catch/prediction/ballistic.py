@@ -12,8 +12,7 @@ of -0.4 m". Two readings, both over all track points of both sensors, unweighted
   and X first degree in Z, evaluated at Z = -0.4 m; the arrival time from a first
   degree fit of Z against time.
 
-Both ignore drag, as the paper's model does; the `depth` curve's free curvature takes
-up part of it.
+Both ignore drag, as the paper's model does.
 """
 
 from __future__ import annotations

@@ -153,10 +153,9 @@ def shifted_blur_kernel(blur_px: np.ndarray, shift_px: np.ndarray) -> np.ndarray
 def colour_row_time_s(rows: np.ndarray, config: DepthCameraConfig) -> float:
     """When the colour sensor exposed these rows (their mean), minus the depth capture [s].
 
-    A rolling shutter exposes row r at offset + r / height * readout: the D435's colour
-    module is triggered with the depth imagers' frame, then reads out row by row, while
-    the depth imagers expose every row at once (docs/sources.md,
-    "The paper's lab").
+    A rolling shutter exposes row r at offset + r / height * readout, while the depth
+    imagers expose every row at once; the offset says which row is in step with the
+    depth (docs/sources.md, "The paper's lab").
     """
     row = float(np.mean(rows)) if len(rows) else 0.0
     return (config.colour_depth_offset_s
