@@ -27,6 +27,7 @@ LEAVES = dict(_leaves(make_parser()))
 REQUIRED = {
     ("experiment", "sweep"): ["--param", "latency_s", "--values", "0.1"],
     ("experiment", "compare"): ["--entry", "a", "oracle", "default"],
+    ("experiment", "budget"): ["--source", "radar", "perception.radar=false"],
     ("evaluate-predictors",): ["{recording}"],
 }
 BAD_OUT = "/proc/version/inside"  # under a file: neither a folder nor a file can be made
@@ -37,7 +38,8 @@ def test_the_walk_finds_every_subcommand():
                            ("dataset", "localization"), ("dataset", "trajectories"),
                            ("train",), ("evaluate-localizers",), ("experiment", "catch-rate"),
                            ("experiment", "tof"), ("experiment", "sweep"),
-                           ("experiment", "compare"), ("experiment", "latency"),
+                           ("experiment", "compare"), ("experiment", "budget"),
+                           ("experiment", "latency"),
                            ("experiment", "plan"), ("experiment", "playbacks"), ("report",),
                            ("evaluate-predictors",)}
 
@@ -57,7 +59,7 @@ OUT_COMMANDS = sorted(words for words, parser in LEAVES.items()
 
 
 def test_the_commands_that_write_take_out():
-    assert len(OUT_COMMANDS) == 13
+    assert len(OUT_COMMANDS) == 14
     assert ("simulate",) not in OUT_COMMANDS and ("report",) not in OUT_COMMANDS
     assert ("train",) not in OUT_COMMANDS  # it writes a weights file: --weights
 

@@ -14,6 +14,7 @@ from pathlib import Path
 from drake_catch.arguments import UsageError, check_writable_folder, whole_number
 from drake_catch.assets import MODELS_DIR
 from drake_catch.commands.parsing import EXIT_THROW_ERRORS
+from drake_catch.experiments.budget import BudgetRequest, run_budget
 from drake_catch.experiments.compare import CompareRequest, run_compare
 from drake_catch.experiments.manifest import RECORDS
 from drake_catch.experiments.overrides import NAMED_PARAMETERS
@@ -101,6 +102,22 @@ def add_commands(commands) -> None:
     compare.add_argument("--verify", type=whole_number(1), default=3, help=(
         "re-simulate this many reused throws per entry first; an entry whose stored "
         "records differ from today's code is simulated afresh (default 3)"))
+    budget = kinds.add_parser("budget", help=(
+        "an error budget: each pipeline with each error source turned off on its own, on "
+        "the same throws, and what each source costs in catches"))
+    _add_common(budget, 20, default_pipelines=("colour+ballistic", "colour+cnn", "cnn+cnn",
+                                               "colour+ekf"), one_scenario=False)
+    budget.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    budget.add_argument("--source", nargs="+", action="append", required=True,
+                        metavar="LABEL KEY=VALUE", help=(
+                            "an error source: its label and the scenario keys (dotted, or "
+                            f"one of {', '.join(NAMED_PARAMETERS)}) that turn it off, e.g. "
+                            "--source radar perception.radar=false; repeat for each source"))
+    budget.add_argument("--reuse", type=Path, nargs="+", default=[], metavar="FOLDER", help=(
+        "earlier runs whose records of the same throws, pipeline and scenario are taken "
+        "instead of simulating them again (a baseline from a comparison)"))
+    budget.add_argument("--verify", type=whole_number(1), default=3, help=(
+        "re-simulate this many reused throws per entry first (default 3)"))
     latency = kinds.add_parser("latency", help=(
         "compute time per stage and for the whole chain, per pipeline, in one process"))
     _add_common(latency, 2, parallel=False)
@@ -143,6 +160,15 @@ def _compare_request(args) -> CompareRequest:
                           verify=args.verify, progress=not args.quiet)
 
 
+def _budget_request(args) -> BudgetRequest:
+    return BudgetRequest(out=args.out, scenario=args.scenario,
+                         pipelines=tuple(args.pipelines),
+                         sources=tuple(tuple(s) for s in args.source), throws=args.throws,
+                         first_seed=args.first_seed, workers=args.workers, ray=args.ray,
+                         reuse=tuple(args.reuse), verify=args.verify,
+                         progress=not args.quiet)
+
+
 def run_experiment(args) -> int:
     """`experiment KIND`: runs it, prints its summary; exit 1 if a throw raised."""
     if args.experiment_kind == "plan":
@@ -151,8 +177,10 @@ def run_experiment(args) -> int:
         pages = rewrite_playbacks(args.folder, args.per_outcome)
         print(f"{len(pages)} playback pages in {args.folder / PLAYBACKS}")
         return 0
-    if args.experiment_kind == "compare":
-        summary, records = run_compare(_compare_request(args))
+    if args.experiment_kind in ("compare", "budget"):
+        run = (run_compare(_compare_request(args)) if args.experiment_kind == "compare"
+               else run_budget(_budget_request(args)))
+        summary, records = run
         kind, out = "catch-rate", args.out
     else:
         summary, records = run_experiment_request(_request(args))

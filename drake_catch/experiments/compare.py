@@ -86,12 +86,12 @@ def parse_entry(values: list[str]) -> Entry:
     return Entry(label, pipeline, scenario_file, dump_scenario(scenario))
 
 
-def _check_same_throws(entries: list[Entry]) -> None:
+def _check_same_throws(entries: list[Entry], sections=_THROW_SECTIONS) -> None:
     """Entries must throw the same toys the same way, or their records do not pair up."""
     first = scenario_from_text(entries[0].scenario_yaml)
     for entry in entries[1:]:
         other = scenario_from_text(entry.scenario_yaml)
-        for section in _THROW_SECTIONS:
+        for section in sections:
             if getattr(first, section) != getattr(other, section):  # dataclasses compare
                 raise UsageError(
                     f"--entry {entry.label}: its scenario's {section} differs from that of "
@@ -99,7 +99,8 @@ def _check_same_throws(entries: list[Entry]) -> None:
 
 
 def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify: int,
-                     reuse: list[Path]) -> dict:
+                     reuse: list[Path], **extra) -> dict:
+    """The manifest of a comparison; `extra` settings (a budget's sources) go with it."""
     described = []
     for entry in entries:
         scenario = entry.scenario()
@@ -114,7 +115,7 @@ def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify:
     return new_manifest("compare", entries[0].scenario_yaml, combined, entries=described,
                         pipelines=[e.label for e in entries], throws=throws,
                         first_seed=first_seed, values=None, verify=verify,
-                        reuse=[str(folder) for folder in reuse])
+                        reuse=[str(folder) for folder in reuse], **extra)
 
 
 def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict, str]:
@@ -263,11 +264,21 @@ def run_compare(request: CompareRequest) -> tuple[dict, list[dict]]:
     Returns the report's summary and every record; UsageError for bad input.
     """
     entries = [parse_entry(values) for values in request.entry]
+    return run_entries(request, entries)
+
+
+def run_entries(request: CompareRequest, entries: list[Entry], same_sections=_THROW_SECTIONS,
+                **extra) -> tuple[dict, list[dict]]:
+    """Runs checked entries as one comparison (request.entry is not read); see run_compare.
+
+    `same_sections`: the scenario sections every entry must share; `extra`: settings the
+    manifest keeps for the report (an error budget's sources).
+    """
     labels = [entry.label for entry in entries]
     duplicated = sorted({label for label in labels if labels.count(label) > 1})
     if duplicated:
         raise UsageError(f"--entry {duplicated[0]}: the label is given twice")
-    _check_same_throws(entries)
+    _check_same_throws(entries, same_sections)
     for folder in request.reuse:
         if not (folder / RECORDS).is_file():
             raise UsageError(f"--reuse {folder}: no {RECORDS}; not an experiment folder")
@@ -275,7 +286,7 @@ def run_compare(request: CompareRequest) -> tuple[dict, list[dict]]:
     if request.ray is not None:
         connect_ray(request.ray)
     manifest = compare_manifest(entries, request.throws, request.first_seed, request.verify,
-                                request.reuse)
+                                request.reuse, **extra)
     claim_for_this_command(request.out, manifest, request.first_seed)
     for entry in entries:  # weights or scenario errors stop the run before any throw
         build_cell(entry.scenario())

@@ -152,3 +152,32 @@ def caption(throws: list[int], paper: bool) -> str:
     if paper:
         text += f" The paper's figures are its {PAPER_THROWS} real throws, with their interval."
     return f"*{text}*"
+
+
+def budget_figure(rows: list[dict]) -> bytes:
+    """Horizontal bars: each source's cost per pipeline, with the paired intervals."""
+    plt = _pyplot()
+    pipelines = list(dict.fromkeys(r["pipeline"] for r in rows))
+    sources = list(dict.fromkeys(r["source"] for r in rows))
+    height = 0.8 / max(1, len(pipelines))
+    figure, axes = plt.subplots(figsize=(7.5, 1.0 + 0.32 * len(sources) * len(pipelines)))
+    for i, pipeline in enumerate(pipelines):
+        mine = {r["source"]: r for r in rows if r["pipeline"] == pipeline and r["throws"]}
+        ys = [j + (i - (len(pipelines) - 1) / 2) * height for j, s in enumerate(sources)
+              if s in mine]
+        found = [mine[s] for s in sources if s in mine]
+        costs = [100 * r["cost"] for r in found]
+        arms = [[100 * (r["cost"] - r["cost_95"][0]) for r in found],
+                [100 * (r["cost_95"][1] - r["cost"]) for r in found]]
+        axes.barh(ys, costs, height=height, xerr=arms, capsize=2, label=pipeline)
+    axes.axvline(0.0, color="black", linewidth=0.8)
+    axes.set_yticks(range(len(sources)), [f"{s} off" for s in sources])
+    axes.invert_yaxis()
+    throws = sorted({r["throws"] for r in rows if r["throws"]})
+    axes.set_xlabel("catch rate without the source minus with it [points]")
+    axes.set_title(f"Error budget: n = {', '.join(map(str, throws))} paired throws per bar; "
+                   "95 % Newcombe intervals", fontsize=9)
+    axes.legend(fontsize=8, loc="best")
+    axes.grid(axis="x", alpha=0.3)
+    return _png(figure)
+

@@ -10,7 +10,9 @@ import json
 from collections import Counter
 from pathlib import Path
 
+from drake_catch.experiments.budget_report import budget_lines, budget_rows
 from drake_catch.experiments.figures import (
+    budget_figure,
     caption,
     catch_rate_figure,
     paper_point,
@@ -237,6 +239,16 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "Reproduced / re-simulated: " + "; ".join(
                       f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
     labels = [e["label"] for e in entries]
+    budget = manifest["settings"].get("budget")
+    if budget:  # each source against its baseline, not every entry against every other
+        rows = budget_rows(budget, records)
+        summary["budget"] = rows
+        figures["budget.png"] = budget_figure(rows)
+        lines += budget_lines(rows)
+        lines += _budget_scenario_lines(entries[0])
+        summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
+                                   for k, v in verification.items()}
+        return summary, lines, figures
     pairs = paired_comparisons(records, labels)
     lines += ["", "### Throw by throw (sign tests)", "",
               "Row against column on the same throws: throws the row caught and the column "
@@ -259,6 +271,15 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
     summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
                                for k, v in verification.items()}
     return summary, lines, figures
+
+
+def _budget_scenario_lines(baseline: dict) -> list[str]:
+    """A budget's scenario once: every entry is it with one source's keys set."""
+    return ["", "### The scenario", "",
+            f"Every entry runs {baseline['scenario_file']}, the entries with a source off "
+            "with the keys above set on it.", "",
+            f"<details><summary>{baseline['scenario_file']}</summary>", "", "```yaml",
+            baseline["scenario_yaml"].rstrip(), "```", "", "</details>", ""]
 
 
 def _p_text(p: float) -> str:
@@ -410,6 +431,12 @@ def print_summary(kind: str, summary: dict) -> None:
             print(f"{name:17s} caught {s['caught']}/{s['throws']} "
                   f"({100 * s['catch_rate']:.0f} %, 95 % interval {100 * low:.0f}-"
                   f"{100 * high:.0f} %)")
+        for row in summary.get("budget", []):
+            if row["throws"]:
+                low, high = row["cost_95"]
+                print(f"{row['pipeline']}: {row['source']} costs {100 * row['cost']:+.1f} "
+                      f"points (95 % {100 * low:+.1f} to {100 * high:+.1f}) on "
+                      f"{row['throws']} throws")
     elif kind == "tof":
         for distance, row in summary["time_of_flight_s"].items():
             print(f"{distance} m: time of flight min/median/max {row['min']:.3f}/"

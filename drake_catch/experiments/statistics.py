@@ -156,3 +156,39 @@ def paired_comparisons(records: list[dict], names: list[str], by: str = "entry"
             pairs[(a, b)] = {"throws": len(common), "only_first": only_a,
                              "only_second": only_b, "p_value": sign_test(only_a, only_b)}
     return pairs
+
+
+def paired_difference_interval(both: int, only_first: int, only_second: int, neither: int,
+                               z: float = Z_95) -> tuple[float, float]:
+    """Newcombe's hybrid score interval (his method 10) for p_first - p_second, paired.
+
+    The two rates are counted on the same throws, so their errors correlate; the Wald
+    interval collapses to zero width when no throw is discordant and undercovers near 0
+    and 1. Newcombe, "Improved confidence intervals for the difference between binomial
+    proportions based on paired data", Statistics in Medicine 17 (1998) 2635-2650.
+    """
+    counts = (both, only_first, only_second, neither)
+    if min(counts) < 0:
+        raise ValueError(f"paired counts {counts} must not be negative")
+    n = sum(counts)
+    if n == 0:
+        return -1.0, 1.0
+    first, second = both + only_first, both + only_second
+    p1, p2 = first / n, second / n
+    l1, u1 = wilson_interval(first, n, z)
+    l2, u2 = wilson_interval(second, n, z)
+    margins = first * (n - first) * second * (n - second)
+    agreement = both * neither - only_first * only_second
+    if agreement > n / 2:
+        corrected = agreement - n / 2
+    elif agreement >= 0:
+        corrected = 0.0
+    else:
+        corrected = agreement
+    phi = corrected / math.sqrt(margins) if margins > 0 else 0.0
+    difference = p1 - p2
+    low = difference - math.sqrt(max(0.0, (p1 - l1) ** 2 - 2 * phi * (p1 - l1) * (u2 - p2)
+                                     + (u2 - p2) ** 2))
+    high = difference + math.sqrt(max(0.0, (u1 - p1) ** 2 - 2 * phi * (u1 - p1) * (p2 - l2)
+                                      + (p2 - l2) ** 2))
+    return max(-1.0, low), min(1.0, high)

@@ -1,0 +1,81 @@
+"""An error budget's table and chart: each source's cost in catches, per pipeline.
+
+A source's cost is the catch rate with the source turned off minus the rate with it, on
+the same throws, with Newcombe's paired 95 % interval; the sign test is on the throws
+only one of the two caught. A positive cost means the source loses catches.
+"""
+
+from __future__ import annotations
+
+import json
+
+from drake_catch.experiments.statistics import paired_difference_interval, sign_test
+
+
+def entry_label(pipeline: str, source: str | None) -> str:
+    """The compared entry of a pipeline: its baseline, or with one source turned off."""
+    return pipeline if source is None else f"{pipeline}, {source} off"
+
+
+def _caught_by_throw(records: list[dict], label: str) -> dict[tuple, bool]:
+    return {(round(r["distance_m"], 3), r["seed"]): bool(r["caught"])
+            for r in records if r.get("entry") == label}
+
+
+def budget_rows(budget: dict, records: list[dict]) -> list[dict]:
+    """Per pipeline and source: both entries' catches on their common throws, the cost."""
+    rows = []
+    for pipeline in budget["pipelines"]:
+        baseline = _caught_by_throw(records, entry_label(pipeline, None))
+        for source in budget["sources"]:
+            label = source["label"]
+            off = _caught_by_throw(records, entry_label(pipeline, label))
+            common = sorted(baseline.keys() & off.keys())
+            both = sum(baseline[k] and off[k] for k in common)
+            only_off = sum(off[k] and not baseline[k] for k in common)
+            only_with = sum(baseline[k] and not off[k] for k in common)
+            neither = len(common) - both - only_off - only_with
+            n = len(common)
+            low, high = paired_difference_interval(both, only_off, only_with, neither)
+            rows.append({
+                "pipeline": pipeline, "source": label,
+                "settings": {k: v for k, v in source["settings"]}, "throws": n,
+                "caught_with": both + only_with, "caught_without": both + only_off,
+                "only_without": only_off, "only_with": only_with,
+                "cost": (only_off - only_with) / n if n else None,
+                "cost_95": [low, high] if n else None,
+                "p_value": sign_test(only_off, only_with)})
+    return rows
+
+
+def _points(value: float) -> str:
+    return f"{100 * value:+.1f}"
+
+
+def budget_lines(rows: list[dict]) -> list[str]:
+    """The budget's section of the report, one table for every pipeline and source."""
+    lines = ["", "### The error budget", "",
+             "Each source turned off on its own, on the same throws as the pipeline's "
+             "baseline (every source on). Cost: the catch rate without the source minus the "
+             "rate with it, in percentage points, with Newcombe's paired 95 % interval "
+             "(method 10, Statistics in Medicine 17, 1998); + means the source loses "
+             "catches. The sign test is the exact two-sided test on the throws only one "
+             "of the two caught. A source that changes the flight (drag) keeps each throw's "
+             "release point, aim, flight time and spin; only the launch velocity that meets "
+             "them differs.", "",
+             "| pipeline | source off | keys set | throws | caught with it | caught "
+             "without it | cost [points] (95 %) | only without / only with | sign test p |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        keys = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in row["settings"].items())
+        if not row["throws"]:
+            lines.append(f"| {row['pipeline']} | {row['source']} | {keys} | 0 | | | | | |")
+            continue
+        low, high = row["cost_95"]
+        lines.append(
+            f"| {row['pipeline']} | {row['source']} | {keys} | {row['throws']} | "
+            f"{row['caught_with']} | {row['caught_without']} | {_points(row['cost'])} "
+            f"({_points(low)} to {_points(high)}) | {row['only_without']} / "
+            f"{row['only_with']} | {row['p_value']:.2g} |")
+    lines += ["", "![each source's cost per pipeline](budget.png)"]
+    return lines
