@@ -25,7 +25,11 @@ from drake_catch.experiments.engine import connect_ray, run_jobs
 from drake_catch.experiments.jobs import ThrowJob
 from drake_catch.experiments.journal import Journal, JournalError
 from drake_catch.experiments.manifest import RECORDS, claim_for_this_command, new_manifest
-from drake_catch.experiments.pipelines import apply_pipeline, check_pipeline
+from drake_catch.experiments.pipelines import (
+    apply_pipeline,
+    check_pipeline,
+    without_unread_weights,
+)
 from drake_catch.experiments.plans import plan_jobs
 from drake_catch.experiments.records import scenario_sha256, weights_sha256
 from drake_catch.experiments.report import ReportError, build_report, load_results
@@ -118,10 +122,16 @@ def compare_manifest(entries: list[Entry], throws: int, first_seed: int, verify:
                         reuse=[str(folder) for folder in reuse], **extra)
 
 
+def reuse_sha256(scenario: Scenario) -> str:
+    """The hash that reuse compares: the scenario's, less weights its pipeline never loads."""
+    return scenario_sha256(without_unread_weights(scenario))
+
+
 def reusable_records(folder: Path, pipeline: str, entry_hash: str) -> tuple[dict, str]:
     """An earlier run's records of `pipeline` by (distance, seed), and why (or why not).
 
-    Records are returned only if the run simulated exactly the entry's scenario, with
+    `entry_hash` is the entry's reuse_sha256. Records are returned only if the run
+    simulated the entry's scenario (up to weights files the pipeline never loads), with
     the same networks' weights where its records name them (those before 0.11.0 do not:
     the re-simulated sample checks those).
     """
@@ -174,7 +184,7 @@ def _matching_records(scenario_yaml: str, version: str, records: list[dict], pip
         scenario = apply_pipeline(scenario_from_text(scenario_yaml), pipeline)
     except ScenarioError as error:
         return {}, f"its scenario no longer loads ({error})"
-    if scenario_sha256(scenario) != entry_hash:
+    if reuse_sha256(scenario) != entry_hash:
         return {}, "another scenario"
     weights = weights_sha256(scenario)
     found = {(round(r["distance_m"], 3), r["seed"]): r for r in records
@@ -200,10 +210,10 @@ def _key_paths(tree, prefix: str = "") -> set[str]:
 
 
 
-def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
+def _candidates(jobs: list[ThrowJob], entries: list[Entry],
                 reuse: list[Path], done: set[str]) -> dict[str, list[tuple[ThrowJob, dict]]]:
     """Per entry: (job, stored record, source) for the throws an earlier run holds."""
-    hashes = {e["label"]: e["scenario_sha256"] for e in manifest["settings"]["entries"]}
+    hashes = {entry.label: reuse_sha256(entry.scenario()) for entry in entries}
     runs = {folder: _load_run(folder) for folder in reuse}  # each read once
     found: dict[str, list] = {entry.label: [] for entry in entries}
     for entry in entries:
@@ -228,7 +238,7 @@ def _candidates(jobs: list[ThrowJob], entries: list[Entry], manifest: dict,
 def _verify_and_reuse(request: CompareRequest, jobs, entries, manifest, journal: Journal) -> None:
     """Re-simulates a sample of each entry's reusable records; copies them if reproduced."""
     done = {record["job"] for record in journal.load()}
-    candidates = _candidates(jobs, entries, manifest, request.reuse, done)
+    candidates = _candidates(jobs, entries, request.reuse, done)
     samples = {label: found[:request.verify] for label, found in candidates.items()}
     sample_jobs = [job for found in samples.values() for job, _, _ in found]
     checked = {}

@@ -10,6 +10,8 @@ runs by default.
 
 from __future__ import annotations
 
+import copy
+
 from drake_catch.registry import LOCALIZERS, PREDICTORS
 from drake_catch.scenario import Scenario, ScenarioError, resolve_localizer
 
@@ -60,6 +62,24 @@ def apply_pipeline(scenario: Scenario, name: str) -> Scenario:
     scenario.perception.localizer = localizer
     scenario.predictor.name = predictor
     return scenario
+
+
+def without_unread_weights(scenario: Scenario) -> Scenario:
+    """A copy whose networks' weights keys that its pipeline never loads are the defaults.
+
+    Only the networks read these keys, so two scenarios that differ only in them run the
+    same throw under a pipeline that loads neither: what reusing records compares.
+    """
+    result = copy.deepcopy(scenario)
+    localizer, defaults = resolve_localizer(result), Scenario()
+    if localizer != "cnn":
+        result.perception.cnn_weights = defaults.perception.cnn_weights
+    if localizer != "cnn_mask":
+        result.perception.cnn_mask_weights = defaults.perception.cnn_mask_weights
+    if result.predictor.name != "cnn":
+        result.predictor.cnn_weights = defaults.predictor.cnn_weights
+        result.predictor.cnn_window = defaults.predictor.cnn_window
+    return result
 
 
 def pipeline_of(scenario: Scenario) -> str:

@@ -231,7 +231,8 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
     if verification:
         lines += ["", "Reused records are taken from a run only where it simulated the "
                   "entry's pipeline in the same scenario (today's defaults over its stored "
-                  "one), and only after today's code re-simulated the first "
+                  "one; weights files of networks the pipeline does not load aside), and "
+                  "only after today's code re-simulated the first "
                   f"{manifest['settings']['verify']} of them per entry and reproduced them "
                   "(caught or not, and the throw, flight, sensor counts, final estimate "
                   "and goal time within 5 % + 0.005 of the stored ones; what follows the "
