@@ -628,6 +628,14 @@ TRACKS_PREDICTORS = {
         " shipped predictor's own dataset) and the paper's CNN localiser's, so that one"
         " network serves behind either. Select it with `predictor.cnn_weights:"
         " models/cnn_predictor_mix.pt`."),
+    "cnn_predictor_paper_lab.pt": (
+        "the paper's predictor retrained in the paper's lab",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on the colour filter's tracks in the paper's lab (`examples/scenarios/paper_lab.yaml`:"
+        " the rolling-shutter colour stream out of step with depth, the longer depth"
+        " exposure), as the paper trained its predictor on the tracks its own cell produced."
+        " The paper lab selects it with `predictor.cnn_weights:"
+        " models/cnn_predictor_paper_lab.pt`."),
     "cnn_predictor_long_mix.pt": (
         "our long-window predictor trained on the colour filter's and the CNN localiser's"
         " tracks",
@@ -696,6 +704,19 @@ TRACKS_PREDICTORS = {
 
 # What was looked into after training (weights -> lines for the card's Training section).
 TRACKS_PREDICTOR_NOTES = {
+    "cnn_predictor_paper_lab.pt": [
+        "- Trained with `--patience 0` (all 800 epochs), as the foam ball's predictor. With"
+        " patience 100 it stopped at epoch 101 with its best at epoch 1 (validation 0.221,"
+        " the training mean's 0.271; test 7.8 cm against the mean's 10.1): the validation"
+        " loss rose to 0.272 by epoch 55 while the training loss fell, and came back below"
+        " epoch 1's at epoch 186.",
+        "- On the same 40 test throws of the paper's lab (`python"
+        " benchmarks/predictor_cross_evaluation.py --data DIR --weights"
+        " models/cnn_predictor.pt models/cnn_predictor_paper_lab.pt`), median error, all"
+        " prefixes / 300 ms before the crossing / last prefix: this network 6.9 / 4.2 /"
+        " 6.8 cm, the default lab's `cnn_predictor.pt` 9.1 / 7.2 / 11.4 cm, the paper's"
+        " ballistic fit 61.5 / 42.1 / 39.0 cm.",
+    ],
     "cnn_predictor_foam_ball.pt": [
         "- Trained with `--patience 0` (all 800 epochs), not the 100 of the other paper-recipe"
         " predictors. With patience 100 it stopped at epoch 101 with its best at epoch 1"
@@ -725,10 +746,12 @@ DATASET_MINUTES = {
         " the 2 cores",
     51: "64 minutes with 2 workers; for about 50 of them identify-flight, a closed-loop"
         " comparison and diagnostics shared the 2 cores",
+    33: "24 minutes with 2 workers, sharing the 2 cores with the tests for part of it",
     61: "30 minutes with 2 workers",
 }
 # The scenario a dataset was made with, where it was not the default one (by seed).
-DATASET_SCENARIOS = {41: "examples/scenarios/tennis_ball_padded.yaml",
+DATASET_SCENARIOS = {33: "examples/scenarios/paper_lab.yaml",
+                     41: "examples/scenarios/tennis_ball_padded.yaml",
                      51: "examples/scenarios/bottle_padded.yaml",
                      61: "examples/scenarios/foam_ball.yaml"}
 
@@ -796,7 +819,9 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         "",
         "## Limits",
         "",
-        ("- Trained on tracks of the default sensors and mounting" if thrown == "piglet" else
+        ("- Trained on tracks of the default sensors and mounting" if thrown == "piglet"
+         and not scenario else f"- Trained on tracks of the sensors of `{scenario}`"
+         if thrown == "piglet" else
          f"- Trained on {thrown.replace('_', '-')} tracks only, of the default sensors in the"
          f" {cup} cup's scenario")
         + ", the arm on the oracle (the loop's camera sees the arm where the oracle puts it);"

@@ -17,6 +17,9 @@ perception:
   # filter's labels (models/cnn_localizer_paper_lab.md).
   cnn_weights: models/cnn_localizer_paper_lab.pt
 predictor:
+  # The paper's CNN predictor retrained in this lab by the paper's recipe, on the colour
+  # filter's tracks there (models/cnn_predictor_paper_lab.md).
+  cnn_weights: models/cnn_predictor_paper_lab.pt
   # The paper's ballistic fit read as a curve in space: Y second degree and X first
   # degree in the depth Z, evaluated at Z = -0.4 m.
   ballistic_curve: depth
