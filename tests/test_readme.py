@@ -27,7 +27,7 @@ def test_its_headline_tables_are_the_committed_studies_summaries():
     assert len(rows) >= 12 and rows[1].startswith("| oracle | 400/400")
     assert "| colour+ekf | 359/400 (90 %) | 86-92 % |" in default_lab.group("table")
     assert paper_lab.group("folder") == "examples/results/paper_lab"
-    assert "| colour+cnn | 119/200 (60 %) | 53-66 % | 75 % | 53-89 % |" in paper_lab.group("table")
+    assert "| colour+cnn | 322/400 (80 %) | 76-84 % | 75 % | 53-89 % |" in paper_lab.group("table")
 
 
 def test_the_headline_check_sees_a_changed_number():

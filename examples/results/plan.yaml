@@ -6,11 +6,34 @@
 # DIR/NAME and {work} a scratch folder beside it. Afterwards each study's summary is
 # compared with the committed one. Newest first; held-out seeds (100000 and up) only.
 studies:
-  - name: paper_lab
-    question: "The paper's lab (issue 33): the paper's three pipelines and colour + EKF on the same held-out throws, the CNN localiser retrained there"
+  - name: paper_lab_ballistic_needs
+    question: "What the paper's ballistic fit needs in the paper's lab: the camera's timing and drag off together, and the radar too"
     made_with: 0.13.0
     steps:
-      - run: [experiment, compare, --out, "{out}", --throws-per-distance, "100",
+      - run: [experiment, budget, --out, "{out}", --scenario, ../scenarios/paper_lab.yaml,
+              --throws-per-distance, "20", --pipelines, colour+ballistic,
+              --source, timing and drag, camera.rolling_shutter_readout_s=0,
+              camera.colour_depth_offset_s=0, drag_coefficient=0,
+              --source, timing and drag and radar, camera.rolling_shutter_readout_s=0,
+              camera.colour_depth_offset_s=0, drag_coefficient=0, perception.radar=false]
+  - name: paper_lab_budget
+    question: "The paper's lab's error budget, begun: each source turned off on its own for colour + ballistic and colour + EKF, on the same held-out throws"
+    made_with: 0.13.0
+    steps:
+      - run: [experiment, budget, --out, "{out}", --scenario, ../scenarios/paper_lab.yaml,
+              --throws-per-distance, "10", --pipelines, colour+ballistic, colour+ekf,
+              --source, camera timing, camera.rolling_shutter_readout_s=0,
+              camera.colour_depth_offset_s=0,
+              --source, depth blur, camera.depth_exposure_s=0,
+              --source, radar, perception.radar=false,
+              --source, calibration, calibration_error_scale=0,
+              --source, processing latency, latency_s=0,
+              --source, drag, drag_coefficient=0]
+  - name: paper_lab
+    question: "The paper's lab (issue 33): the paper's three pipelines and colour + EKF on the same held-out throws, both CNNs retrained there"
+    made_with: 0.13.0
+    steps:
+      - run: [experiment, compare, --out, "{out}", --throws-per-distance, "200",
               --entry, colour+ballistic, colour+ballistic, ../scenarios/paper_lab.yaml,
               --entry, colour+cnn, colour+cnn, ../scenarios/paper_lab.yaml,
               --entry, cnn+cnn, cnn+cnn, ../scenarios/paper_lab.yaml,
@@ -228,7 +251,7 @@ studies:
     steps:
       - run: [experiment, sweep, --out, "{out}", --param, throw.object,
               --values, tennis_ball, foam_ball, bottle, --pipelines, colour+cnn, cnn+cnn,
-              --throws-per-distance, "20", --playbacks, "0"]
+              --throws-per-distance, "15", --playbacks, "0"]
   - name: option_side_camera
     question: "A hardware option of the paper's (a second camera beside the cell) for colour + EKF"
     made_with: 0.4.0
