@@ -17,11 +17,12 @@ studies:
               --source, timing and drag and radar, camera.rolling_shutter_readout_s=0,
               camera.colour_depth_offset_s=0, drag_coefficient=0, perception.radar=false]
   - name: paper_lab_budget
-    question: "The paper's lab's error budget, begun: each source turned off on its own for colour + ballistic and colour + EKF, on the same held-out throws"
+    question: "The paper's lab's error budget, begun: each source turned off on its own for colour + ballistic, colour + CNN and colour + EKF, on the same held-out throws"
     made_with: 0.13.0
     steps:
       - run: [experiment, budget, --out, "{out}", --scenario, ../scenarios/paper_lab.yaml,
-              --throws-per-distance, "10", --pipelines, colour+ballistic, colour+ekf,
+              --throws-per-distance, "10", --pipelines, colour+ballistic, colour+cnn,
+              colour+ekf,
               --source, camera timing, camera.rolling_shutter_readout_s=0,
               camera.colour_depth_offset_s=0,
               --source, depth blur, camera.depth_exposure_s=0,
