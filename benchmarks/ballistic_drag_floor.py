@@ -20,15 +20,13 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+from ballistic_readings import intercept_error_m, print_table  # the sibling script
 
 from drake_catch.frames import INTERCEPTION_PLANE_Z_M
 from drake_catch.learning.shards import load_splits
 from drake_catch.learning.trajectory_data import KIND
-from drake_catch.networks.track_features import array_to_track
 from drake_catch.prediction.ballistic import BALLISTIC_CURVES
 from drake_catch.world.aerodynamics import propagate, solve_launch_velocity
-
-BASKET_RADIUS_M = 0.075
 
 
 def throws(folders: list[Path]):
@@ -52,11 +50,6 @@ def exact_points(times: np.ndarray, release: np.ndarray, velocity: np.ndarray,
         t_now = float(t)
         rows.append([t, *p, 1.0])
     return np.array(rows).reshape(-1, 5)
-
-
-def intercept_error_m(estimator, points: np.ndarray, xy: np.ndarray) -> float:
-    answer = estimator(array_to_track(points)) if len(points) >= 4 else None
-    return float(np.linalg.norm(np.array(answer[0]) - xy)) if answer is not None else np.nan
 
 
 def floor(folders: list[Path], drags: list[float], lead_s: float) -> dict[tuple, np.ndarray]:
@@ -83,18 +76,7 @@ def main() -> None:
                         default=[0.0, 0.015, 0.03, 0.045, 0.06])
     parser.add_argument("--lead-s", type=float, default=0.3)
     args = parser.parse_args()
-    table = floor(args.data, args.drag_per_m, args.lead_s)
-    print("| reading | k [1/m] | prefix | throws answered | median [cm] | p95 [cm] "
-          "| within 7.5 cm |")
-    print("|---|---|---|---|---|---|---|")
-    for (reading, k, prefix), e in sorted(table.items()):
-        ok = e[np.isfinite(e)]
-        if not len(ok):
-            continue
-        print(f"| {reading} | {k:g} | {prefix} | {len(ok)}/{len(e)} "
-              f"| {100 * np.median(ok):.1f} | {100 * np.percentile(ok, 95):.1f} "
-              f"| {np.mean(e < BASKET_RADIUS_M):.0%} |")
-
+    print_table(floor(args.data, args.drag_per_m, args.lead_s), "k [1/m]", "throws")
 
 if __name__ == "__main__":
     main()

@@ -89,17 +89,22 @@ def main() -> None:
     args = parser.parse_args()
     drag = nominal_drag_per_m(load_scenario(args.scenario))
     table = errors(args.data, args.lead_s, drag, args.blunder_m)
-    print("| reading | points | prefix | tracks answered | median [cm] | p95 [cm] "
+    print_table(table, "points", "tracks")
+
+
+def print_table(table: dict[tuple, np.ndarray], second: str, counted: str) -> None:
+    """Markdown rows keyed (reading, `second`, prefix): answered, median, p95, within 7.5 cm."""
+    print(f"| reading | {second} | prefix | {counted} answered | median [cm] | p95 [cm] "
           "| within 7.5 cm |")
     print("|---|---|---|---|---|---|---|")
-    for (reading, sensors, prefix), e in sorted(table.items()):
+    for (reading, key, prefix), e in sorted(table.items()):
         ok = e[np.isfinite(e)]
         if not len(ok):
             continue
-        print(f"| {reading} | {sensors} | {prefix} | {len(ok)}/{len(e)} "
+        shown = f"{key:g}" if isinstance(key, float) else key
+        print(f"| {reading} | {shown} | {prefix} | {len(ok)}/{len(e)} "
               f"| {100 * np.median(ok):.1f} | {100 * np.percentile(ok, 95):.1f} "
               f"| {np.mean(e < 0.075):.0%} |")
-
 
 if __name__ == "__main__":
     main()

@@ -239,6 +239,8 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "first contact is chaotic and not compared). "
                   "Reproduced / re-simulated: " + "; ".join(
                       f"{label} {ok}/{n}" for label, (ok, n) in verification.items()) + "."]
+    summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
+                               for k, v in verification.items()}
     labels = [e["label"] for e in entries]
     budget = manifest["settings"].get("budget")
     if budget:  # each source against its baseline, not every entry against every other
@@ -247,8 +249,6 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
         figures["budget.png"] = budget_figure(rows)
         lines += budget_lines(rows)
         lines += _budget_scenario_lines(entries[0])
-        summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
-                                   for k, v in verification.items()}
         return summary, lines, figures
     pairs = paired_comparisons(records, labels)
     lines += ["", "### Throw by throw (sign tests)", "",
@@ -269,8 +269,6 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
                   "```yaml", e["scenario_yaml"].rstrip(), "```", "", "</details>", ""]
     summary["sign_tests"] = [{"first": a, "second": b, **p} for (a, b), p in pairs.items()
                              if labels.index(a) < labels.index(b)]
-    summary["verification"] = {k: {"reproduced": v[0], "checked": v[1]}
-                               for k, v in verification.items()}
     return summary, lines, figures
 
 
