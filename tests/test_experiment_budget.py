@@ -7,7 +7,7 @@ import pytest
 
 from drake_catch.arguments import UsageError
 from drake_catch.experiments.budget import Source, budget_entries, parse_source, source_off
-from drake_catch.experiments.budget_report import budget_rows, entry_label
+from drake_catch.experiments.budget_report import budget_lines, budget_rows, entry_label
 from drake_catch.experiments.statistics import paired_difference_interval, wilson_interval
 from drake_catch.scenario import Scenario, scenario_from_text
 from tests.cli_runner import assert_one_line_error, run_cli, run_main
@@ -94,6 +94,20 @@ def test_each_pipeline_gets_its_baseline_and_one_entry_per_source():
     assert scenario_from_text(entries[0].scenario_yaml) == scenario
 
 
+def test_a_variant_is_labelled_as_itself_not_as_a_source_off():
+    scenario = Scenario()
+    variant = parse_source(["top row", "camera.colour_depth_offset_s=0.0"], scenario,
+                           variant=True)
+    assert variant.variant and variant.flag == "--variant"
+    entries = budget_entries(scenario, "lab.yaml", ["colour+ekf"],
+                             [Source("radar", (("perception.radar", False),)), variant])
+    assert [e.label for e in entries] == ["colour+ekf", "colour+ekf, radar off",
+                                          "colour+ekf, top row"]
+    with pytest.raises(UsageError, match="--variant top row: name at least one KEY=VALUE "
+                                         "that sets the variant"):
+        parse_source(["top row"], scenario, variant=True)
+
+
 def _record(entry, seed, caught, distance=5.12):
     return {"entry": entry, "seed": seed, "distance_m": distance, "caught": caught}
 
@@ -116,8 +130,32 @@ def test_a_sources_cost_is_counted_throw_by_throw_against_its_own_baseline():
     assert row["settings"] == {"perception.radar": False}
 
 
+def test_sources_and_variants_get_their_own_tables_and_a_variant_is_its_change():
+    budget = {"pipelines": ["colour+ekf"],
+              "sources": [{"label": "radar", "settings": [["perception.radar", False]]}],
+              "variants": [{"label": "top row",
+                            "settings": [["camera.colour_depth_offset_s", 0.0]]}]}
+    baseline = [True, True, False, False]
+    records = [_record("colour+ekf", s, c) for s, c in enumerate(baseline)]
+    records += [_record("colour+ekf, radar off", s, True) for s in range(4)]
+    records += [_record("colour+ekf, top row", s, False) for s in range(4)]
+    source, variant = budget_rows(budget, records)
+    assert not source["variant"] and source["cost"] == pytest.approx(0.5)
+    assert variant["variant"] and variant["cost"] == pytest.approx(-0.5)
+    assert (variant["only_without"], variant["only_with"]) == (0, 2)
+    lines = budget_lines([source, variant])
+    budget_at, variants_at = lines.index("### The error budget"), lines.index("### Variants")
+    assert budget_at < variants_at
+    assert any(line.startswith("| colour+ekf | radar |") for line in lines[:variants_at])
+    assert any(line.startswith("| colour+ekf | top row |") for line in lines[variants_at:])
+    assert "### The error budget" not in budget_lines([variant])
+
+
 @pytest.mark.parametrize("extra, fragment", [
+    ([], "name at least one --source LABEL KEY=VALUE or --variant LABEL KEY=VALUE"),
     (["--source", "radar"], "--source radar: name at least one KEY=VALUE"),
+    (["--source", "radar", "perception.radar=false", "--variant", "radar",
+      "perception.radar=false"], "--variant radar: the label is given twice"),
     (["--source", "radar", "perception.radar=false", "--source", "radar",
       "camera.depth_noise=false"], "--source radar: the label is given twice"),
     (["--source", "radar", "perception.radar=false", "--pipelines", "oracle", "oracle"],
@@ -125,7 +163,7 @@ def test_a_sources_cost_is_counted_throw_by_throw_against_its_own_baseline():
     (["--source", "radar", "perception.radar=false", "--scenario", "missing.yaml"],
      "missing.yaml: no such scenario file"),
     (["--source", "flight", "throw.distances_m=[4.0]"],
-     "--source flight: its keys change the scenario's throw; a source may change how"),
+     "--source flight: its keys change the scenario's throw; a source or variant may"),
 ])
 def test_bad_input_gets_one_line_and_exit_2(tmp_path, extra, fragment):
     result = run_main("experiment", "budget", "--out", str(tmp_path / "out"),

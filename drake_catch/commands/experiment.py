@@ -108,11 +108,17 @@ def add_commands(commands) -> None:
     _add_common(budget, 20, default_pipelines=("colour+ballistic", "colour+cnn", "cnn+cnn",
                                                "colour+ekf"), one_scenario=False)
     budget.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    budget.add_argument("--source", nargs="+", action="append", required=True,
+    budget.add_argument("--source", nargs="+", action="append", default=[],
                         metavar="LABEL KEY=VALUE", help=(
                             "an error source: its label and the scenario keys (dotted, or "
                             f"one of {', '.join(NAMED_PARAMETERS)}) that turn it off, e.g. "
                             "--source radar perception.radar=false; repeat for each source"))
+    budget.add_argument("--variant", nargs="+", action="append", default=[],
+                        metavar="LABEL KEY=VALUE", help=(
+                            "a source set another way rather than off (an unsourced "
+                            "choice's other end): its label and the keys that set it, e.g. "
+                            "--variant 'in step at the top row' "
+                            "camera.colour_depth_offset_s=0; repeat for each variant"))
     budget.add_argument("--reuse", type=Path, nargs="+", default=[], metavar="FOLDER", help=(
         "earlier runs whose records of the same throws, pipeline and scenario are taken "
         "instead of simulating them again (a baseline from a comparison)"))
@@ -163,7 +169,8 @@ def _compare_request(args) -> CompareRequest:
 def _budget_request(args) -> BudgetRequest:
     return BudgetRequest(out=args.out, scenario=args.scenario,
                          pipelines=tuple(args.pipelines),
-                         sources=tuple(tuple(s) for s in args.source), throws=args.throws,
+                         sources=tuple(tuple(s) for s in args.source),
+                         variants=tuple(tuple(v) for v in args.variant), throws=args.throws,
                          first_seed=args.first_seed, workers=args.workers, ray=args.ray,
                          reuse=tuple(args.reuse), verify=args.verify,
                          progress=not args.quiet)

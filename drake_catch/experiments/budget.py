@@ -6,7 +6,8 @@ comparison on the same seeds. The report gives, per pipeline and source, the cat
 and without the source, the change in catch rate with Newcombe's paired interval, and the
 sign test on the throws only one of the two caught. A source may change the flight
 (`aerodynamics`): the throws stay the same (release point, aim, flight time, spin), only
-the launch velocity that meets them differs.
+the launch velocity that meets them differs. A variant is a source set another way rather
+than turned off (an unsourced choice's other ends, say); its change is reported the same way.
 """
 
 from __future__ import annotations
@@ -27,10 +28,15 @@ SAME_SECTIONS = ("seed", "throw")
 
 @dataclass(frozen=True)
 class Source:
-    """An error source and the scenario keys that turn it off."""
+    """An error source and the scenario keys that turn it off (or, a variant, set it so)."""
 
     label: str
     settings: tuple[tuple[str, object], ...]
+    variant: bool = False
+
+    @property
+    def flag(self) -> str:
+        return "--variant" if self.variant else "--source"
 
     def describe(self) -> str:
         return ", ".join(f"{key}={value!r}" for key, value in self.settings)
@@ -51,53 +57,57 @@ class BudgetRequest:
     reuse: tuple[Path, ...] = ()
     verify: int = 3
     progress: bool = True
+    variants: tuple[tuple[str, ...], ...] = ()  # (LABEL, KEY=VALUE, ...) as given
 
 
-def parse_source(values: list[str] | tuple[str, ...], scenario: Scenario) -> Source:
-    """A source from --source LABEL KEY=VALUE...; UsageError naming what is wrong."""
+def parse_source(values: list[str] | tuple[str, ...], scenario: Scenario,
+                 variant: bool = False) -> Source:
+    """A source (or variant) from its LABEL KEY=VALUE...; UsageError naming what is wrong."""
+    flag = "--variant" if variant else "--source"
     label, *assignments = values
-    where = f"--source {label}"
+    where = f"{flag} {label}"
     if not label.strip() or any(c in label for c in "|,="):
-        raise UsageError(f"--source {label!r}: a label must be non-empty, without '|', ',' "
+        raise UsageError(f"{flag} {label!r}: a label must be non-empty, without '|', ',' "
                          "or '='")
     if not assignments:
-        raise UsageError(f"{where}: name at least one KEY=VALUE that turns the source off")
+        what = "sets the variant" if variant else "turns the source off"
+        raise UsageError(f"{where}: name at least one KEY=VALUE that {what}")
     settings = []
     for assignment in assignments:
         key, equals, text = assignment.partition("=")
         if not equals or not key or not text:
             raise UsageError(f"{where}: {assignment!r} is not KEY=VALUE")
         settings.append((key, parse_value(text)))
-    source = Source(label, tuple(settings))
+    source = Source(label, tuple(settings), variant)
     off = source_off(scenario, source)  # every key and value checked now
     for section in SAME_SECTIONS:
         if getattr(off, section) != getattr(scenario, section):
             raise UsageError(f"{where}: its keys change the scenario's {section}; a source "
-                             "may change how the throws fly, not where and when they are "
-                             "thrown")
+                             "or variant may change how the throws fly, not where and when "
+                             "they are thrown")
     return source
 
 
 def source_off(scenario: Scenario, source: Source) -> Scenario:
-    """A copy of the scenario with the source turned off; UsageError for a bad key."""
+    """The scenario with the source turned off (or variant set); UsageError for a bad key."""
     for key, value in source.settings:
         try:
             scenario = set_parameter(scenario, key, value)
         except ScenarioError as error:
-            raise UsageError(f"--source {source.label}: {error}") from None
+            raise UsageError(f"{source.flag} {source.label}: {error}") from None
     return scenario
 
 
 def budget_entries(scenario: Scenario, scenario_name: str, pipelines: list[str],
                    sources: list[Source]) -> list[Entry]:
-    """Per pipeline: its baseline, then one entry per source turned off."""
+    """Per pipeline: its baseline, then one entry per source turned off (or variant)."""
     entries = []
     for pipeline in pipelines:
         entries.append(Entry(entry_label(pipeline, None), pipeline, scenario_name,
                              dump_scenario(scenario)))
         for source in sources:
-            entries.append(Entry(entry_label(pipeline, source.label), pipeline,
-                                 f"{scenario_name} with {source.describe()}",
+            label = entry_label(pipeline, source.label, source.variant)
+            entries.append(Entry(label, pipeline, f"{scenario_name} with {source.describe()}",
                                  dump_scenario(source_off(scenario, source))))
     return entries
 
@@ -111,18 +121,26 @@ def run_budget(request: BudgetRequest) -> tuple[dict, list[dict]]:
         raise UsageError(str(error)) from None
     if len(set(pipelines)) != len(pipelines):
         raise UsageError("--pipelines: a pipeline is given twice")
-    sources = [parse_source(values, scenario) for values in request.sources]
+    if not request.sources and not request.variants:
+        raise UsageError("name at least one --source LABEL KEY=VALUE or --variant LABEL "
+                         "KEY=VALUE")
+    sources = ([parse_source(values, scenario) for values in request.sources]
+               + [parse_source(values, scenario, variant=True) for values in request.variants])
     labels = [s.label for s in sources]
     if len(set(labels)) != len(labels):
-        twice = next(label for label in labels if labels.count(label) > 1)
-        raise UsageError(f"--source {twice}: the label is given twice")
+        twice = next(s for i, s in enumerate(sources) if s.label in labels[:i])
+        raise UsageError(f"{twice.flag} {twice.label}: the label is given twice")
     name = "default" if request.scenario is None else str(request.scenario)
     entries = budget_entries(scenario, name, pipelines, sources)
     compare = CompareRequest(out=request.out, entry=(), throws=request.throws,
                              first_seed=request.first_seed, workers=request.workers,
                              ray=request.ray, reuse=request.reuse, verify=request.verify,
                              progress=request.progress)
-    budget = {"pipelines": pipelines,
-              "sources": [{"label": s.label, "settings": [[k, v] for k, v in s.settings]}
-                          for s in sources]}
+    def listed(variant: bool) -> list[dict]:
+        return [{"label": s.label, "settings": [[k, v] for k, v in s.settings]}
+                for s in sources if s.variant == variant]
+
+    budget = {"pipelines": pipelines, "sources": listed(False)}
+    if request.variants:  # stored only when given: earlier budgets' manifests stay the same
+        budget["variants"] = listed(True)
     return run_entries(compare, entries, SAME_SECTIONS, budget=budget)

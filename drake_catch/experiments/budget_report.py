@@ -2,7 +2,8 @@
 
 A source's cost is the catch rate with the source turned off minus the rate with it, on
 the same throws, with Newcombe's paired 95 % interval; the sign test is on the throws
-only one of the two caught. A positive cost means the source loses catches.
+only one of the two caught. A positive cost means the source loses catches. A variant (the
+source set another way) is reported as its change: the rate with it minus the rate as given.
 """
 
 from __future__ import annotations
@@ -12,9 +13,11 @@ import json
 from drake_catch.experiments.statistics import paired_difference_interval, sign_test
 
 
-def entry_label(pipeline: str, source: str | None) -> str:
-    """The compared entry of a pipeline: its baseline, or with one source turned off."""
-    return pipeline if source is None else f"{pipeline}, {source} off"
+def entry_label(pipeline: str, source: str | None, variant: bool = False) -> str:
+    """A pipeline's compared entry: its baseline, one source turned off, or one variant."""
+    if source is None:
+        return pipeline
+    return f"{pipeline}, {source}" if variant else f"{pipeline}, {source} off"
 
 
 def _caught_by_throw(records: list[dict], label: str) -> dict[tuple, bool]:
@@ -23,13 +26,18 @@ def _caught_by_throw(records: list[dict], label: str) -> dict[tuple, bool]:
 
 
 def budget_rows(budget: dict, records: list[dict]) -> list[dict]:
-    """Per pipeline and source: both entries' catches on their common throws, the cost."""
+    """Per pipeline and source (then variant): the catches on their common throws, the cost.
+
+    A variant's row (`variant` true) gives its change from the baseline as its cost.
+    """
     rows = []
+    listed = ([(s, False) for s in budget["sources"]]
+              + [(s, True) for s in budget.get("variants", [])])
     for pipeline in budget["pipelines"]:
         baseline = _caught_by_throw(records, entry_label(pipeline, None))
-        for source in budget["sources"]:
+        for source, variant in listed:
             label = source["label"]
-            off = _caught_by_throw(records, entry_label(pipeline, label))
+            off = _caught_by_throw(records, entry_label(pipeline, label, variant))
             common = sorted(baseline.keys() & off.keys())
             both = sum(baseline[k] and off[k] for k in common)
             only_off = sum(off[k] and not baseline[k] for k in common)
@@ -38,7 +46,7 @@ def budget_rows(budget: dict, records: list[dict]) -> list[dict]:
             n = len(common)
             low, high = paired_difference_interval(both, only_off, only_with, neither)
             rows.append({
-                "pipeline": pipeline, "source": label,
+                "pipeline": pipeline, "source": label, "variant": variant,
                 "settings": {k: v for k, v in source["settings"]}, "throws": n,
                 "caught_with": both + only_with, "caught_without": both + only_off,
                 "only_without": only_off, "only_with": only_with,
@@ -53,19 +61,44 @@ def _points(value: float) -> str:
 
 
 def budget_lines(rows: list[dict]) -> list[str]:
-    """The budget's section of the report, one table for every pipeline and source."""
-    lines = ["", "### The error budget", "",
-             "Each source turned off on its own, on the same throws as the pipeline's "
-             "baseline (every source on). Cost: the catch rate without the source minus the "
-             "rate with it, in percentage points, with Newcombe's paired 95 % interval "
-             "(method 10, Statistics in Medicine 17, 1998); + means the source loses "
-             "catches. The sign test is the exact two-sided test on the throws only one "
-             "of the two caught. A source that changes the flight (drag) keeps each throw's "
-             "release point, aim, flight time and spin; only the launch velocity that meets "
-             "them differs.", "",
-             "| pipeline | source off | keys set | throws | caught with it | caught "
-             "without it | cost [points] (95 %) | only without / only with | sign test p |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    """The budget's report section: a table of the sources' costs, one of the variants'."""
+    sources = [r for r in rows if not r.get("variant")]
+    variants = [r for r in rows if r.get("variant")]
+    lines = []
+    if sources:
+        lines += _table_lines(sources, [
+            "", "### The error budget", "",
+            "Each source turned off on its own, on the same throws as the pipeline's "
+            "baseline (every source on). Cost: the catch rate without the source minus the "
+            "rate with it, in percentage points, with Newcombe's paired 95 % interval "
+            "(method 10, Statistics in Medicine 17, 1998); + means the source loses "
+            "catches. The sign test is the exact two-sided test on the throws only one "
+            "of the two caught. A source that changes the flight (drag) keeps each throw's "
+            "release point, aim, flight time and spin; only the launch velocity that meets "
+            "them differs.", "",
+            "| pipeline | source off | keys set | throws | caught with it | caught "
+            "without it | cost [points] (95 %) | only without / only with | sign test p |",
+             "|---|---|---|---|---|---|---|---|---|"])
+        lines += ["", "![each source's cost per pipeline](budget.png)"]
+    if variants:
+        lines += _table_lines(variants, [
+            "", "### Variants", "",
+            "Each variant (a source set another way) on its own, on the same throws as the "
+            "pipeline's baseline (the scenario as given). Change: the catch rate with the "
+            "variant minus the rate as given, in percentage points, with Newcombe's paired "
+            "95 % interval (method 10); the sign test is on the throws only one of the two "
+            "caught.", "",
+            "| pipeline | variant | keys set | throws | caught as given | caught with the "
+            "variant | change [points] (95 %) | only with the variant / only as given | "
+            "sign test p |",
+            "|---|---|---|---|---|---|---|---|---|"])
+        lines += ["", "![each variant's change per pipeline](variants.png)"]
+    return lines
+
+
+def _table_lines(rows: list[dict], lines: list[str]) -> list[str]:
+    """The table's heading lines given, then a row per pipeline and source."""
+    lines = list(lines)
     for row in rows:
         keys = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in row["settings"].items())
         if not row["throws"]:
@@ -77,5 +110,4 @@ def budget_lines(rows: list[dict]) -> list[str]:
             f"{row['caught_with']} | {row['caught_without']} | {_points(row['cost'])} "
             f"({_points(low)} to {_points(high)}) | {row['only_without']} / "
             f"{row['only_with']} | {row['p_value']:.2g} |")
-    lines += ["", "![each source's cost per pipeline](budget.png)"]
     return lines

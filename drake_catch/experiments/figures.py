@@ -154,8 +154,8 @@ def caption(throws: list[int], paper: bool) -> str:
     return f"*{text}*"
 
 
-def budget_figure(rows: list[dict]) -> bytes:
-    """Horizontal bars: each source's cost per pipeline, with the paired intervals."""
+def budget_figure(rows: list[dict], variants: bool = False) -> bytes:
+    """Horizontal bars: each source's cost (variant's change) per pipeline, with intervals."""
     plt = _pyplot()
     pipelines = list(dict.fromkeys(r["pipeline"] for r in rows))
     sources = list(dict.fromkeys(r["source"] for r in rows))
@@ -171,11 +171,13 @@ def budget_figure(rows: list[dict]) -> bytes:
                 [100 * (r["cost_95"][1] - r["cost"]) for r in found]]
         axes.barh(ys, costs, height=height, xerr=arms, capsize=2, label=pipeline)
     axes.axvline(0.0, color="black", linewidth=0.8)
-    axes.set_yticks(range(len(sources)), [f"{s} off" for s in sources])
+    axes.set_yticks(range(len(sources)), sources if variants else [f"{s} off" for s in sources])
     axes.invert_yaxis()
     throws = sorted({r["throws"] for r in rows if r["throws"]})
-    axes.set_xlabel("catch rate without the source minus with it [points]")
-    axes.set_title(f"Error budget: n = {', '.join(map(str, throws))} paired throws per bar; "
+    axes.set_xlabel("catch rate with the variant minus as given [points]" if variants else
+                    "catch rate without the source minus with it [points]")
+    title = "Variants" if variants else "Error budget"
+    axes.set_title(f"{title}: n = {', '.join(map(str, throws))} paired throws per bar; "
                    "95 % Newcombe intervals", fontsize=9)
     axes.legend(fontsize=8, loc="best")
     axes.grid(axis="x", alpha=0.3)

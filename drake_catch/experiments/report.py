@@ -246,7 +246,9 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
     if budget:  # each source against its baseline, not every entry against every other
         rows = budget_rows(budget, records)
         summary["budget"] = rows
-        figures["budget.png"] = budget_figure(rows)
+        for variants, name in ((False, "budget.png"), (True, "variants.png")):
+            if mine := [r for r in rows if r["variant"] == variants]:
+                figures[name] = budget_figure(mine, variants)
         lines += budget_lines(rows)
         lines += _budget_scenario_lines(entries[0])
         return summary, lines, figures
@@ -276,7 +278,7 @@ def _budget_scenario_lines(baseline: dict) -> list[str]:
     """A budget's scenario once: every entry is it with one source's keys set."""
     return ["", "### The scenario", "",
             f"Every entry runs {baseline['scenario_file']}, the entries with a source off "
-            "with the keys above set on it.", "",
+            "(or a variant) with the keys above set on it.", "",
             f"<details><summary>{baseline['scenario_file']}</summary>", "", "```yaml",
             baseline["scenario_yaml"].rstrip(), "```", "", "</details>", ""]
 
@@ -433,7 +435,8 @@ def print_summary(kind: str, summary: dict) -> None:
         for row in summary.get("budget", []):
             if row["throws"]:
                 low, high = row["cost_95"]
-                print(f"{row['pipeline']}: {row['source']} costs {100 * row['cost']:+.1f} "
+                verb = "changes it" if row.get("variant") else "costs"
+                print(f"{row['pipeline']}: {row['source']} {verb} {100 * row['cost']:+.1f} "
                       f"points (95 % {100 * low:+.1f} to {100 * high:+.1f}) on "
                       f"{row['throws']} throws")
     elif kind == "tof":
