@@ -543,6 +543,10 @@ def test_the_intercepts_sigma_is_the_spread_of_sampled_states_flown_to_the_plane
     sampled = float(np.max(np.std(np.array(crossings), axis=0)))
     # Measured: 8.16 cm stated, 8.25 cm sampled (2000 states: 1.6 % sampling error).
     assert ekf.intercept_std_m(result) == pytest.approx(sampled, rel=0.06)
+    # The full crossing covariance, off-diagonal too, against the sampled one.
+    sampled_covariance = np.cov(np.array(crossings).T)
+    np.testing.assert_allclose(ekf.intercept_covariance(result), sampled_covariance,
+                               atol=0.12 * np.max(sampled_covariance))
     # The prediction carries that sigma and the crossing's velocity.
     prediction = ekf.prediction(result)
     assert prediction.std_m == ekf.intercept_std_m(result)

@@ -437,6 +437,14 @@ class DragEkf:
     def intercept_std_m(self, result: FilterResult, base=None) -> float:
         """1-sigma of the predicted (X, Y) on the plane, worst axis.
 
+        `base` is the crossing of result.x, when the caller has it already.
+        """
+        covariance = self.intercept_covariance(result, base)
+        return float(np.sqrt(np.max(np.diag(covariance))))
+
+    def intercept_covariance(self, result: FilterResult, base=None) -> np.ndarray:
+        """Covariance of the predicted (X, Y) on the plane [m^2]; infinite if it never crosses.
+
         J P J^T, with J the Jacobian of the crossing point by finite differences;
         `base` is the crossing of result.x, when the caller has it already.
         """
@@ -448,9 +456,9 @@ class DragEkf:
             x[i] += step
             moved = self._crossing(x)
             if moved is None or base is None:
-                return np.inf
+                return np.full((2, 2), np.inf)
             J[:, i] = (moved.position_m[:2] - base.position_m[:2]) / step
-        return float(np.sqrt(np.max(np.diag(J @ result.P @ J.T))))
+        return J @ result.P @ J.T
 
 
 def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float,
