@@ -53,8 +53,8 @@ from drake_catch.agent import (
     add_agent_observation,
 )
 from drake_catch.contracts import Track
-from drake_catch.control.cell_control import add_arm_control, plan_arm
-from drake_catch.control.velocity_controller import VelocityController, travel_time_model
+from drake_catch.control.cell_control import add_arm_control, arm_travel_time_model, plan_arm
+from drake_catch.control.velocity_controller import VelocityController
 from drake_catch.frames import X_WP, paper_to_world_vector
 from drake_catch.judge import CatchJudge, add_judge
 from drake_catch.perception.cell_perception import add_perception
@@ -199,7 +199,7 @@ def build_cell(scenario: Scenario, meshcat: Meshcat | None = None,
     sensor_outputs = sensors.outputs()
     track = add_perception(builder, sensor_outputs, scenario, frames_dir)
     predictor = add_predictor(builder, world, track, scenario,
-                              travel_time_model(scenario.controller))
+                              arm_travel_time_model(scenario, arm))
     goal_port, controller_type = _goal_and_controller(builder, predictor, agent)
     controller = add_arm_control(builder, world, arm, goal_port, scenario, controller_type)
     if controller_type is AgentVelocityController:

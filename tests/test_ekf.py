@@ -344,7 +344,7 @@ def test_time_to_reach_matches_the_closed_form_without_an_acceleration_limit():
     ("latency.measured_max_s", math.inf), ("ekf.radar_covariance_scale", -1.0),
     ("ekf.publish_intercept_std_m", 0.0), ("ekf.publish_policy", "sometimes"),
     ("ekf.restart_window", 2), ("ekf.camera_surface_offset_m", math.nan),
-    ("ekf.camera_centre_spread_m", -0.01),
+    ("ekf.camera_centre_spread_m", -0.01), ("ekf.deadline_reach", "fast"),
 ])
 def test_bad_predictor_settings_are_scenario_errors(key, value):
     scenario = Scenario()

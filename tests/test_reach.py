@@ -15,9 +15,10 @@ from drake_catch.control.home_pose import (
     make_robot_plant,
     solve_home_posture,
 )
-from drake_catch.control.reach import plane_reach
+from drake_catch.control.reach import TABLE_DIRECTIONS, plane_reach, reach_along, reach_table
+from drake_catch.control.velocity_controller import travel_time_model
 from drake_catch.frames import paper_to_world_vector, plane_point_to_world
-from drake_catch.scenario import DiffIkConfig
+from drake_catch.scenario import ControllerConfig, DiffIkConfig
 from drake_catch.world.models import BASKET_CENTER_FRAME
 
 PLANT, _ = make_robot_plant()
@@ -74,3 +75,34 @@ def test_drakes_differential_ik_accelerates_the_basket_up_to_the_reach(q_name, d
     achieved_m_s2 = float(np.linalg.norm((J @ v)[3:])) / 0.001
     assert achieved_m_s2 <= reach.acceleration_m_s2 * 1.01
     assert achieved_m_s2 >= 0.9 * reach.acceleration_m_s2
+
+
+def test_the_reach_table_holds_each_direction_and_its_slowest_is_the_plane_reach():
+    table = reach_table(PLANT, CENTRED, VELOCITY_LIMITS, free_spin=True)
+    assert len(table) == TABLE_DIRECTIONS
+    slowest = plane_reach(PLANT, CENTRED, VELOCITY_LIMITS, free_spin=True)
+    # plane_reach tries every 45 degrees, the table every 22.5: never slower than it.
+    assert min(r.speed_m_s for r in table) <= slowest.speed_m_s + 1e-9
+    assert table[0] == plane_reach(PLANT, CENTRED, VELOCITY_LIMITS, True,
+                                   (np.array([1.0, 0.0, 0.0]),))
+    # A direction and its opposite share an entry; the nearest one is chosen.
+    assert reach_along(table, np.array([-1.0, 0.0])) is table[0]
+    assert reach_along(table, np.array([0.0, -0.3])) is table[TABLE_DIRECTIONS // 2]
+    tilted = np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
+    assert reach_along(table, tilted) is table[1]  # 22.5 is nearer 30 than 45 is
+
+
+def test_a_travel_time_capped_at_the_joints_reach_is_the_closed_form_of_the_slower_arm():
+    # Far from the goal the proportional law saturates: a trapezoid at the capped speed
+    # and acceleration, t = d / v + v / a (the approach adds the tail within tolerance).
+    config = ControllerConfig()
+    table = reach_table(PLANT, CENTRED, VELOCITY_LIMITS, free_spin=False)
+    assert table[0].speed_m_s < config.max_speed_m_s  # the joints, not Franka's 1.7 m/s
+    home, goal = np.array([0.0, 0.3]), np.array([0.6, 0.3])
+    capped = travel_time_model(config, table)(home, goal, 0.0375)
+    free = travel_time_model(config)(home, goal, 0.0375)
+    speed = min(config.max_speed_m_s, table[0].speed_m_s)
+    acceleration = min(config.max_acceleration_m_s2, table[0].acceleration_m_s2)
+    trapezoid = 0.6 / speed + speed / acceleration
+    assert free < capped
+    assert trapezoid - 0.1 < capped < trapezoid + 0.1

@@ -19,7 +19,8 @@ from pydrake.systems.primitives import Saturation
 
 from drake_catch.control.diff_ik import DifferentialIkCommander
 from drake_catch.control.home_pose import basket_pose_at, make_robot_plant, solve_home_posture
-from drake_catch.control.velocity_controller import VelocityController
+from drake_catch.control.reach import reach_table
+from drake_catch.control.velocity_controller import VelocityController, travel_time_model
 from drake_catch.scenario import Scenario
 from drake_catch.world.cell_world import CellWorld
 from drake_catch.world.models import BASKET_CENTER_FRAME
@@ -46,6 +47,19 @@ def plan_arm(scenario: Scenario) -> ArmModel:
     robot_plant, _ = make_robot_plant(robot.basket_mount.pad)
     return ArmModel(plant=robot_plant, q_home=q_home, home_xy_m=home_xy,
                     R_WC_home=basket_pose_at(robot_plant, q_home).rotation())
+
+
+def arm_travel_time_model(scenario: Scenario, arm: ArmModel):
+    """The travel time the deadline assumes: the controller's law, capped by `deadline_reach`.
+
+    "joints" caps each move's speed and acceleration at the joints' reach from home.
+    """
+    if scenario.predictor.ekf.deadline_reach == "cartesian":
+        return travel_time_model(scenario.controller)
+    velocity_limits = (scenario.diff_ik.velocity_limit_fraction
+                       * arm.plant.GetVelocityUpperLimits())
+    return travel_time_model(scenario.controller, reach_table(
+        arm.plant, arm.q_home, velocity_limits, scenario.diff_ik.free_basket_spin))
 
 
 def add_arm_control(builder: DiagramBuilder, world: CellWorld, arm: ArmModel,

@@ -80,3 +80,22 @@ def plane_reach(plant: MultibodyPlant, q: np.ndarray, velocity_limits: np.ndarra
         acceleration = min(acceleration, _largest_scale(J_v, J_w, d_W,
                                                         PANDA_ACCELERATION_LIMITS_RAD_S2))
     return PlaneReach(speed, acceleration)
+
+
+# The in-plane directions of a reach table: every 22.5 degrees over a half turn.
+TABLE_DIRECTIONS = 8
+
+
+def reach_table(plant: MultibodyPlant, q: np.ndarray, velocity_limits: np.ndarray,
+                free_spin: bool) -> tuple[PlaneReach, ...]:
+    """The basket's reach from q along each table direction (i * 180 / n degrees from X)."""
+    angles = np.linspace(0.0, math.pi, TABLE_DIRECTIONS, endpoint=False)
+    return tuple(plane_reach(plant, q, velocity_limits, free_spin,
+                             (np.array([math.cos(a), math.sin(a), 0.0]),)) for a in angles)
+
+
+def reach_along(table: tuple[PlaneReach, ...], direction_xy: np.ndarray) -> PlaneReach:
+    """The table's entry nearest an in-plane direction (or its opposite: the same limits)."""
+    angle = math.atan2(float(direction_xy[1]), float(direction_xy[0])) % math.pi
+    return table[round(angle / (math.pi / len(table))) % len(table)]
+

@@ -17,6 +17,7 @@ the profile's speed fed forward.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -24,6 +25,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_catch.contracts import InterceptEstimate, intercept_model_value
+from drake_catch.control.reach import PlaneReach, reach_along
 from drake_catch.frames import (
     INTERCEPTION_PLANE_Z_M,
     paper_to_world_vector,
@@ -192,8 +194,18 @@ def time_to_reach_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, config: Contr
     return t
 
 
-def travel_time_model(config: ControllerConfig):
-    """time_to_reach_s for this controller: (start_xy_m, goal_xy_m, tolerance_m) -> s."""
+def travel_time_model(config: ControllerConfig, reach: tuple[PlaneReach, ...] | None = None):
+    """time_to_reach_s for this controller: (start_xy_m, goal_xy_m, tolerance_m) -> s.
+
+    With a `reach` table (control.reach.reach_table from home), the speed and acceleration
+    along each move's direction are capped at what the joints allow there.
+    """
     def travel_time_s(start_xy_m: np.ndarray, goal_xy_m: np.ndarray, tolerance_m: float):
-        return time_to_reach_s(start_xy_m, goal_xy_m, config, tolerance_m)
+        limited = config
+        if reach is not None:
+            along = reach_along(reach, np.subtract(goal_xy_m, start_xy_m))
+            limited = replace(config, max_speed_m_s=min(config.max_speed_m_s, along.speed_m_s),
+                              max_acceleration_m_s2=min(config.max_acceleration_m_s2,
+                                                        along.acceleration_m_s2))
+        return time_to_reach_s(start_xy_m, goal_xy_m, limited, tolerance_m)
     return travel_time_s

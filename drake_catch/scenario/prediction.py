@@ -13,6 +13,7 @@ from drake_catch.scenario.errors import (
 
 LATENCY_PRESETS = ("paper", "measured", "fixed")
 PUBLISH_POLICIES = ("deadline", "sigma")
+DEADLINE_REACHES = ("cartesian", "joints")
 # The two readings of the paper's ballistic fit (prediction/ballistic.py).
 BALLISTIC_CURVES = ("time", "depth")
 
@@ -89,12 +90,17 @@ class EkfConfig:
     # and moving beats staying home (prediction/publish_policy.py); sigma: only below
     # publish_intercept_std_m.
     publish_policy: str = "deadline"
-    # Slack kept for the arm under the deadline rule [s], and how close to the point
-    # counts as arrived [m] (half the basket's 7.5 cm opening).
+    # Slack kept for the arm under the deadline rule [s].
     deadline_margin_s: float = 0.1
     # Never send the arm after an estimate less certain than this (1 sigma) [m].
     deadline_max_std_m: float = 0.2
+    # How close to the point counts as arrived [m] (half the basket's 7.5 cm opening).
     arrival_tolerance_m: float = 0.0375
+    # The arm the deadline rule times: "cartesian", Franka's Cartesian limits (1.7 m/s,
+    # 13 m/s^2), or "joints", those capped along each move's direction at what the
+    # joints' speed and acceleration limits allow from home (control/reach.py: 0.77 m/s,
+    # 5.3 m/s^2 along X in the centred posture).
+    deadline_reach: str = "cartesian"
     # A run of this many rejected detections restarts the filter from them; a flight
     # that stops coming in restarts it from the last restart_window detections.
     restart_after_rejections: int = 5
@@ -132,6 +138,7 @@ class EkfConfig:
                 "a positive drag constant k = rho Cd A / (2 m) [1/m], or null for the "
                 "object's", self.drag_per_m)
         require_choice(self.publish_policy, PUBLISH_POLICIES, where, f"{key}.publish_policy")
+        require_choice(self.deadline_reach, DEADLINE_REACHES, where, f"{key}.deadline_reach")
         require(0 <= self.radar_after_camera_updates <= 1000, where,
                 f"{key}.radar_after_camera_updates", "a count from 0 to 1000",
                 self.radar_after_camera_updates)

@@ -17,19 +17,21 @@ studies:
               --source, timing and drag and radar, camera.rolling_shutter_readout_s=0,
               camera.colour_depth_offset_s=0, drag_coefficient=0, perception.radar=false]
   - name: paper_lab_budget
-    question: "The paper's lab's error budget, begun: each source turned off on its own for colour + ballistic, colour + CNN and colour + EKF, on the same held-out throws"
+    question: "The paper's lab's error budget: each source turned off on its own for the four pipelines, and colour and depth in step at either end of the frame, on the same 40 held-out throws"
     made_with: 0.13.0
     steps:
       - run: [experiment, budget, --out, "{out}", --scenario, ../scenarios/paper_lab.yaml,
-              --throws-per-distance, "10", --pipelines, colour+ballistic, colour+cnn,
-              colour+ekf,
+              --throws-per-distance, "20", --pipelines, colour+ballistic, colour+cnn,
+              cnn+cnn, colour+ekf,
               --source, camera timing, camera.rolling_shutter_readout_s=0,
               camera.colour_depth_offset_s=0,
               --source, depth blur, camera.depth_exposure_s=0,
               --source, radar, perception.radar=false,
               --source, calibration, calibration_error_scale=0,
               --source, processing latency, latency_s=0,
-              --source, drag, drag_coefficient=0]
+              --source, drag, drag_coefficient=0,
+              --variant, in step at the top row, camera.colour_depth_offset_s=0,
+              --variant, in step at the bottom row, camera.colour_depth_offset_s=-0.03]
   - name: paper_lab
     question: "The paper's lab (issue 33): the paper's three pipelines and colour + EKF on the same held-out throws, both CNNs retrained there"
     made_with: 0.13.0
