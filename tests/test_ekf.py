@@ -345,6 +345,7 @@ def test_time_to_reach_matches_the_closed_form_without_an_acceleration_limit():
     ("ekf.publish_intercept_std_m", 0.0), ("ekf.publish_policy", "sometimes"),
     ("ekf.restart_window", 2), ("ekf.camera_surface_offset_m", math.nan),
     ("ekf.camera_centre_spread_m", -0.01), ("ekf.deadline_reach", "fast"),
+    ("ekf.crossing_prior_mean_xy_m", [0.0, 0.3]), ("ekf.crossing_prior_std_xy_m", [0.1, 0.1]),
 ])
 def test_bad_predictor_settings_are_scenario_errors(key, value):
     scenario = Scenario()
@@ -1037,3 +1038,42 @@ def test_the_registrys_ekf_starts_from_the_scenarios_min_points():
     assert isinstance(estimate, InterceptEstimate)
     assert estimate.point_m == ekf.intercept(track, 6).point_m
     assert estimate.point_m != ekf.intercept(track, 4).point_m
+
+
+def test_a_crossing_prior_is_the_product_of_two_gaussians_and_none_changes_nothing():
+    from drake_catch.prediction.ekf import with_crossing_prior
+
+    point, covariance = np.array([0.2, 0.5]), np.array([[0.04, 0.01], [0.01, 0.09]])
+    plain = EkfConfig()
+    same_point, same_covariance = with_crossing_prior(point, covariance, plain)
+    np.testing.assert_array_equal(same_point, point)
+    np.testing.assert_array_equal(same_covariance, covariance)
+    config = dataclasses.replace(plain, crossing_prior_mean_xy_m=[0.0, 0.3],
+                     crossing_prior_std_xy_m=[0.1, 0.1])
+    mean, combined = with_crossing_prior(point, covariance, config)
+    # Against the covariance form: K = S0 (S0 + C)^-1, mean = m0 + K (point - m0).
+    prior_cov = np.diag([0.01, 0.01])
+    gain = prior_cov @ np.linalg.inv(prior_cov + covariance)
+    np.testing.assert_allclose(mean, [0.0, 0.3] + gain @ (point - [0.0, 0.3]), atol=1e-12)
+    np.testing.assert_allclose(combined, prior_cov - gain @ prior_cov, atol=1e-12)
+    # Sharper than either; an estimate far sharper than the prior keeps its point.
+    assert np.all(np.diag(combined) < np.minimum(np.diag(covariance), 0.01))
+    sharp, _ = with_crossing_prior(point, 1e-8 * np.eye(2), config)
+    np.testing.assert_allclose(sharp, point, atol=1e-5)
+    # A crossing of unknown covariance is left alone.
+    unknown = np.full((2, 2), np.inf)
+    assert with_crossing_prior(point, unknown, config)[1] is unknown
+
+
+def test_the_filters_prediction_carries_the_prior_it_is_given():
+    x = [0.05, 1.6, 3.2, 0.1, 1.5, -7.5, K]
+    result = _filtered(x, [0.02, 0.03, 0.04, 0.08, 0.12, 0.15, 0.1 * K])
+    plain = DragEkf(EkfConfig(), K).prediction(result)
+    config = dataclasses.replace(EkfConfig(), crossing_prior_mean_xy_m=[0.0, 0.3],
+                     crossing_prior_std_xy_m=[0.05, 0.05])
+    informed = DragEkf(config, K).prediction(result)
+    assert informed.std_m < plain.std_m
+    assert informed.arrival_time_s == plain.arrival_time_s
+    # Pulled toward the prior's mean on both axes.
+    assert abs(informed.point_m[0] - 0.0) < abs(plain.point_m[0] - 0.0)
+    assert abs(informed.point_m[1] - 0.3) < abs(plain.point_m[1] - 0.3)

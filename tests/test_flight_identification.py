@@ -165,7 +165,7 @@ def test_identify_flight_bad_input_exits_2_with_one_line(tmp_path, arguments, me
     assert not (tmp_path / "out.yaml").exists()
 
 
-@pytest.mark.slow  # three simulated throws through the sensors, about 30 s
+@pytest.mark.slow  # five simulated throws through the sensors, about 50 s
 def test_identify_flight_writes_a_scenario_that_loads_back_with_the_identified_filter(
         tmp_path, capsys):
     import re
@@ -174,18 +174,58 @@ def test_identify_flight_writes_a_scenario_that_loads_back_with_the_identified_f
     from drake_catch.scenario import Scenario, dump_scenario, load_scenario
 
     out = tmp_path / "identified.yaml"
-    assert main(["identify-flight", "--out", str(out), "--throws", "3", "--seed", "1000"]) == 0
+    assert main(["identify-flight", "--out", str(out), "--throws", "5", "--seed", "1000",
+                 "--crossing-prior"]) == 0
     printed = capsys.readouterr().out
+    mean_x, mean_y, std_x, std_y = map(float, re.search(
+        r"crossing prior: mean X, Y = ([-\d.]+), ([-\d.]+) m, 1-sigma ([\d.]+), ([\d.]+) cm",
+        printed).groups())
     drag = float(re.search(r"drag: k = ([\d.]+) 1/m", printed).group(1))
     prior = float(re.search(r"drag prior 1-sigma (\d+) %", printed).group(1)) / 100
     assert out.read_text().startswith(
-        "# predictor.ekf from `drake-catch identify-flight --throws 3 --seed 1000`\n")
+        "# predictor.ekf from `drake-catch identify-flight --throws 5 --seed 1000 "
+        "--crossing-prior`\n")
     loaded = load_scenario(out)
     ekf = loaded.predictor.ekf
     assert ekf.drag_per_m == pytest.approx(drag, abs=5e-5)
     assert ekf.drag_prior_relative_std == pytest.approx(prior, abs=5e-3)
     assert ekf.drag_per_m != Scenario().predictor.ekf.drag_per_m
+    # The thrower aims at home (0, 0.3 m) and scatters by about 10 cm.
+    assert ekf.crossing_prior_mean_xy_m == pytest.approx([mean_x, mean_y], abs=5e-4)
+    assert ekf.crossing_prior_std_xy_m == pytest.approx([std_x / 100, std_y / 100], abs=5e-4)
+    assert abs(mean_x) < 0.15 and abs(mean_y - 0.3) < 0.15 and 0.02 < std_x / 100 < 0.3
     # Everything but the filter is the scenario it was measured in (the defaults here).
     default = Scenario()
     default.predictor.ekf = ekf
     assert dump_scenario(loaded) == dump_scenario(default)
+
+
+def _true_crossing(times, positions, plane_z: float = -0.4) -> np.ndarray:
+    """Where the sampled flight passes Z = plane_z, linearly between the samples around it
+    (30 Hz: about 1 mm off for gravity's curvature)."""
+    after = int(np.argmax(positions[:, 2] < plane_z))
+    assert after > 0, "the sampled flight does not reach the plane"
+    a, b = positions[after - 1], positions[after]
+    return (a + (plane_z - a[2]) / (b[2] - a[2]) * (b - a))[:2]
+
+
+def test_the_crossing_prior_is_the_mean_and_spread_of_where_the_throws_cross():
+    from drake_catch.lab.crossing_prior import MIN_PRIOR_THROWS, measure_crossing_prior
+
+    rng = np.random.default_rng(5)
+    k = 0.06
+    tracks, crossings = [], []
+    for _ in range(12):
+        times, positions = _flight(k, rng, duration_s=1.1)
+        crossings.append(_true_crossing(times, positions))
+        tracks.append(_track(times, positions, 0.01, rng))
+    crossings = np.array(crossings)
+    prior = measure_crossing_prior(tracks, NO_OFFSET, k, 4)
+    assert prior.throws == 12
+    np.testing.assert_allclose(prior.mean_xy_m, crossings.mean(axis=0), atol=0.01)
+    np.testing.assert_allclose(prior.std_xy_m, crossings.std(axis=0, ddof=1), rtol=0.1)
+    applied = prior.apply(NO_OFFSET)
+    assert applied.crossing_prior_mean_xy_m == list(prior.mean_xy_m)
+    assert NO_OFFSET.crossing_prior_mean_xy_m is None
+    with pytest.raises(ValueError, match=f"the prior needs at least {MIN_PRIOR_THROWS}"):
+        measure_crossing_prior(tracks[:MIN_PRIOR_THROWS - 1], NO_OFFSET, k, 4)

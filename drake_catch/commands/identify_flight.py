@@ -14,6 +14,7 @@ from drake_catch.arguments import UsageError, check_writable_file, whole_number
 from drake_catch.commands.parsing import scenario_from
 from drake_catch.files import write_text_atomically
 from drake_catch.lab.calibration import calibration_tracks
+from drake_catch.lab.crossing_prior import measure_crossing_prior
 from drake_catch.lab.flight_identification import identify_flight, on_grid_edge
 from drake_catch.scenario import dump_scenario
 
@@ -34,6 +35,9 @@ def add_command(commands) -> None:
     command.add_argument("--seed", type=whole_number(0), default=DEFAULT_SEED,
                          help="first throw's seed (SEED, SEED+1, ...: keep them out of the "
                          "held-out block)")
+    command.add_argument("--crossing-prior", action="store_true", help=(
+        "also measure where the throws cross the plane (each track's whole-track EKF "
+        "estimate, pooled) and set the EKF's crossing prior to it"))
 
 
 def run_identify_flight(args) -> int:
@@ -56,8 +60,20 @@ def run_identify_flight(args) -> int:
         print(f"note: {name} = {getattr(result, name):g} is at an end of the searched grid; "
               "its most likely value may lie beyond it")
     scenario.predictor.ekf = result.apply(scenario.predictor.ekf)
+    flags = ""
+    if args.crossing_prior:
+        try:
+            prior = measure_crossing_prior(tracks, scenario.predictor.ekf, nominal,
+                                           scenario.predictor.min_points)
+        except ValueError as error:
+            raise UsageError(f"identify-flight --crossing-prior: {error}") from None
+        print(f"crossing prior: mean X, Y = {prior.mean_xy_m[0]:.3f}, {prior.mean_xy_m[1]:.3f} "
+              f"m, 1-sigma {100 * prior.std_xy_m[0]:.1f}, {100 * prior.std_xy_m[1]:.1f} cm, "
+              f"from {prior.throws} of {args.throws} throws")
+        scenario.predictor.ekf = prior.apply(scenario.predictor.ekf)
+        flags = " --crossing-prior"
     header = (f"# predictor.ekf from `drake-catch identify-flight --throws {args.throws} "
-              f"--seed {args.seed}`\n")
+              f"--seed {args.seed}{flags}`\n")
     write_text_atomically(args.out, header + dump_scenario(scenario))
     print(f"wrote {args.out}")
     return 0

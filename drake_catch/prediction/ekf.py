@@ -424,9 +424,12 @@ class DragEkf:
         crossing = self._crossing(result.x)
         if crossing is None:
             return None
-        return Prediction((float(crossing.position_m[0]), float(crossing.position_m[1])),
+        point, covariance = with_crossing_prior(crossing.position_m[:2],
+                                                self.intercept_covariance(result, crossing),
+                                                self._config)
+        return Prediction((float(point[0]), float(point[1])),
                           result.time_s + crossing.time_to_cross_s,
-                          self.intercept_std_m(result, crossing),
+                          float(np.sqrt(np.max(np.diag(covariance)))),
                           tuple(float(v) for v in crossing.velocity_m_s))
 
     @staticmethod
@@ -459,6 +462,24 @@ class DragEkf:
                 return np.full((2, 2), np.inf)
             J[:, i] = (moved.position_m[:2] - base.position_m[:2]) / step
         return J @ result.P @ J.T
+
+
+def with_crossing_prior(point_xy_m: np.ndarray, covariance_m2: np.ndarray,
+                        config: EkfConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The predicted crossing combined with the lab's prior over crossings, if it has one.
+
+    The product of N(point, covariance) and N(prior mean, diag(prior std^2)), in the
+    information form; a crossing whose covariance is not finite is left as it is.
+    """
+    point = np.asarray(point_xy_m, dtype=float)
+    if config.crossing_prior_mean_xy_m is None or not np.all(np.isfinite(covariance_m2)):
+        return point, covariance_m2
+    prior_information = np.diag(1.0 / np.square(config.crossing_prior_std_xy_m))
+    information = np.linalg.inv(covariance_m2)
+    combined = np.linalg.inv(prior_information + information)
+    mean = combined @ (prior_information @ np.asarray(config.crossing_prior_mean_xy_m)
+                       + information @ point)
+    return mean, combined
 
 
 def make_ekf_predictor(config: PredictorConfig, nominal_drag_per_m: float,

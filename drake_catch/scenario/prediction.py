@@ -101,6 +101,13 @@ class EkfConfig:
     # joints' speed and acceleration limits allow from home (control/reach.py: 0.77 m/s,
     # 5.3 m/s^2 along X in the centred posture).
     deadline_reach: str = "cartesian"
+    # A prior over where the lab's throws cross the plane, measured from its throws
+    # through the sensors (`drake-catch identify-flight --crossing-prior`): the mean
+    # (X, Y) and the 1-sigma per axis [m]; null: none. Each predicted crossing is combined
+    # with it (the product of the two Gaussians), so that an early, uncertain estimate
+    # moves the arm part of the way and a sharp one all of it.
+    crossing_prior_mean_xy_m: list[float] | None = None
+    crossing_prior_std_xy_m: list[float] | None = None
     # A run of this many rejected detections restarts the filter from them; a flight
     # that stops coming in restarts it from the last restart_window detections.
     restart_after_rejections: int = 5
@@ -139,6 +146,14 @@ class EkfConfig:
                 "object's", self.drag_per_m)
         require_choice(self.publish_policy, PUBLISH_POLICIES, where, f"{key}.publish_policy")
         require_choice(self.deadline_reach, DEADLINE_REACHES, where, f"{key}.deadline_reach")
+        mean, std = self.crossing_prior_mean_xy_m, self.crossing_prior_std_xy_m
+        require((mean is None) == (std is None), where, f"{key}.crossing_prior_std_xy_m",
+                f"given with {key}.crossing_prior_mean_xy_m, or neither", std)
+        if mean is not None:
+            require(len(mean) == 2 and all(math.isfinite(v) for v in mean), where,
+                    f"{key}.crossing_prior_mean_xy_m", "a finite [X, Y] [m]", mean)
+            require(len(std) == 2 and all(math.isfinite(v) and v > 0 for v in std), where,
+                    f"{key}.crossing_prior_std_xy_m", "a positive finite [X, Y] [m]", std)
         require(0 <= self.radar_after_camera_updates <= 1000, where,
                 f"{key}.radar_after_camera_updates", "a count from 0 to 1000",
                 self.radar_after_camera_updates)
