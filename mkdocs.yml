@@ -16,6 +16,7 @@ nav:
   - Results: results.md
   - Earlier results: earlier-results.md
   - The paper's lab: paper-lab.md
+  - The gap to the oracle: oracle-gap.md
   - Experiments: experiments.md
   - Beyond the paper: beyond-the-paper.md
   - Frames, throws and physics: physics.md
