@@ -7,7 +7,13 @@ import pytest
 
 from drake_catch.arguments import UsageError
 from drake_catch.experiments.budget import Source, budget_entries, parse_source, source_off
-from drake_catch.experiments.budget_report import budget_lines, budget_rows, entry_label
+from drake_catch.experiments.budget_report import (
+    budget_lines,
+    budget_rows,
+    entry_label,
+    pipeline_pair_lines,
+    pipeline_pair_rows,
+)
 from drake_catch.experiments.statistics import paired_difference_interval, wilson_interval
 from drake_catch.scenario import Scenario, scenario_from_text
 from tests.cli_runner import assert_one_line_error, run_cli, run_main
@@ -149,6 +155,31 @@ def test_sources_and_variants_get_their_own_tables_and_a_variant_is_its_change()
     assert any(line.startswith("| colour+ekf | radar |") for line in lines[:variants_at])
     assert any(line.startswith("| colour+ekf | top row |") for line in lines[variants_at:])
     assert "### The error budget" not in budget_lines([variant])
+
+
+def test_the_pipelines_are_paired_throw_by_throw_in_every_setting():
+    budget = {"pipelines": ["colour+cnn", "cnn+cnn"],
+              "sources": [{"label": "radar", "settings": [["perception.radar", False]]}],
+              "variants": [{"label": "top row",
+                            "settings": [["camera.colour_depth_offset_s", 0.0]]}]}
+    outcomes = {"colour+cnn": [True, True, False], "cnn+cnn": [False, True, True],
+                "colour+cnn, radar off": [False, False, False],
+                "cnn+cnn, radar off": [True, True, False],
+                "colour+cnn, top row": [False, False, True], "cnn+cnn, top row": [True] * 3}
+    records = [_record(entry, s, c) for entry, caught in outcomes.items()
+               for s, c in enumerate(caught)]
+    rows = pipeline_pair_rows(budget, records)
+    assert [(r["setting"], r["variant"]) for r in rows] == [
+        (None, False), ("radar", False), ("top row", True)]
+    given, radar, top = rows
+    assert (given["only_first"], given["only_second"], given["throws"]) == (1, 1, 3)
+    assert (radar["only_first"], radar["only_second"]) == (0, 2)
+    assert (top["only_first"], top["only_second"]) == (0, 2)
+    lines = pipeline_pair_lines(rows)
+    assert lines[5] == "| setting | colour+cnn against cnn+cnn |"
+    assert lines[7] == "| as given | +1 / -1 (p = 1) |"
+    assert lines[8].startswith("| radar off | +0 / -2 ")
+    assert lines[9].startswith("| top row | +0 / -2 ")
 
 
 @pytest.mark.parametrize("extra, fragment", [

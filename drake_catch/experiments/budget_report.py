@@ -10,7 +10,11 @@ from __future__ import annotations
 
 import json
 
-from drake_catch.experiments.statistics import paired_difference_interval, sign_test
+from drake_catch.experiments.statistics import (
+    paired_comparisons,
+    paired_difference_interval,
+    sign_test,
+)
 
 
 def entry_label(pipeline: str, source: str | None, variant: bool = False) -> str:
@@ -111,3 +115,46 @@ def _table_lines(rows: list[dict], lines: list[str]) -> list[str]:
             f"({_points(low)} to {_points(high)}) | {row['only_without']} / "
             f"{row['only_with']} | {row['p_value']:.2g} |")
     return lines
+
+
+def pipeline_pair_rows(budget: dict, records: list[dict]) -> list[dict]:
+    """Per setting (as given, each source off, each variant): each pair of pipelines.
+
+    On the same throws: who caught what the other missed, and the sign test.
+    """
+    pipelines = budget["pipelines"]
+    settings = ([(None, False)] + [(s["label"], False) for s in budget["sources"]]
+                + [(s["label"], True) for s in budget.get("variants", [])])
+    rows = []
+    for label, variant in settings:
+        entries = [entry_label(p, label, variant) for p in pipelines]
+        pairs = paired_comparisons(records, entries)
+        for i, first in enumerate(pipelines):
+            for second in pipelines[i + 1:]:
+                pair = pairs[(entries[i], entry_label(second, label, variant))]
+                rows.append({"setting": label, "variant": variant, "first": first,
+                             "second": second, **pair})
+    return rows
+
+
+def pipeline_pair_lines(rows: list[dict]) -> list[str]:
+    """The pairs' table: one row per setting, one column per pair of pipelines."""
+    pairs = list(dict.fromkeys((r["first"], r["second"]) for r in rows))
+    if not pairs:
+        return []
+    lines = ["", "### The pipelines against each other", "",
+             "Per setting, each pair of pipelines on the same throws: throws the first caught "
+             "and the second missed / the other way round, and the exact two-sided sign "
+             "test's p on those discordant throws.", "",
+             "| setting | " + " | ".join(f"{a} against {b}" for a, b in pairs) + " |",
+             "|---|" + "---|" * len(pairs)]
+    settings = list(dict.fromkeys((r["setting"], r["variant"]) for r in rows))
+    for label, variant in settings:
+        name = "as given" if label is None else label if variant else f"{label} off"
+        cells = {(r["first"], r["second"]): r for r in rows
+                 if r["setting"] == label and r["variant"] == variant}
+        lines.append(f"| {name} | " + " | ".join(
+            f"+{cells[p]['only_first']} / -{cells[p]['only_second']} "
+            f"(p = {cells[p]['p_value']:.2g})" for p in pairs) + " |")
+    return lines
+

@@ -10,7 +10,12 @@ import json
 from collections import Counter
 from pathlib import Path
 
-from drake_catch.experiments.budget_report import budget_lines, budget_rows
+from drake_catch.experiments.budget_report import (
+    budget_lines,
+    budget_rows,
+    pipeline_pair_lines,
+    pipeline_pair_rows,
+)
 from drake_catch.experiments.figures import (
     budget_figure,
     caption,
@@ -250,6 +255,10 @@ def _compare_sections(manifest, records) -> tuple[dict, list[str], dict[str, byt
             if mine := [r for r in rows if r["variant"] == variants]:
                 figures[name] = budget_figure(mine, variants)
         lines += budget_lines(rows)
+        if len(budget["pipelines"]) > 1:
+            pairs = pipeline_pair_rows(budget, records)
+            summary["pipeline_pairs"] = pairs
+            lines += pipeline_pair_lines(pairs)
         lines += _budget_scenario_lines(entries[0])
         return summary, lines, figures
     pairs = paired_comparisons(records, labels)
