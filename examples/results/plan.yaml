@@ -41,6 +41,17 @@ studies:
               --entry, colour+cnn, colour+cnn, ../scenarios/paper_lab.yaml,
               --entry, cnn+cnn, cnn+cnn, ../scenarios/paper_lab.yaml,
               --entry, colour+ekf, colour+ekf, ../scenarios/paper_lab.yaml]
+  - name: oracle_gap
+    question: "Colour + EKF with the lab's measured prior over crossings, beside the oracle and colour + EKF without it, on the same 400 held-out throws (issue 34)"
+    made_with: 0.13.0
+    steps:
+      - run: [experiment, compare, --out, "{out}", --throws-per-distance, "200",
+              --entry, oracle, oracle, ../scenarios/robot_safety_off.yaml,
+              --entry, colour+ekf, colour+ekf, ../scenarios/robot_safety_off.yaml,
+              --entry, colour+ekf identified, colour+ekf,
+              ../scenarios/identified_flight_safety_off.yaml,
+              --entry, "colour+ekf identified, crossing prior", colour+ekf,
+              ../scenarios/identified_flight_prior_safety_off.yaml]
   - name: all_pipelines
     question: "Every pipeline, the paper's and ours, on the same 400 held-out throws (safety layer off)"
     made_with: 0.13.0
