@@ -32,7 +32,8 @@ import numpy as np
 
 from drake_catch.cell import build_cell
 from drake_catch.experiments.pipelines import apply_pipeline
-from drake_catch.frames import INTERCEPTION_PLANE_Z_M, world_to_paper_point, world_to_paper_vector
+from drake_catch.frames import INTERCEPTION_PLANE_Z_M
+from drake_catch.learning.watched_flight import true_flight_observer
 from drake_catch.prediction.ekf import DragEkf, FilterHistory
 from drake_catch.scenario import Scenario, load_scenario
 from drake_catch.seeds import block_name, distance_for_seed
@@ -48,15 +49,7 @@ def watched_flight(cell, throw) -> tuple[np.ndarray, object]:
     """Simulates the throw; returns its true flight (t, p, v per step, paper frame) and the
     final track."""
     path = []
-
-    def look(root):
-        context = cell.plant.GetMyContextFromRoot(root)
-        pose = cell.plant.EvalBodyPoseInWorld(context, cell.piglet)
-        velocity = cell.plant.EvalBodySpatialVelocityInWorld(context, cell.piglet)
-        path.append((root.get_time(), *world_to_paper_point(pose.translation()),
-                     *world_to_paper_vector(velocity.translational())))
-
-    cell.simulate(throw, observer=look)
+    cell.simulate(throw, observer=true_flight_observer(cell, path))
     return np.array(path), cell.final_track(cell.simulator().get_context())
 
 

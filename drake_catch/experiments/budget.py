@@ -26,6 +26,11 @@ from drake_catch.scenario import Scenario, ScenarioError, dump_scenario, load_sc
 SAME_SECTIONS = ("seed", "throw")
 
 
+def option_name(variant: bool) -> str:
+    """The command-line option a source (or variant) comes from, for error messages."""
+    return "--variant" if variant else "--source"
+
+
 @dataclass(frozen=True)
 class Source:
     """An error source and the scenario keys that turn it off (or, a variant, set it so)."""
@@ -36,7 +41,7 @@ class Source:
 
     @property
     def flag(self) -> str:
-        return "--variant" if self.variant else "--source"
+        return option_name(self.variant)
 
     def describe(self) -> str:
         return ", ".join(f"{key}={value!r}" for key, value in self.settings)
@@ -63,7 +68,7 @@ class BudgetRequest:
 def parse_source(values: list[str] | tuple[str, ...], scenario: Scenario,
                  variant: bool = False) -> Source:
     """A source (or variant) from its LABEL KEY=VALUE...; UsageError naming what is wrong."""
-    flag = "--variant" if variant else "--source"
+    flag = option_name(variant)
     label, *assignments = values
     where = f"{flag} {label}"
     if not label.strip() or any(c in label for c in "|,="):

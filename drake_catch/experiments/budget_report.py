@@ -24,6 +24,12 @@ def entry_label(pipeline: str, source: str | None, variant: bool = False) -> str
     return f"{pipeline}, {source}" if variant else f"{pipeline}, {source} off"
 
 
+def listed_settings(budget: dict) -> list[tuple[dict, bool]]:
+    """A budget's sources, then its variants, each with whether it is a variant."""
+    return ([(s, False) for s in budget["sources"]]
+            + [(s, True) for s in budget.get("variants", [])])
+
+
 def _caught_by_throw(records: list[dict], label: str) -> dict[tuple, bool]:
     return {(round(r["distance_m"], 3), r["seed"]): bool(r["caught"])
             for r in records if r.get("entry") == label}
@@ -35,11 +41,9 @@ def budget_rows(budget: dict, records: list[dict]) -> list[dict]:
     A variant's row (`variant` true) gives its change from the baseline as its cost.
     """
     rows = []
-    listed = ([(s, False) for s in budget["sources"]]
-              + [(s, True) for s in budget.get("variants", [])])
     for pipeline in budget["pipelines"]:
         baseline = _caught_by_throw(records, entry_label(pipeline, None))
-        for source, variant in listed:
+        for source, variant in listed_settings(budget):
             label = source["label"]
             off = _caught_by_throw(records, entry_label(pipeline, label, variant))
             common = sorted(baseline.keys() & off.keys())
@@ -123,8 +127,7 @@ def pipeline_pair_rows(budget: dict, records: list[dict]) -> list[dict]:
     On the same throws: who caught what the other missed, and the sign test.
     """
     pipelines = budget["pipelines"]
-    settings = ([(None, False)] + [(s["label"], False) for s in budget["sources"]]
-                + [(s["label"], True) for s in budget.get("variants", [])])
+    settings = [(None, False)] + [(s["label"], v) for s, v in listed_settings(budget)]
     rows = []
     for label, variant in settings:
         entries = [entry_label(p, label, variant) for p in pipelines]

@@ -429,7 +429,7 @@ class DragEkf:
                                                 self._config)
         return Prediction((float(point[0]), float(point[1])),
                           result.time_s + crossing.time_to_cross_s,
-                          float(np.sqrt(np.max(np.diag(covariance)))),
+                          worst_axis_std_m(covariance),
                           tuple(float(v) for v in crossing.velocity_m_s))
 
     @staticmethod
@@ -442,8 +442,7 @@ class DragEkf:
 
         `base` is the crossing of result.x, when the caller has it already.
         """
-        covariance = self.intercept_covariance(result, base)
-        return float(np.sqrt(np.max(np.diag(covariance))))
+        return worst_axis_std_m(self.intercept_covariance(result, base))
 
     def intercept_covariance(self, result: FilterResult, base=None) -> np.ndarray:
         """Covariance of the predicted (X, Y) on the plane [m^2]; infinite if it never crosses.
@@ -462,6 +461,11 @@ class DragEkf:
                 return np.full((2, 2), np.inf)
             J[:, i] = (moved.position_m[:2] - base.position_m[:2]) / step
         return J @ result.P @ J.T
+
+
+def worst_axis_std_m(covariance_m2: np.ndarray) -> float:
+    """The larger 1-sigma of a crossing's two axes [m], the one the publish policy reads."""
+    return float(np.sqrt(np.max(np.diag(covariance_m2))))
 
 
 def with_crossing_prior(point_xy_m: np.ndarray, covariance_m2: np.ndarray,
