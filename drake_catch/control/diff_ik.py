@@ -23,14 +23,15 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import LeafSystem
 
+from drake_catch.franka_limits import JOINT_ACCELERATION_LIMITS_RAD_S2
 from drake_catch.scenario import DiffIkConfig
 
 # Bisections toward an infeasible command, over log2 of the fraction of the way from
 # -14 to 0: the fraction found is within a factor 2^(14/64) = 1.16 of the largest.
 _BLEND_BISECTIONS = 6
 _BLEND_MIN_LOG2 = -14.0
-# Franka's joint acceleration limits [rad/s^2] (datasheet, docs/sources.md).
-PANDA_ACCELERATION_LIMITS_RAD_S2 = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+# Franka's joint acceleration limits [rad/s^2] (drake_catch.franka_limits).
+PANDA_ACCELERATION_LIMITS_RAD_S2 = JOINT_ACCELERATION_LIMITS_RAD_S2
 
 
 def make_diff_ik_parameters(plant: MultibodyPlant, config: DiffIkConfig, q_home: np.ndarray,

@@ -19,6 +19,7 @@ from drake_catch.scenario.control import (
     JointControlConfig,
 )
 from drake_catch.scenario.errors import ScenarioError
+from drake_catch.scenario.hardware import PandaGuardConfig
 from drake_catch.scenario.judge import CollisionBehaviorConfig, JudgeConfig
 from drake_catch.scenario.loading import (
     check_schema,
@@ -85,6 +86,7 @@ __all__ = [
     "AerodynamicsConfig", "BasketMountConfig", "CalibrationErrorConfig", "CollisionBehaviorConfig",
     "ControllerConfig", "CushionConfig", "DepthCameraConfig", "DiffIkConfig", "EkfConfig",
     "FlightTimeQuantiles", "FoamPadSpec", "JointControlConfig", "JudgeConfig", "LatencyConfig",
+    "PandaGuardConfig",
     "PerceptionConfig", "PlaybackConfig", "PredictorConfig", "RadarConfig", "RobotConfig",
     "Scenario", "ScenarioError", "SimulationConfig", "ThrowConfig", "apply_object",
     "check_schema", "check_value", "dump_scenario", "load_scenario", "min_mount_preload_n",

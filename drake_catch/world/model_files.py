@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 
 from drake_catch.assets import shipped_file
+from drake_catch.franka_limits import JOINT_VELOCITY_LIMITS_RAD_S
 from drake_catch.world.foam_pad import MEMORY_FOAM, FoamPadModel
 
 # (a, d, alpha) per joint, Franka's DH table (Craig convention); then the flange.
@@ -42,7 +43,7 @@ DH = [
 FLANGE = (0.0, 0.107, 0.0)
 Q_MIN = [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
 Q_MAX = [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]
-V_MAX = [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
+V_MAX = list(map(float, JOINT_VELOCITY_LIMITS_RAD_S))
 TAU_MAX = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0]
 # Reflected inertia of each joint's drive [kg m^2] (Franka's FR3 figures: axes 1-2,
 # 3-4 and 5-7 share a drive size; none is published for the Panda, whose drives and
