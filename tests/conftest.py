@@ -33,6 +33,8 @@ _TOOLS = {
     "chromium": ("Debian's chromium", lambda: shutil.which("chromium") is not None),
     "dot": ("Graphviz's dot", lambda: shutil.which("dot") is not None),
     "ray": ("the [ray] extra", lambda: importlib.util.find_spec("ray") is not None),
+    "realsense": ("the [realsense] extra (pyrealsense2)",
+                  lambda: importlib.util.find_spec("pyrealsense2") is not None),
 }
 
 
