@@ -35,6 +35,8 @@ _TOOLS = {
     "ray": ("the [ray] extra", lambda: importlib.util.find_spec("ray") is not None),
     "realsense": ("the [realsense] extra (pyrealsense2)",
                   lambda: importlib.util.find_spec("pyrealsense2") is not None),
+    "serial": ("the [radar] extra (pyserial)",
+               lambda: importlib.util.find_spec("serial") is not None),
 }
 
 

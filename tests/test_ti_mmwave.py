@@ -168,3 +168,47 @@ def test_a_truncated_packet_is_refused():
         decode_packet(hand_made_packet()[:20])
     with pytest.raises(MmwFormatError, match="its header says 128"):
         decode_packet(hand_made_packet()[:70])
+
+
+def test_a_radar_recording_replays_the_simulated_frames(tmp_path):
+    from drake_catch.hardware.iwr1443 import recorded_frames, write_recording
+
+    frames = simulated_frames(8)
+    path = tmp_path / "throw.mmw"
+    assert write_recording(path, frames, CONFIG) == 8
+    back = list(recorded_frames(path, CONFIG, chunk_bytes=100))
+    assert [f.index for f in back] == [f.index for f in frames]
+    for mine, theirs in zip(frames, back):
+        assert theirs.capture_time_s == pytest.approx(mine.capture_time_s, abs=1e-12)
+        assert len(theirs.points) == len(mine.points)
+
+
+def test_a_byte_source_gives_frames_stamped_by_the_host_clock():
+    from drake_catch.hardware.iwr1443 import stream_frames
+
+    codec = MmwCodec(CONFIG)
+    data = b"".join(codec.encode(f) for f in simulated_frames(3))
+    pieces = [data[k:k + 50] for k in range(0, len(data), 50)] + [b"", None]
+    times = iter(range(1000))
+    frames = list(stream_frames(lambda: pieces.pop(0), CONFIG, clock=lambda: next(times)))
+    assert [f.index for f in frames] == [0, 1, 2]
+    # Each frame carries the time its last piece arrived, not the chip's cycle count.
+    assert all(isinstance(f.capture_time_s, int) for f in frames)
+    assert frames[0].capture_time_s < frames[1].capture_time_s < frames[2].capture_time_s
+
+
+@pytest.mark.needs("serial")
+def test_a_serial_port_that_does_not_exist_is_named():
+    from drake_catch.hardware.iwr1443 import RadarSourceError, serial_frames
+
+    with pytest.raises(RadarSourceError, match="/dev/no-such-radar"):
+        next(serial_frames("/dev/no-such-radar", CONFIG))
+
+
+def test_bad_radar_recordings_are_refused(tmp_path):
+    from drake_catch.hardware.iwr1443 import RadarSourceError, recorded_frames, write_recording
+
+    with pytest.raises(RadarSourceError, match="ends in .mmw"):
+        write_recording(tmp_path / "throw.bin", simulated_frames(1), CONFIG)
+    with pytest.raises(RadarSourceError, match="no such radar recording"):
+        next(recorded_frames(tmp_path / "missing.mmw", CONFIG))
