@@ -17,6 +17,7 @@ nav:
   - Earlier results: earlier-results.md
   - The paper's lab: paper-lab.md
   - The gap to the oracle: oracle-gap.md
+  - Towards the real cell: hardware.md
   - Experiments: experiments.md
   - Beyond the paper: beyond-the-paper.md
   - Frames, throws and physics: physics.md
