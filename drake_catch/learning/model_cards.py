@@ -492,33 +492,41 @@ def object_localizer_card(report: dict, weights: str) -> str:
     return "\n".join(lines)
 
 
-PAPER_LAB_LOCALIZER = "cnn_localizer_paper_lab.pt"
+# The paper's localiser retrained in a paper's lab: weights -> (scenario, what the lab is).
+PAPER_LAB_LOCALIZERS = {
+    "cnn_localizer_paper_lab.pt": (
+        "examples/scenarios/paper_lab.yaml",
+        "the D435's colour rows out of step with its depth, in step at the middle row"),
+    "cnn_localizer_paper_lab_bottom_row.pt": (
+        "examples/scenarios/paper_lab_bottom_row.yaml",
+        "the D435's colour rows out of step with its depth, in step at the bottom row"),
+}
 
 
-def paper_lab_localizer_card(report: dict) -> str:
-    """The card of the paper's localiser retrained in the paper's lab on colour labels."""
+def paper_lab_localizer_card(report: dict, weights: str) -> str:
+    """The card of the paper's localiser retrained in a paper's lab on colour labels."""
     s, t = report["summary"], report["test"]
-    stem = PAPER_LAB_LOCALIZER.removesuffix(".pt")
+    stem = weights.removesuffix(".pt")
+    scenario, lab = PAPER_LAB_LOCALIZERS[weights]
     lines = [
-        f"# Model card: the paper's CNN localiser in the paper's lab (`{PAPER_LAB_LOCALIZER}`)",
+        f"# Model card: the paper's CNN localiser in the paper's lab (`{weights}`)",
         "",
         "The paper's localiser, its network unchanged (`cnn_localizer.md`), trained by the"
-        " paper's recipe in the paper's lab (`examples/scenarios/paper_lab.yaml`: the D435's"
-        " colour rows out of step with its depth, `docs/paper-lab.md`): each frame labelled"
-        " with the colour filter's answer, as the paper labelled its frames with its"
-        " baseline's, and only where the colour filter succeeded. The paper's lab selects it"
-        f" (`perception.cnn_weights: models/{PAPER_LAB_LOCALIZER}`).",
+        f" paper's recipe in the paper's lab (`{scenario}`: {lab}, `docs/paper-lab.md`): each"
+        " frame labelled with the colour filter's answer, as the paper labelled its frames"
+        " with its baseline's, and only where the colour filter succeeded. That lab selects"
+        f" it (`perception.cnn_weights: models/{weights}`).",
         "",
         "## Data",
         "",
         "`drake-catch dataset localization --labels colour --out DIR --seed 33 --workers 1"
-        " --scenario examples/scenarios/paper_lab.yaml` (the paper's split; a quarter of the"
+        f" --scenario {scenario}` (the paper's split; a quarter of the"
         " frames in the plain cell as the closed loop renders it, the rest in 64 random lab"
         f" conditions): {s['train_samples']} / {s['validation_samples']} / {t['frames']} frames.",
         "",
         "## Training",
         "",
-        f"`drake-catch train localizer --data DIR --weights models/{PAPER_LAB_LOCALIZER}"
+        f"`drake-catch train localizer --data DIR --weights models/{weights}"
         f" --init-from models/cnn_localizer.pt --augment --learning-rate"
         f" {s['learning_rate']:g} --threads {s['threads']} --time-limit-min"
         f" {s['time_limit_min']:g} --patience {s['patience']} --label-check-m"
@@ -546,7 +554,7 @@ def paper_lab_localizer_card(report: dict) -> str:
         "",
         "## Limits",
         "",
-        "- Trained for the paper's lab's camera; in the default lab use `cnn_localizer.pt`.",
+        f"- Trained for the camera of `{scenario}`; in the default lab use `cnn_localizer.pt`.",
         "- Lab conditions are synthetic (VTK lights, flat panels); no real images were used.",
         "",
     ]
@@ -636,6 +644,15 @@ TRACKS_PREDICTORS = {
         " exposure), as the paper trained its predictor on the tracks its own cell produced."
         " The paper lab selects it with `predictor.cnn_weights:"
         " models/cnn_predictor_paper_lab.pt`."),
+    "cnn_predictor_paper_lab_bottom_row.pt": (
+        "the paper's predictor retrained in the paper's lab, in step at the bottom row",
+        "The paper's predictor, its design and recipe unchanged (`cnn_predictor.md`), trained"
+        " on the colour filter's tracks in the paper's lab with the D435's colour and depth in"
+        " step at the bottom row of the frame"
+        " (`examples/scenarios/paper_lab_bottom_row.yaml`, the other end of the range whose"
+        " middle `paper_lab.yaml` takes), as the paper trained its predictor on the tracks its"
+        " own cell produced. That lab selects it with `predictor.cnn_weights:"
+        " models/cnn_predictor_paper_lab_bottom_row.pt`."),
     "cnn_predictor_long_mix.pt": (
         "our long-window predictor trained on the colour filter's and the CNN localiser's"
         " tracks",
@@ -717,6 +734,18 @@ TRACKS_PREDICTOR_NOTES = {
         " 6.8 cm, the default lab's `cnn_predictor.pt` 9.1 / 7.2 / 11.4 cm, the paper's"
         " ballistic fit 61.5 / 42.1 / 39.0 cm.",
     ],
+    "cnn_predictor_paper_lab_bottom_row.pt": [
+        "- Trained with `--patience 0` (all 800 epochs), as the middle row's"
+        " `cnn_predictor_paper_lab.pt`; unlike it, the validation loss never came back below"
+        " epoch 1's, so the network kept is epoch 1's: the paper's recipe, run to its end.",
+        "- On the 40 test throws of each lab (`python benchmarks/predictor_cross_evaluation.py"
+        " --data BOTTOM MIDDLE --weights models/cnn_predictor_paper_lab.pt"
+        " models/cnn_predictor_paper_lab_bottom_row.pt models/cnn_predictor.pt`), median"
+        " error, all prefixes / 300 ms before the crossing / last prefix: in step at the"
+        " bottom row this network 7.6 / 7.0 / 5.8 cm, the middle row's 23.5 / 35.1 / 17.0 cm,"
+        " the default lab's 21.7 / 61.5 / 30.4 cm; in step at the middle row this network"
+        " 7.9 / 7.6 / 6.8 cm against that lab's own 6.9 / 4.2 / 6.8 cm.",
+    ],
     "cnn_predictor_foam_ball.pt": [
         "- Trained with `--patience 0` (all 800 epochs), not the 100 of the other paper-recipe"
         " predictors. With patience 100 it stopped at epoch 101 with its best at epoch 1"
@@ -754,6 +783,21 @@ DATASET_SCENARIOS = {33: "examples/scenarios/paper_lab.yaml",
                      41: "examples/scenarios/tennis_ball_padded.yaml",
                      51: "examples/scenarios/bottle_padded.yaml",
                      61: "examples/scenarios/foam_ball.yaml"}
+BOTTOM_ROW_MINUTES = ("38 minutes with 2 workers in two runs: 20 of its 58 shards, then the"
+                      " other 38 while a localisation dataset's worker shared the 2 cores")
+# Datasets that share a seed with another one but not its scenario: the predictor's weights
+# -> (the scenario, its generation time).
+DATASETS_BY_WEIGHTS = {
+    "cnn_predictor_paper_lab_bottom_row.pt": (
+        "examples/scenarios/paper_lab_bottom_row.yaml", BOTTOM_ROW_MINUTES),
+}
+
+
+def _dataset_of(weights: str, seed: int) -> tuple[str, str]:
+    """The scenario a predictor's trajectory dataset was made with and how long it took."""
+    if weights in DATASETS_BY_WEIGHTS:
+        return DATASETS_BY_WEIGHTS[weights]
+    return DATASET_SCENARIOS.get(seed, ""), DATASET_MINUTES.get(seed, "")
 
 
 def tracks_predictor_card(report: dict, weights: str) -> str:
@@ -764,7 +808,7 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
     for i, d in enumerate(datasets):
         splits = d["splits"]
         folder = "DIR" if len(datasets) == 1 else f"DIR{i + 1}"
-        scenario = DATASET_SCENARIOS.get(d["seed"])
+        scenario, minutes = _dataset_of(weights, d["seed"])
         thrown = d.get("object", "piglet").replace("_", " ")
         data_lines.append(
             f"- `drake-catch dataset trajectories --out {folder} --localizer {d['localizer']}"
@@ -774,7 +818,7 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
             f" {'the ' + thrown if thrown != 'piglet' else 'Piglet'} from 4.5-7 m, each"
             f" simulated in the full cell with the {d['localizer']} localiser, the radar filter"
             " and the track, the arm on the oracle"
-            + (f" ({DATASET_MINUTES[d['seed']]})." if d["seed"] in DATASET_MINUTES else "."))
+            + (f" ({minutes})." if minutes else "."))
     lines = [
         f"# Model card: {title} (`{weights}`)",
         "",
@@ -813,7 +857,7 @@ def tracks_predictor_card(report: dict, weights: str) -> str:
         lines += ["", f"## Every predictor on {where}"
                   f" (`benchmarks/predictor_cross_evaluation.py`, `{cross.name}`)",
                   "", *cross.read_text().strip().splitlines()]
-    scenario = DATASET_SCENARIOS.get(datasets[0]["seed"], "") if datasets else ""
+    scenario = _dataset_of(weights, datasets[0]["seed"])[0] if datasets else ""
     cup = "padded" if "padded" in scenario else "bare"
     lines += [
         "",
@@ -868,8 +912,8 @@ def main() -> None:
     (MODELS / "cnn_predictor_long.md").write_text(long_predictor_card(long))
     written = ["cnn_localizer.md", "cnn_mask_localizer.md", *object_cards, "cnn_predictor.md",
                "cnn_predictor_long.md"]
-    for _weights, report, card in _trained([PAPER_LAB_LOCALIZER]):
-        card.write_text(paper_lab_localizer_card(report))
+    for weights, report, card in _trained(PAPER_LAB_LOCALIZERS):
+        card.write_text(paper_lab_localizer_card(report, weights))
         written.append(card.name)
     for weights, report, card in _trained(TRACKS_PREDICTORS):
         card.write_text(tracks_predictor_card(report, weights))
