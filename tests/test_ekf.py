@@ -96,7 +96,7 @@ def test_without_drag_or_process_noise_the_filter_is_the_weighted_least_squares_
     # The same problem in one solve: the start's prior (the recursive filter starts from
     # its first 4 detections) plus every detection, on the unknown (p, v) at the start
     # time; gravity known.
-    x0, P0, t0, first = ekf._start(detections[:4])
+    x0, P0, _, t0, first = ekf._start(detections[:4])
     rows, rhs, weights = [np.eye(6)], [x0[:6]], [np.linalg.inv(P0[:6, :6])]
     for d, s in zip(detections[first:], stds[first:]):
         dt = d.capture_time_s - t0
@@ -574,7 +574,7 @@ def test_the_prediction_step_is_the_exact_white_noise_acceleration_model_without
     P0 = np.diag([0.02, 0.03, 0.04, 0.1, 0.2, 0.3, 0.0]) ** 2
     P0[0, 3] = P0[3, 0] = 0.5 * 0.02 * 0.1  # a correlation, carried by Phi
     dt = 0.137  # 14 of the filter's sub-steps, the last one shorter
-    x, P = ekf._predict(x0, P0, dt)
+    x, P, _ = ekf._predict(x0, P0, dt)
     np.testing.assert_allclose(x[:3], x0[:3] + x0[3:6] * dt + 0.5 * GRAVITY_P_M_S2 * dt**2,
                                atol=1e-12)
     np.testing.assert_allclose(x[3:6], x0[3:6] + GRAVITY_P_M_S2 * dt, atol=1e-12)
@@ -594,7 +594,7 @@ def test_the_prediction_step_flies_the_drag_flight_of_the_world_model():
     # at 1 ms (its own integrator), 0.25 s of flight at 9 m/s.
     ekf = DragEkf(EkfConfig(), K)
     x0 = np.array([0.1, 1.2, 3.0, 0.2, 4.5, -7.6, K])
-    x, _ = ekf._predict(x0, np.eye(7) * 1e-4, 0.25)
+    x, _, _ = ekf._predict(x0, np.eye(7) * 1e-4, 0.25)
     p, v = propagate(x0[:3], x0[3:6], K, 0.25, step_s=0.001)
     np.testing.assert_allclose(x[:3], p, atol=1e-8)
     np.testing.assert_allclose(x[3:6], v, atol=1e-7)
@@ -686,7 +686,7 @@ def test_the_log_likelihood_is_the_joint_gaussian_of_all_the_detections():
                             covariance_m2=tuple((s**2 * np.eye(3)).ravel()))
         for d, s in zip(_detections(throw, 0.0, TIMES, 0.0, rng), stds))
     result = ekf.run(Track(detections))
-    x0, P0, t0, first = ekf._start(detections[:4])
+    x0, P0, _, t0, first = ekf._start(detections[:4])
     rows, offsets, noise = [], [], []
     for d, s in zip(detections[first:], stds[first:]):
         dt = d.capture_time_s - t0
@@ -736,7 +736,7 @@ def test_the_start_covariance_is_the_line_fits_closed_form():
     # Times start at 0.3 s, so t0 matters; the drag's prior is (0.25 k0)^2.
     ekf = DragEkf(EkfConfig(camera_centre_spread_m=0.0), K)
     track = _noisy_track(start_s=0.3)
-    x, P, t0, first = ekf._start(track.detections[:6])
+    x, P, _, t0, first = ekf._start(track.detections[:6])
     assert first == 0 and t0 == pytest.approx(0.3)
     t = np.array([d.capture_time_s - t0 for d in track.detections[:6]])
     n, s1, s2 = len(t), t.sum(), (t * t).sum()
@@ -756,7 +756,7 @@ def test_a_ghost_before_the_flight_is_left_out_of_the_start():
     ghost = dataclasses.replace(track.detections[0],
                                 position_m=tuple(np.add(track.detections[0].position_m,
                                                         (1.5, 0.0, 0.0))))
-    x, _, t0, first = ekf._start((ghost,) + track.detections[1:10])
+    x, _, _, t0, first = ekf._start((ghost,) + track.detections[1:10])
     assert first == 1 and t0 == track.detections[1].capture_time_s
     assert x[:3] == pytest.approx(track.detections[1].position_m, abs=0.03)
 
@@ -916,7 +916,7 @@ def test_a_rejection_keeps_the_prediction_and_an_acceptance_ends_the_run_of_reje
     def ghost(d):
         return dataclasses.replace(d, position_m=tuple(np.add(d.position_m, (1.0, 0.0, 0.0))))
     rejected = ekf.step(state, ghost(track.detections[6]))
-    x, P = ekf._predict(state.x, state.P, track.detections[6].capture_time_s - state.time_s)
+    x, P, _ = ekf._predict(state.x, state.P, track.detections[6].capture_time_s - state.time_s)
     assert rejected.rejected == state.rejected + 1 and rejected.used == state.used
     np.testing.assert_array_equal(rejected.x, x)
     np.testing.assert_array_equal(rejected.P, P)
@@ -956,7 +956,7 @@ def test_the_predicted_covariance_is_the_flow_maps_jacobian_with_drag():
     ekf = DragEkf(EkfConfig(process_acceleration_psd=0.0, drag_random_walk=0.0), K)
     x = np.array([0.1, 1.2, 5.0, 0.3, 4.0, -8.0, 3 * K])
     P = np.diag([0.02, 0.03, 0.04, 0.5, 0.6, 0.7, 1e-4]) ** 2
-    _, predicted = ekf._predict(x, P, 0.1)
+    _, predicted, _ = ekf._predict(x, P, 0.1)
 
     def flown(state):
         p, v = propagate(state[:3], state[3:6], state[6], 0.1, step_s=0.001)
@@ -971,7 +971,7 @@ def test_the_start_velocity_floor_is_the_configured_speed_squared():
     # 1.5 m/s (the default 2.0 squared and doubled are the same 4.0).
     ekf = DragEkf(EkfConfig(camera_centre_spread_m=0.0, initial_velocity_std_m_s=1.5), K)
     track = _noisy_track()
-    _, P, t0, _ = ekf._start(track.detections[:6])
+    _, P, _, t0, _ = ekf._start(track.detections[:6])
     t = np.array([d.capture_time_s - t0 for d in track.detections[:6]])
     n, s1, s2 = len(t), t.sum(), (t * t).sum()
     expected = n / (n * s2 - s1 * s1) * 0.01**2 + 1.5**2
@@ -998,8 +998,8 @@ def test_an_aliased_doppler_is_unwrapped_to_the_alias_nearest_the_prediction():
     for shift in (-1.6, 1.6):
         aliased = dataclasses.replace(d, radial_velocity=RadialVelocity(
             predicted + 0.1 + shift, 0.1, 0.8))
-        _, x_aliased, P_aliased, _ = ekf._update(x.copy(), P.copy(), aliased)
-        _, x_truth, P_truth, _ = ekf._update(x.copy(), P.copy(), truth)
+        _, x_aliased, P_aliased, _, _ = ekf._update(x.copy(), P.copy(), aliased)
+        _, x_truth, P_truth, _, _ = ekf._update(x.copy(), P.copy(), truth)
         np.testing.assert_allclose(x_aliased, x_truth, atol=1e-9)
         np.testing.assert_allclose(P_aliased, P_truth, atol=1e-12)
 
@@ -1008,10 +1008,10 @@ def test_a_doppler_far_off_the_prediction_is_gated_either_side():
     # 5 m/s off with a 0.1 m/s std: the position is fused, the Doppler is not.
     ekf, x, P, d, predicted = _doppler_case(0.0)
     no_doppler = dataclasses.replace(d, radial_velocity=None)
-    _, x_position_only, P_position_only, _ = ekf._update(x.copy(), P.copy(), no_doppler)
+    _, x_position_only, P_position_only, _, _ = ekf._update(x.copy(), P.copy(), no_doppler)
     for offset in (-5.0, 5.0):
         far = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + offset, 0.1, 0.0))
-        accepted, x_far, P_far, _ = ekf._update(x.copy(), P.copy(), far)
+        accepted, x_far, P_far, _, _ = ekf._update(x.copy(), P.copy(), far)
         assert accepted
         np.testing.assert_array_equal(x_far, x_position_only)
         np.testing.assert_array_equal(P_far, P_position_only)
@@ -1019,11 +1019,11 @@ def test_a_doppler_far_off_the_prediction_is_gated_either_side():
     # with a 1 m/s std, 5 m/s off, is still gated though its own variance exceeds the
     # prediction's along the line of sight (0.25 m^2/s^2).
     vague = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 5.0, 1.0, 0.0))
-    _, x_vague, _, _ = ekf._update(x.copy(), P.copy(), vague)
+    _, x_vague, _, _, _ = ekf._update(x.copy(), P.copy(), vague)
     np.testing.assert_array_equal(x_vague, x_position_only)
     # 0.2 m/s off (2 sigma of the measurement, less of the innovation) is fused.
     near = dataclasses.replace(d, radial_velocity=RadialVelocity(predicted + 0.2, 0.1, 0.0))
-    _, x_near, _, _ = ekf._update(x.copy(), P.copy(), near)
+    _, x_near, _, _, _ = ekf._update(x.copy(), P.copy(), near)
     assert not np.allclose(x_near[3:6], x_position_only[3:6])
 
 
@@ -1077,3 +1077,74 @@ def test_the_filters_prediction_carries_the_prior_it_is_given():
     # Pulled toward the prior's mean on both axes.
     assert abs(informed.point_m[0] - 0.0) < abs(plain.point_m[0] - 0.0)
     assert abs(informed.point_m[1] - 0.3) < abs(plain.point_m[1] - 0.3)
+
+
+def _biased_track(seed: int, bias: np.ndarray, camera_m: np.ndarray, std_m: float):
+    """Camera detections of one flight through a believed pose off by `bias` =
+    [rotation about the camera (3, rad), translation (3, m)], with white noise."""
+    from pydrake.math import RollPitchYaw
+
+    rng = np.random.default_rng(seed)
+    throw = _flight(seed)
+    rotation = RollPitchYaw(bias[:3]).ToRotationMatrix().matrix()
+    covariance = tuple((std_m**2 * np.eye(3)).ravel())
+    detections = []
+    for t in TIMES:
+        p, _ = propagate(throw.position_m, throw.velocity_m_s, K, float(t))
+        seen = camera_m + rotation @ (p - camera_m) + bias[3:] + rng.normal(0.0, std_m, 3)
+        detections.append(Detection(float(t), tuple(map(float, seen)), Sensor.CAMERA,
+                                    covariance, sensor_position_m=tuple(camera_m)))
+    return throw, Track(tuple(detections))
+
+
+def test_the_bias_jacobian_is_the_small_rigid_error_of_the_pose():
+    from pydrake.math import RollPitchYaw
+
+    from drake_catch.prediction.ekf import camera_bias_jacobian
+
+    camera, point = np.array([0.1, 0.4, 0.2]), np.array([0.5, 1.0, -5.0])
+    b = np.array([2e-4, -3e-4, 1e-4, 0.002, -0.001, 0.003])
+    R = RollPitchYaw(b[:3]).ToRotationMatrix().matrix()
+    moved = camera + R @ (point - camera) + b[3:]
+    np.testing.assert_allclose(camera_bias_jacobian(point, camera) @ b, moved - point,
+                               atol=1e-6)
+
+
+def test_considering_the_cameras_bias_makes_the_state_covariance_honest():
+    # 120 flights, each seen through its own pose error drawn from the considered prior
+    # (0.7 deg, 1.2 cm per axis). The final state's NEES (6 dof), against the plain
+    # filter's own on the same flights seen without any pose error (its process noise
+    # and start floors make it a little cautious: 3.2 here): considering the bias
+    # keeps the filter that honest (4.1); treating the bias as white noise believes the
+    # state far too much (149).
+    std_rad, std_m = math.radians(0.7), 0.012
+    plain = EkfConfig(camera_surface_offset_m=0.0, gate_chi2=1e9)
+    considered = dataclasses.replace(plain, camera_bias_rotation_std_deg=0.7,
+                                     camera_bias_translation_std_m=std_m)
+    camera = np.array([0.0, 0.3, 0.1])
+    nees = {"baseline": [], "plain": [], "considered": []}
+    rng = np.random.default_rng(11)
+    for seed in range(120):
+        bias = np.concatenate([rng.normal(0, std_rad, 3), rng.normal(0, std_m, 3)])
+        for name, config, seen in (("baseline", plain, 0.0 * bias), ("plain", plain, bias),
+                                   ("considered", considered, bias)):
+            throw, track = _biased_track(seed, seen, camera, 0.01)
+            result = DragEkf(config, K).run(track)
+            p, v = propagate(throw.position_m, throw.velocity_m_s, K, result.time_s)
+            error = result.x[:6] - np.concatenate([p, v])
+            nees[name].append(float(error @ np.linalg.solve(result.P[:6, :6], error)))
+    mean = {name: float(np.mean(values)) for name, values in nees.items()}
+    assert 0.8 < mean["considered"] / mean["baseline"] < 2.0, mean
+    assert mean["plain"] > 10 * mean["considered"], mean
+
+
+def test_without_a_considered_bias_the_filter_is_the_plain_one():
+    # The consider path off: the same numbers, bit for bit, as before it existed.
+    camera = np.array([0.0, 0.3, 0.1])
+    _, track = _biased_track(3, np.zeros(6), camera, 0.01)
+    result = DragEkf(EkfConfig(), K).run(track)
+    state = FilterState()
+    for d in track.detections:
+        state = DragEkf(EkfConfig(), K).step(state, d)
+    assert state.C is None
+    assert np.array_equal(state.x, result.x) and np.array_equal(state.P, result.P)

@@ -97,7 +97,7 @@ def test_the_position_innovation_log_likelihood_is_the_gaussian_density():
     P = np.diag([0.02, 0.03, 0.05, 0.5, 0.5, 0.5, 1e-4]) ** 2
     d = Detection(0.0, (0.01, 1.02, 2.96), Sensor.CAMERA, tuple((0.01**2 * np.eye(3)).ravel()),
                   sensor_position_m=CAMERA_AT)
-    accepted, _, _, log_likelihood = ekf._update(x.copy(), P.copy(), d)
+    accepted, _, _, _, log_likelihood = ekf._update(x.copy(), P.copy(), d)
     expected = multivariate_normal(mean=x[:3], cov=P[:3, :3] + 0.01**2 * np.eye(3)).logpdf(
         d.position_m)
     assert accepted and log_likelihood == pytest.approx(expected, rel=1e-9)

@@ -73,6 +73,9 @@ class FilterState:
 
     x: np.ndarray | None = None  # [p, v, k]; None before the start
     P: np.ndarray | None = None
+    # The state's error against the camera's calibration bias (7 x 6), when the filter
+    # considers one (EkfConfig.camera_bias_*); None when it does not.
+    C: np.ndarray | None = None
     time_s: float = -math.inf
     used: int = 0
     rejected: int = 0
@@ -134,6 +137,36 @@ def _joseph_update(x: np.ndarray, P: np.ndarray, H: np.ndarray, innovation: np.n
     return x + K @ innovation, I_KH @ P @ I_KH.T + K @ R @ K.T
 
 
+def camera_bias_jacobian(point_m: np.ndarray, camera_m: np.ndarray) -> np.ndarray:
+    """How a camera point moves with its pose's error b = [rotation (3), translation (3)].
+
+    A believed pose rotated by a small d_theta about the camera and shifted by d_t puts
+    a point r from the camera at d_theta x r + d_t: [-[r]x, I] (3 x 6).
+    """
+    r = np.asarray(point_m, dtype=float) - np.asarray(camera_m, dtype=float)
+    skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    return np.hstack([-skew, np.eye(3)])
+
+
+def consider_innovation_covariance(P, C, Pbb, H, Hb, R) -> np.ndarray:
+    """S of a measurement z = H x + Hb b + v with b a consider parameter."""
+    cross = H @ C @ Hb.T
+    return H @ P @ H.T + cross + cross.T + Hb @ Pbb @ Hb.T + R
+
+
+def consider_update(x, P, C, Pbb, H, Hb, innovation, R):
+    """The Schmidt-Kalman update: x and its covariances updated, the bias b left alone.
+
+    K = (P H^T + C Hb^T) S^-1; P - K S K^T and C - K (H C + Hb Pbb) are the state's
+    covariance and its cross-covariance with b after the update (Schmidt 1966; Simon,
+    "Optimal State Estimation", 2006, section 7.5).
+    """
+    S = consider_innovation_covariance(P, C, Pbb, H, Hb, R)
+    K = (P @ H.T + C @ Hb.T) @ np.linalg.inv(S)
+    P = P - K @ S @ K.T
+    return x + K @ innovation, 0.5 * (P + P.T), C - K @ (H @ C + Hb @ Pbb)
+
+
 def _flow(x: np.ndarray) -> np.ndarray:
     v, k = x[3:6], x[6]
     return np.concatenate([v, GRAVITY_P_M_S2 - k * np.linalg.norm(v) * v, [0.0]])
@@ -156,8 +189,14 @@ class DragEkf:
         """The filter with `nominal_drag_per_m`, the object's k from its aerodynamics."""
         self._config = config
         self._k0 = prior_drag_per_m(config, nominal_drag_per_m)
+        rotation = math.radians(config.camera_bias_rotation_std_deg)
+        translation = config.camera_bias_translation_std_m
+        # The camera's calibration bias, a consider parameter; None when not considered.
+        self._Pbb = (np.diag([rotation ** 2] * 3 + [translation ** 2] * 3)
+                     if rotation > 0 or translation > 0 else None)
 
-    def _predict(self, x, P, dt):
+    def _predict(self, x, P, dt, C=None):
+        """The state, its covariance and its cross-covariance with the bias, dt later."""
         steps = max(1, math.ceil(dt / _MAX_STEP_S))
         h = dt / steps
         q = self._config.process_acceleration_psd ** 2
@@ -175,7 +214,9 @@ class DragEkf:
             Q[3:6, 3:6] = q * h * np.eye(3)
             Q[6, 6] = self._config.drag_random_walk ** 2 * h
             P = Phi @ P @ Phi.T + Q
-        return x, P
+            if C is not None:
+                C = Phi @ C
+        return x, P, C
 
     def _position_measurement(self, d: Detection) -> np.ndarray:
         """The detection, moved from the visible surface to the toy's centre.
@@ -234,9 +275,9 @@ class DragEkf:
             if len(camera) >= need:
                 start = self._start(camera)
                 if start is not None:
-                    x, P, t0, first = start
+                    x, P, C, t0, first = start
                     index = next(i for i, d in enumerate(detections) if d is camera[first])
-                    return (x, P, t0, index), wait
+                    return (x, P, C, t0, index), wait
             if len(detections) < _MAX_WAITING:
                 return None, 0
         if len(detections) < need:
@@ -244,9 +285,11 @@ class DragEkf:
         return self._start(detections), 0
 
     def _start(self, detections: tuple[Detection, ...]):
-        """(x, P, t, index of the first detection to filter) from a robust drag-free fit.
+        """(x, P, C, t, index of the first detection to filter) from a robust drag-free fit.
 
         The fit starts at its first inlier, so early ghosts and clutter cannot steer it.
+        With the camera's bias considered, the start's position carries the bias of its
+        points: their mean bias Jacobian (radar points none) times the bias's prior.
         """
         robust = robust_ballistic_fit(Track(detections))
         if robust is None:
@@ -258,7 +301,20 @@ class DragEkf:
         x = np.concatenate([p0, v0, [self._k0]])
         P = np.diag([*self._fit_variances(Track(detections), inliers, t0),
                      (self._config.drag_prior_relative_std * self._k0) ** 2])
-        return x, P, t0, first
+        C = None
+        if self._Pbb is not None:
+            chosen = [d for d, keep in zip(detections, inliers) if keep]
+            Hb = np.mean([self._bias_jacobian(d) for d in chosen], axis=0)
+            C = np.zeros((7, 6))
+            C[:3] = Hb @ self._Pbb
+            P[:3, :3] += Hb @ self._Pbb @ Hb.T
+        return x, P, C, t0, first
+
+    def _bias_jacobian(self, d: Detection) -> np.ndarray:
+        """How the detection moves with the camera's bias: 0 for the radar (3 x 6)."""
+        if d.sensor not in CAMERA_SENSORS or d.sensor_position_m is None:
+            return np.zeros((3, 6))
+        return camera_bias_jacobian(d.position_m, d.sensor_position_m)
 
     def run(self, track: Track, init_points: int = 4) -> FilterResult | None:
         """The filter over a whole track, in capture-time order; None if it never started.
@@ -313,8 +369,8 @@ class DragEkf:
         start, radar_wait = self._camera_first_start(detections, init_points)
         if start is None:
             return state
-        x, P, t, first = start
-        state = replace(state, x=x, P=P, time_s=t, waiting=(), radar_wait=radar_wait)
+        x, P, C, t, first = start
+        state = replace(state, x=x, P=P, C=C, time_s=t, waiting=(), radar_wait=radar_wait)
         for d in detections[first:]:
             state = self._fuse(state, d)
         return state
@@ -327,46 +383,55 @@ class DragEkf:
             return state  # the flight is not yet known well enough to gate the radar
         if state.over:
             return state
-        x, P, t = state.x, state.P, state.time_s
+        x, P, C, t = state.x, state.P, state.C, state.time_s
         if d.capture_time_s > t:
-            x_next, P_next = self._predict(x, P, d.capture_time_s - t)
+            x_next, P_next, C_next = self._predict(x, P, d.capture_time_s - t, C)
             if x_next[2] < INTERCEPTION_PLANE_Z_M:
                 return replace(state, over=True)  # the filtered flight reached the plane
-            x, P, t = x_next, P_next, d.capture_time_s
-        accepted, x, P, log_likelihood = self._update(
-            x, P, d, gate=state.used >= self._config.gate_after_updates)
+            x, P, C, t = x_next, P_next, C_next, d.capture_time_s
+        accepted, x, P, C, log_likelihood = self._update(
+            x, P, d, gate=state.used >= self._config.gate_after_updates, C=C)
         if accepted:
-            return replace(state, x=x, P=P, time_s=t, used=state.used + 1, rejected_run=(),
+            return replace(state, x=x, P=P, C=C, time_s=t, used=state.used + 1,
+                           rejected_run=(),
                            camera_used=state.camera_used + (d.sensor in CAMERA_SENSORS),
                            log_likelihood=state.log_likelihood + log_likelihood)
         run = (*state.rejected_run, d)
-        state = replace(state, x=x, P=P, time_s=t, rejected=state.rejected + 1,
+        state = replace(state, x=x, P=P, C=C, time_s=t, rejected=state.rejected + 1,
                         rejected_run=run)
         if len(run) < self._config.restart_after_rejections:
             return state
         restart = self._start(run)
         if restart is None:
             return state
-        x, P, t, first = restart
-        state = replace(state, x=x, P=P, time_s=t, rejected_run=(),
+        x, P, C, t, first = restart
+        state = replace(state, x=x, P=P, C=C, time_s=t, rejected_run=(),
                         restarts=state.restarts + 1)
         for again in run[first:]:
             state = self._fuse(state, again)
         return state
 
-    def _update(self, x: np.ndarray, P: np.ndarray, d: Detection, gate: bool = True):
-        """(accepted, x, P, log-likelihood) after fusing one detection.
+    def _update(self, x: np.ndarray, P: np.ndarray, d: Detection, gate: bool = True,
+                C: np.ndarray | None = None):
+        """(accepted, x, P, C, log-likelihood) after fusing one detection.
 
         Its position, then its Doppler; the log-likelihood is the position innovation's.
+        With the camera's bias considered (C given), a camera point's innovation holds
+        the bias too, and the update is the Schmidt-Kalman one.
         """
         innovation = self._position_measurement(d) - x[:3]
         R = self._covariance(d)
-        S = P[:3, :3] + R
+        Hb = None if C is None else self._bias_jacobian(d)
+        S = (P[:3, :3] + R if C is None else consider_innovation_covariance(
+            P, C, self._Pbb, _POSITION_H, Hb, R))
         mahalanobis2 = float(innovation @ np.linalg.solve(S, innovation))
         if gate and mahalanobis2 > self._config.gate_chi2:
-            return False, x, P, 0.0
+            return False, x, P, C, 0.0
         log_likelihood = -0.5 * (mahalanobis2 + np.linalg.slogdet(2 * np.pi * S)[1])
-        x, P = _joseph_update(x, P, _POSITION_H, innovation, R)
+        if C is None:
+            x, P = _joseph_update(x, P, _POSITION_H, innovation, R)
+        else:
+            x, P, C = consider_update(x, P, C, self._Pbb, _POSITION_H, Hb, innovation, R)
         doppler = d.radial_velocity
         if (doppler is not None and d.sensor_position_m is not None
                 and self._config.use_radial_velocity):
@@ -385,9 +450,13 @@ class DragEkf:
             innovation_v = np.array([measured - predicted])
             S_v = float((H @ P @ H.T + R_v)[0, 0])
             if innovation_v[0] ** 2 / S_v <= self._config.radial_velocity_gate_chi2:
-                x, P = _joseph_update(x, P, H, innovation_v, R_v)
+                if C is None:
+                    x, P = _joseph_update(x, P, H, innovation_v, R_v)
+                else:  # the radar's Doppler holds none of the camera's bias
+                    x, P, C = consider_update(x, P, C, self._Pbb, H, np.zeros((1, 6)),
+                                              innovation_v, R_v)
         x[6] = max(x[6], 0.0)  # drag cannot push forward
-        return True, x, P, float(log_likelihood)
+        return True, x, P, C, float(log_likelihood)
 
     def follow(self, track: Track, history: FilterHistory,
                init_points: int = 4) -> FilterHistory:

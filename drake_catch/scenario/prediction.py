@@ -126,6 +126,15 @@ class EkfConfig:
     # turns at the body's spin, 1.6 Hz at its median 10 rad/s, so successive frames share
     # much of it.
     camera_centre_spread_m: float = 0.0
+    # The camera's calibration bias, carried as a consider parameter (Schmidt-Kalman,
+    # ours): the believed pose off the true one by a rigid error with this 1-sigma per
+    # axis, rotation about the camera [deg] and translation [m], the same in every frame
+    # of a throw. It is not estimated (a shifted flight looks like any other), but its
+    # uncertainty and its correlation across frames go into the state's covariance, so
+    # the sigma the filter publishes holds it. 0 and 0: each detection's error is
+    # independent. The calibration errors of docs/sources.md: 1-1.5 cm, 0.4-0.9 deg.
+    camera_bias_rotation_std_deg: float = 0.0
+    camera_bias_translation_std_m: float = 0.0
     # Fuse the radar's Doppler reading, gated at chi-square 1 dof, 99.9 %.
     use_radial_velocity: bool = True
     radial_velocity_gate_chi2: float = 10.83
@@ -135,7 +144,8 @@ class EkfConfig:
         require_non_negative({f"{key}.{name}": getattr(self, name) for name in (
             "process_acceleration_psd", "drag_prior_relative_std", "drag_random_walk",
             "radar_covariance_scale", "initial_velocity_std_m_s", "deadline_margin_s",
-            "camera_surface_offset_m", "camera_centre_spread_m")}, where)
+            "camera_surface_offset_m", "camera_centre_spread_m",
+            "camera_bias_rotation_std_deg", "camera_bias_translation_std_m")}, where)
         require_positive({f"{key}.{name}": getattr(self, name) for name in (
             "gate_chi2", "radial_velocity_gate_chi2", "publish_intercept_std_m",
             "arrival_tolerance_m", "deadline_max_std_m")}, where)
