@@ -1,5 +1,5 @@
-"""The paper's lab (`examples/scenarios/paper_lab.yaml`): every key it sets away from the
-default is a physical parameter cited in docs/sources.md, "The paper's lab"."""
+"""The paper's labs (`examples/scenarios/paper_lab.yaml` and its bottom-row end): every key
+each sets away from the default is a physical parameter cited in its docs/sources.md table."""
 
 import dataclasses
 from pathlib import Path
@@ -10,7 +10,11 @@ from drake_catch.scenario import Scenario, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_LAB = ROOT / "examples" / "scenarios" / "paper_lab.yaml"
-SECTION = "## The paper's lab"
+BOTTOM_ROW = ROOT / "examples" / "scenarios" / "paper_lab_bottom_row.yaml"
+# Each lab's scenario -> the heading of its table in docs/sources.md.
+LABS = {PAPER_LAB: "## The paper's lab (`examples/scenarios/paper_lab.yaml`)",
+        BOTTOM_ROW: "## The paper's lab, in step at the bottom row"
+                    " (`examples/scenarios/paper_lab_bottom_row.yaml`)"}
 
 
 def changed_keys(scenario, default, prefix: str = "") -> dict[str, object]:
@@ -26,11 +30,11 @@ def changed_keys(scenario, default, prefix: str = "") -> dict[str, object]:
     return changed
 
 
-def paper_lab_table() -> dict[str, str]:
-    """The section's table: key -> its row."""
+def paper_lab_table(heading: str = LABS[PAPER_LAB]) -> dict[str, str]:
+    """The table under a heading of docs/sources.md: key -> its row."""
     text = (ROOT / "docs" / "sources.md").read_text()
-    section = text[text.index(SECTION):]
-    section = section[:section.index("\n## ", len(SECTION))]
+    section = text[text.index(heading):]
+    section = section[:section.index("\n## ", len(heading))]
     rows = {}
     for line in section.splitlines():
         if line.startswith("| `"):
@@ -39,10 +43,11 @@ def paper_lab_table() -> dict[str, str]:
     return rows
 
 
-def test_every_key_the_paper_lab_changes_is_cited_with_its_value():
-    changed = changed_keys(load_scenario(PAPER_LAB), Scenario())
+@pytest.mark.parametrize("lab", sorted(LABS), ids=lambda path: path.stem)
+def test_every_key_the_paper_lab_changes_is_cited_with_its_value(lab):
+    changed = changed_keys(load_scenario(lab), Scenario())
     assert len(changed) >= 4  # the lab is not the default
-    rows = paper_lab_table()
+    rows = paper_lab_table(LABS[lab])
     assert sorted(changed) == sorted(rows)
     for key, value in changed.items():
         cited = rows[key].split("|")[2]
@@ -60,3 +65,15 @@ def test_the_table_checks_catch_an_uncited_key():
     lab.radar.elevation_noise_deg = 3.2
     assert "radar.elevation_noise_deg" in set(changed_keys(lab, Scenario())) - set(
         paper_lab_table())
+
+
+def test_the_bottom_row_lab_differs_from_the_lab_only_in_the_row_and_the_networks():
+    # The other end of the one range the lab's middle row sits in, nothing else moved.
+    lab, bottom = load_scenario(PAPER_LAB), load_scenario(BOTTOM_ROW)
+    differ = changed_keys(bottom, lab)
+    assert sorted(differ) == ["camera.colour_depth_offset_s", "perception.cnn_weights",
+                              "predictor.cnn_weights"]
+    assert bottom.camera.colour_depth_offset_s == pytest.approx(
+        -bottom.camera.rolling_shutter_readout_s)
+    for weights in (bottom.perception.cnn_weights, bottom.predictor.cnn_weights):
+        assert (ROOT / weights).is_file(), weights
