@@ -1114,7 +1114,7 @@ def test_considering_the_cameras_bias_makes_the_state_covariance_honest():
     # 120 flights, each seen through its own pose error drawn from the considered prior
     # (0.7 deg, 1.2 cm per axis). The final state's NEES (6 dof), against the plain
     # filter's own on the same flights seen without any pose error (its process noise
-    # and start floors make it a little cautious: 3.2 here): considering the bias
+    # and start floors make it a little cautious: 3.3 here): considering the bias
     # keeps the filter that honest (4.1); treating the bias as white noise believes the
     # state far too much (149).
     std_rad, std_m = math.radians(0.7), 0.012
