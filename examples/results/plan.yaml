@@ -6,6 +6,15 @@
 # DIR/NAME and {work} a scratch folder beside it. Afterwards each study's summary is
 # compared with the committed one. Newest first; held-out seeds (100000 and up) only.
 studies:
+  - name: paper_lab_bottom_row
+    question: "The paper's lab with colour and depth in step at the bottom row (the sourced range's other end), both of the paper's CNNs retrained there by its recipe: the four pipelines on the same 400 held-out throws"
+    made_with: 0.13.0
+    steps:
+      - run: [experiment, compare, --out, "{out}", --throws-per-distance, "200",
+              --entry, colour+ballistic, colour+ballistic, ../scenarios/paper_lab_bottom_row.yaml,
+              --entry, colour+cnn, colour+cnn, ../scenarios/paper_lab_bottom_row.yaml,
+              --entry, cnn+cnn, cnn+cnn, ../scenarios/paper_lab_bottom_row.yaml,
+              --entry, colour+ekf, colour+ekf, ../scenarios/paper_lab_bottom_row.yaml]
   - name: paper_lab_ballistic_needs
     question: "What the paper's ballistic fit needs in the paper's lab: the camera's timing and drag off together, and the radar too"
     made_with: 0.13.0
