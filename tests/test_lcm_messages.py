@@ -33,7 +33,7 @@ from drake_catch.hardware.messages import (
     radar_frame_from_message,
     radar_frame_message,
 )
-from tests.test_ti_mmwave import simulated_frames
+from tests.radar_frames import simulated_frames
 
 
 def through_lcm(channel: str, message, kind):

@@ -17,8 +17,8 @@ from drake_catch.hardware.ti_mmwave import MmwCodec, MmwStreamParser
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.perception.radar_filter import RadarFilter
 from drake_catch.scenario import DepthCameraConfig, PerceptionConfig, RadarConfig
+from tests.radar_frames import simulated_frames
 from tests.sensor_rig import make_camera_rig
-from tests.test_ti_mmwave import simulated_frames
 
 CAMERA = DepthCameraConfig()
 # Piglet in view at three places in the camera's frame (x right, y down, z ahead) [m].

@@ -6,9 +6,6 @@ import struct
 
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.analysis import Simulator
 
 from drake_catch.contracts import RadarFrame, RadarPoint
 from drake_catch.hardware.ti_mmwave import (
@@ -22,7 +19,7 @@ from drake_catch.hardware.ti_mmwave import (
     xyz_q_format,
 )
 from drake_catch.scenario import RadarConfig
-from drake_catch.sensors.radar import RadarModel
+from tests.radar_frames import simulated_frames
 
 CONFIG = RadarConfig()
 
@@ -67,24 +64,6 @@ def test_an_empty_frame_sends_a_header_only_packet():
     assert len(data) == 64  # 36 bytes padded to two segments
     packet = decode_packet(data)
     assert packet.objects == () and packet.frame_number == 30
-
-
-def simulated_frames(count: int = 12) -> list[RadarFrame]:
-    """Frames of the radar model watching a point coming at it from 5 m at 7 m/s."""
-    model = RadarModel(CONFIG, RigidTransform(), piglet_body_index=0)
-    simulator = Simulator(model)
-    context = simulator.get_mutable_context()
-    model.GetInputPort("reflectors").FixValue(context, [])
-    model.GetInputPort("body_spatial_velocities").FixValue(
-        context, [SpatialVelocity(np.zeros(3), np.array([0.3, -7.0, 1.2]))])
-    frames = []
-    for k in range(count):
-        t = k / CONFIG.fps
-        model.GetInputPort("body_poses").FixValue(
-            context, [RigidTransform([0.2 + 0.3 * t, 5.0 - 7.0 * t, 0.4 + 1.2 * t])])
-        simulator.AdvanceTo(t + 0.5 / CONFIG.fps)
-        frames.append(model.GetOutputPort("radar_frame").Eval(context))
-    return frames
 
 
 def test_the_radar_models_frames_come_back_through_the_packets():
