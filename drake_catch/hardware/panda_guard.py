@@ -20,6 +20,7 @@ Its state is one `GuardState` value in the context, so a run is reproducible fro
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -34,6 +35,7 @@ from drake_catch.franka_limits import (
     JOINT_JERK_LIMITS_RAD_S3,
     JOINT_VELOCITY_LIMITS_RAD_S,
 )
+from drake_catch.hardware.messages import to_utime
 from drake_catch.scenario import PandaGuardConfig
 
 PANDA_JOINTS = 7
@@ -74,7 +76,9 @@ class JointLimits:
     jerk: np.ndarray
 
     @classmethod
+    @functools.lru_cache(maxsize=8)
     def franka(cls, fraction: float = 1.0) -> JointLimits:
+        """Franka's limits times `fraction`, made once per fraction (read every tick)."""
         return cls(fraction * JOINT_VELOCITY_LIMITS_RAD_S,
                    fraction * JOINT_ACCELERATION_LIMITS_RAD_S2,
                    fraction * JOINT_JERK_LIMITS_RAD_S3)
@@ -104,7 +108,8 @@ def limit_rate(desired: np.ndarray, velocity: np.ndarray, acceleration: np.ndarr
     # The speed limit less libfranka's margin (kLimitEps).
     reach = v_max - LIMIT_MARGIN
     gap = np.clip(desired, -reach, reach) - velocity
-    wanted = np.clip(gap / dt, -room(np.abs(gap)), room(np.abs(gap)))
+    toward = room(np.abs(gap))
+    wanted = np.clip(gap / dt, -toward, toward)
     # The speed limit holds whatever the target did; the jerk limit holds over both.
     wanted = np.clip(wanted, -room(reach + velocity), room(reach - velocity))
     new_acceleration = np.clip(wanted, np.maximum(acceleration - step, -a_max),
@@ -166,7 +171,7 @@ def guard_step(state: GuardState, now_s: float, status: lcmt_panda_status,
 def command_message(state: GuardState, now_s: float) -> lcmt_panda_command:
     """The driver's velocity command for a state."""
     message = lcmt_panda_command()
-    message.utime = int(round(now_s * 1e6))
+    message.utime = to_utime(now_s)
     message.num_joint_velocity = PANDA_JOINTS
     message.joint_velocity = list(state.velocity_rad_s)
     message.control_mode_expected = lcmt_panda_status.CONTROL_MODE_VELOCITY
