@@ -13,7 +13,15 @@ import sys
 
 from drake_catch import __version__
 from drake_catch.arguments import UsageError
-from drake_catch.commands import calibrate, diagram, experiment, identify_flight, learning, recorded
+from drake_catch.commands import (
+    calibrate,
+    diagram,
+    experiment,
+    identify_flight,
+    lcm_cell,
+    learning,
+    recorded,
+)
 from drake_catch.commands import simulate as simulate_command
 from drake_catch.commands.parsing import EXIT_BAD_INPUT, MissingCommandError, Parser
 from drake_catch.networks.errors import WeightsError
@@ -39,6 +47,7 @@ def make_parser() -> argparse.ArgumentParser:
     learning.add_evaluate_localizers_command(commands)
     experiment.add_commands(commands)
     recorded.add_command(commands)
+    lcm_cell.add_commands(commands)
     return parser
 
 
@@ -69,7 +78,8 @@ def _runners() -> dict:
             "dataset": learning.run_dataset, "train": learning.run_train,
             "evaluate-localizers": learning.run_evaluate_localizers,
             "experiment": experiment.run_experiment, "report": experiment.run_report,
-            "evaluate-predictors": recorded.run_evaluate_predictors}
+            "evaluate-predictors": recorded.run_evaluate_predictors,
+            "station": lcm_cell.run_station, "catcher": lcm_cell.run_catcher}
 
 
 def main(argv: list[str] | None = None) -> int:

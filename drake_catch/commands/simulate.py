@@ -17,6 +17,7 @@ from drake_catch.arguments import (
     whole_number,
 )
 from drake_catch.cell import build_cell
+from drake_catch.commands.lcm_cell import lcm_url, run_simulate_over_lcm
 from drake_catch.commands.parsing import apply_pipeline_flags, distance, scenario_from
 from drake_catch.experiments.records import throw_record
 from drake_catch.playback import playback_page, write_html_atomically
@@ -56,6 +57,10 @@ def add_commands(commands) -> None:
         "write a self-contained Meshcat playback here; with several throws, one file "
         "per throw named <stem>_seed<N>.html"))
     simulate.add_argument("--json", action="store_true", help="print one JSON object")
+    simulate.add_argument("--lcm", type=lcm_url, metavar="URL", help=(
+        "run the cell split in two over LCM: the station (plant, sensors, judge) here and "
+        "the catcher in a second process, in lockstep (memq://: both in this process); "
+        "reports each throw's late 1 kHz ticks and frame traffic"))
 
 
 def _html_paths(html: Path, seeds: list[int]) -> list[Path]:
@@ -106,6 +111,8 @@ def run_simulate(args) -> int:
         if resolve_localizer(scenario) != "colour":
             raise UsageError("--frames draws the colour filter's mask: use --localizer colour")
         check_writable_folder(args.frames, "--frames")
+    if args.lcm:
+        return run_simulate_over_lcm(scenario, args)
     first_seed = scenario.seed if args.seed is None else args.seed
     seeds = [first_seed + i for i in range(args.throws)]
     html_paths = _html_paths(args.html, seeds) if args.html else []

@@ -74,6 +74,19 @@ def add_arm_control(builder: DiagramBuilder, world: CellWorld, arm: ArmModel,
     diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIkCommander(
         arm.plant, BASKET_CENTER_FRAME, scenario.diff_ik, arm.q_home, scenario.controller.rate_hz))
     builder.Connect(controller.GetOutputPort("V_WC_desired"), diff_ik.GetInputPort("V_WC_desired"))
+    add_joint_control(builder, world, arm, scenario, diff_ik.GetOutputPort("desired_state"),
+                      diff_ik.GetOutputPort("desired_acceleration"))
+    return controller
+
+
+def add_joint_control(builder: DiagramBuilder, world: CellWorld, arm: ArmModel,
+                      scenario: Scenario, desired_state: OutputPort,
+                      desired_acceleration: OutputPort) -> Saturation:
+    """Desired joint state -> inverse dynamics -> torque limits -> the plant's Panda.
+
+    The stand-in for Franka's own joint controller; returns the torque limits, whose
+    output is the torque the arm is commanded.
+    """
     joints = scenario.joint_control
     wn, zeta = joints.natural_frequency_rad_s, joints.damping_ratio
     n = arm.plant.num_positions()
@@ -81,7 +94,7 @@ def add_arm_control(builder: DiagramBuilder, world: CellWorld, arm: ArmModel,
         arm.plant, kp=np.full(n, wn * wn), ki=np.zeros(n), kd=np.full(n, 2 * zeta * wn),
         has_reference_acceleration=joints.feedforward_acceleration))
     if joints.feedforward_acceleration:
-        builder.Connect(diff_ik.GetOutputPort("desired_acceleration"),
+        builder.Connect(desired_acceleration,
                         joint_controller.get_input_port_desired_acceleration())
     panda = world.instances.robot.panda
     plant = world.plant
@@ -90,8 +103,7 @@ def add_arm_control(builder: DiagramBuilder, world: CellWorld, arm: ArmModel,
     torque_limit = builder.AddNamedSystem("torque_limits", Saturation(-effort, effort))
     builder.Connect(plant.get_state_output_port(panda),
                     joint_controller.get_input_port_estimated_state())
-    builder.Connect(diff_ik.GetOutputPort("desired_state"),
-                    joint_controller.get_input_port_desired_state())
+    builder.Connect(desired_state, joint_controller.get_input_port_desired_state())
     builder.Connect(joint_controller.get_output_port_control(), torque_limit.get_input_port())
     builder.Connect(torque_limit.get_output_port(), plant.get_actuation_input_port(panda))
-    return controller
+    return torque_limit

@@ -25,6 +25,7 @@ from drake_catch.scenario.loading import (
     check_schema,
     check_value,
     dump_scenario,
+    load_guard_config,
     load_scenario,
     scenario_from_text,
 )
@@ -89,7 +90,8 @@ __all__ = [
     "PandaGuardConfig",
     "PerceptionConfig", "PlaybackConfig", "PredictorConfig", "RadarConfig", "RobotConfig",
     "Scenario", "ScenarioError", "SimulationConfig", "ThrowConfig", "apply_object",
-    "check_schema", "check_value", "dump_scenario", "load_scenario", "min_mount_preload_n",
+    "check_schema", "check_value", "dump_scenario", "load_guard_config", "load_scenario",
+    "min_mount_preload_n",
     "resolve_localizer", "scenario_from_text", "sprung_moving_mass_kg", "validate_distance",
     "validate_scenario",
 ]

@@ -23,7 +23,8 @@ class PandaGuardConfig:
     limit_fraction: float = 1.0
 
     def validate(self, where: str, key: str = "panda_guard") -> None:
-        """Its timeout and its share of the limits."""
-        require_positive({f"{key}.status_timeout_s": self.status_timeout_s}, where)
-        require(0.0 < self.limit_fraction <= 1.0, where, f"{key}.limit_fraction",
+        """Its timeout and its share of the limits (`key` prefixes the names, if given)."""
+        prefix = f"{key}." if key else ""
+        require_positive({f"{prefix}status_timeout_s": self.status_timeout_s}, where)
+        require(0.0 < self.limit_fraction <= 1.0, where, f"{prefix}limit_fraction",
                 "a share in (0, 1]", self.limit_fraction)

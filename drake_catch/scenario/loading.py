@@ -16,6 +16,7 @@ import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_catch.scenario.errors import ScenarioError, first_line
+from drake_catch.scenario.hardware import PandaGuardConfig
 from drake_catch.scenario.schema import Scenario, apply_object, validate_scenario
 
 
@@ -137,3 +138,24 @@ def scenario_from_text(yaml_text: str) -> Scenario:
     the caller may change (a pipeline, a swept parameter).
     """
     return copy.deepcopy(_parsed(yaml_text))
+
+
+def load_guard_config(path: str | Path) -> PandaGuardConfig:
+    """The Panda guard's settings from a YAML file (keys of PandaGuardConfig), checked."""
+    where = str(path)
+    if not Path(path).is_file():
+        raise ScenarioError(f"{path}: no such guard file")
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+        raw = yaml.safe_load(text)
+    except (OSError, UnicodeDecodeError) as error:
+        raise ScenarioError(f"{path}: cannot read: {first_line(error)}") from None
+    except yaml.YAMLError as error:
+        raise ScenarioError(f"{where}: not valid YAML: {' '.join(str(error).split())}") from None
+    if raw is None:
+        config = PandaGuardConfig()
+    else:
+        check_schema(raw, PandaGuardConfig, where, "")
+        config = yaml_load_typed(schema=PandaGuardConfig, data=text)
+    config.validate(where, key="")
+    return config

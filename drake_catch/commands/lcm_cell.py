@@ -1,0 +1,237 @@
+"""`drake-catch station`, `drake-catch catcher` and `simulate --lcm`: the cell over LCM.
+
+The station simulates the hardware and judges; the catcher is what a lab runs on its
+computer. Both read the same scenario file; they meet on an LCM URL (UDP multicast on
+the loopback interface by default; `memq://` only within one process).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from pydrake.lcm import DrakeLcm
+
+from drake_catch.arguments import UsageError, positive_number, whole_number
+from drake_catch.commands.parsing import distance, scenario_from
+from drake_catch.lcm_cell.catcher import build_catcher, check_catcher_scenario
+from drake_catch.lcm_cell.link import CatcherLink, LinkError, StationLink, StationThrow
+from drake_catch.lcm_cell.station import build_station
+from drake_catch.scenario import PandaGuardConfig, Scenario, dump_scenario, load_guard_config
+
+# Drake's default LCM URL, with a receive buffer that holds a camera frame (about 0.3 MB
+# compressed; the kernel's default buffer drops it). The kernel caps it at
+# net.core.rmem_max.
+DEFAULT_LCM_URL = "udpm://239.241.129.92:20185?ttl=0&recv_buf_size=4194304"
+EXIT_LINK_FAILED = 1
+
+
+def lcm_url(text: str) -> str:
+    """An argparse type: an LCM URL drake-catch can use (udpm:// or memq://)."""
+    if not text.startswith(("udpm://", "memq://")):
+        import argparse  # noqa: PLC0415 - only for the error
+        raise argparse.ArgumentTypeError(
+            f"expected an LCM URL udpm://GROUP:PORT?ttl=0 or memq://, got {text!r}")
+    return text
+
+
+def _open_lcm(url: str, flag: str = "--lcm") -> DrakeLcm:
+    try:
+        return DrakeLcm(url)
+    except RuntimeError as error:
+        raise UsageError(f"{flag} {url}: LCM cannot open it ({' '.join(str(error).split())})"
+                         ) from None
+
+
+def _two_process_url(url: str, command: str) -> str:
+    if url.startswith("memq://"):
+        raise UsageError(f"{command} --lcm memq://: an in-memory LCM reaches only its own "
+                         "process; use udpm:// (or simulate --lcm memq:// for one process)")
+    return url
+
+
+def add_commands(commands) -> None:
+    """Adds `station` and `catcher` to the CLI's sub-parsers."""
+    station = commands.add_parser("station", help=(
+        "simulate the cell's hardware (plant, sensors, simulated Panda driver, judge) and "
+        "throw, in lockstep with a `drake-catch catcher` on the same LCM"))
+    station.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in); "
+                         "the catcher must read the same one")
+    station.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
+                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
+    station.add_argument("--throws", type=whole_number(1), default=1, help="throws (default 1)")
+    station.add_argument("--seed", type=whole_number(0), help=(
+        "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
+    station.add_argument("--distance", type=distance, help=(
+        "throwing distance in metres (default: the scenario's, in turn)"))
+    station.add_argument("--answer-timeout-s", type=positive_number, default=120.0, help=(
+        "how long to wait for the catcher, to start and on every tick (default 120)"))
+    station.add_argument("--json", action="store_true", help="print one JSON object")
+
+    catcher = commands.add_parser("catcher", help=(
+        "run the catcher (localisers, predictor, velocity controller, diff IK, the Panda "
+        "guard) on an LCM: the simulated station's, or a real cell's"))
+    catcher.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
+    catcher.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
+                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
+    catcher.add_argument("--guard", type=Path, help=(
+        "the Panda guard's settings, YAML: status_timeout_s, dry_run, limit_fraction "
+        "(default: Franka's limits, 5 ms timeout, commands sent)"))
+    catcher.add_argument("--dry-run", action="store_true", help=(
+        "compute every command and send none (over the guard file's dry_run)"))
+    catcher.add_argument("--throws", type=whole_number(1), help=(
+        "stop after this many throws (default: when the station says stop)"))
+    catcher.add_argument("--idle-timeout-s", type=positive_number, help=(
+        "give up after this long without a message (default: wait for ever)"))
+    catcher.add_argument("--json", action="store_true",
+                         help="print one JSON line per throw: its ticks' timing")
+
+
+def guard_config(args) -> PandaGuardConfig:
+    config = load_guard_config(args.guard) if args.guard is not None else PandaGuardConfig()
+    if args.dry_run:
+        config.dry_run = True
+    return config
+
+
+def run_catcher(args) -> int:
+    """`catcher`: serves throws until the station says stop (or --throws are done)."""
+    url = _two_process_url(args.lcm, "catcher")
+    scenario = scenario_from(args.scenario)
+    config = guard_config(args)
+    lcm = _open_lcm(url)
+    link = CatcherLink(build_catcher(scenario, config, lcm), lcm)
+    try:
+        link.serve(throws=args.throws, idle_timeout_s=args.idle_timeout_s,
+                   on_throw=lambda summary: _print_catcher_throw(summary, args))
+    except LinkError as error:
+        print(f"drake-catch: error: {error}", file=sys.stderr)
+        return EXIT_LINK_FAILED
+    return 0
+
+
+def _print_catcher_throw(summary: dict, args) -> None:
+    if args.json:
+        print(json.dumps(summary), flush=True)
+    elif not args.quiet:
+        print(f"seed {summary['seed']}: {summary['ticks']} ticks, "
+              f"{summary['ticks_over_period']} over 1 ms (median "
+              f"{summary['tick_ms']['median']:.1f} ms), capture to command median "
+              f"{summary['capture_to_command_ms']['median']:.0f} ms", flush=True)
+
+
+def run_station(args) -> int:
+    """`station`: waits for a catcher, throws, judges; one line per throw, or --json."""
+    url = _two_process_url(args.lcm, "station")
+    scenario = scenario_from(args.scenario)
+    lcm = _open_lcm(url)
+    link = StationLink(build_station(scenario), lcm, answer_timeout_s=args.answer_timeout_s)
+    try:
+        results = run_throws(link, scenario, args.seed, args.throws, args.distance, args)
+    except LinkError as error:
+        print(f"drake-catch: error: {error} (is `drake-catch catcher --lcm {url}` running?"
+              " Without a multicast route: sudo ip route add 224.0.0.0/4 dev lo)",
+              file=sys.stderr)
+        return EXIT_LINK_FAILED
+    _print_results(results, args)
+    return 0
+
+
+def run_throws(link: StationLink, scenario: Scenario, first_seed: int | None, throws: int,
+               fixed_distance_m: float | None, args) -> list[tuple[int, float, StationThrow]]:
+    """Seeded throws through the link, the catcher stopped at the end."""
+    first = scenario.seed if first_seed is None else first_seed
+    distances = scenario.throw.distances_m
+    link.wait_for_catcher()
+    results = []
+    try:
+        for i in range(throws):
+            seed = first + i
+            distance_m = (fixed_distance_m if fixed_distance_m is not None
+                          else distances[seed % len(distances)])
+            result = link.run(link.station.sample_throw(distance_m, seed))
+            results.append((seed, distance_m, result))
+            if not (args.json or args.quiet):
+                print(throw_line(i, throws, seed, distance_m, result), flush=True)
+    finally:
+        link.stop_catcher()
+    return results
+
+
+def throw_line(index: int, total: int, seed: int, distance_m: float,
+               result: StationThrow) -> str:
+    link = result.link.summary()
+    outcome = result.outcome
+    return (f"throw {index + 1}/{total}  seed {seed:<6d} {distance_m:.2f} m  "
+            f"{outcome.outcome:<11s} miss {100 * outcome.miss_distance_m:4.1f} cm  link: "
+            f"{link['ticks']} ticks, {link['late_ticks']} late (round trip median "
+            f"{link['round_trip_ms']['median']:.1f} ms, max {link['round_trip_ms']['max']:.0f}"
+            f" ms), {link['frames_sent']} frames, {link['frame_megabytes']:.0f} MB")
+
+
+def result_json(seed: int, distance_m: float, result: StationThrow) -> dict:
+    outcome = result.outcome
+    return {"seed": seed, "distance_m": distance_m, "caught": outcome.caught,
+            "outcome": outcome.outcome, "miss_distance_m": outcome.miss_distance_m,
+            "link": result.link.summary()}
+
+
+def _print_results(results, args, catcher_throws: list[dict] | None = None) -> None:
+    caught = sum(result.outcome.caught for _, _, result in results)
+    if args.json:
+        payload = {"catch_rate": caught / len(results),
+                   "throws": [result_json(*r) for r in results]}
+        if catcher_throws is not None:
+            payload["catcher"] = catcher_throws
+        print(json.dumps(payload))
+        return
+    print(f"catch rate: {caught}/{len(results)} ({100 * caught / len(results):.0f} %)")
+    if catcher_throws:
+        ticks = sum(t["ticks"] for t in catcher_throws)
+        over = sum(t["ticks_over_period"] for t in catcher_throws)
+        print(f"catcher: {over} of {ticks} ticks took over 1 ms to compute")
+
+
+def run_simulate_over_lcm(scenario: Scenario, args) -> int:
+    """`simulate --lcm`: the station here and a catcher in a second process (memq: here)."""
+    if args.html or args.frames:
+        raise UsageError("simulate --lcm judges at the station: --html and --frames need "
+                         "the in-process cell (leave out --lcm)")
+    check_catcher_scenario(scenario)
+    url = args.lcm
+    lcm = _open_lcm(url)
+    if url.startswith("memq://"):
+        station = StationLink(build_station(scenario), lcm)
+        catcher = CatcherLink(build_catcher(scenario, PandaGuardConfig(), lcm), lcm)
+        try:
+            results = run_throws(station, scenario, args.seed, args.throws, args.distance, args)
+        except LinkError as error:
+            print(f"drake-catch: error: {error}", file=sys.stderr)
+            return EXIT_LINK_FAILED
+        _print_results(results, args, catcher.throws)
+        return 0
+    with tempfile.TemporaryDirectory(prefix="drake_catch_lcm_") as folder:
+        scenario_path = Path(folder) / "scenario.yaml"
+        scenario_path.write_text(dump_scenario(scenario), encoding="utf-8")
+        child = subprocess.Popen(
+            [sys.executable, "-m", "drake_catch", "-q", "catcher", "--scenario",
+             str(scenario_path), "--lcm", url, "--json", "--idle-timeout-s", "300"],
+            stdout=subprocess.PIPE, text=True)
+        station = StationLink(build_station(scenario), lcm,
+                              catcher_alive=lambda: child.poll() is None)
+        try:
+            results = run_throws(station, scenario, args.seed, args.throws, args.distance, args)
+        except LinkError as error:
+            child.kill()
+            child.wait()
+            print(f"drake-catch: error: {error} (without a multicast route: sudo ip route"
+                  " add 224.0.0.0/4 dev lo, or --lcm memq:// for one process)",
+                  file=sys.stderr)
+            return EXIT_LINK_FAILED
+        output, _ = child.communicate(timeout=120)
+    catcher_throws = [json.loads(line) for line in output.splitlines() if line.strip()]
+    _print_results(results, args, catcher_throws)
+    return 0 if child.returncode == 0 else EXIT_LINK_FAILED
