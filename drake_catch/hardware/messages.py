@@ -36,6 +36,7 @@ class MessageError(ValueError):
 
 
 def to_utime(time_s: float) -> int:
+    """Seconds as LCM's integer microseconds (read back as utime / 1e6: exact to 1 us)."""
     return int(round(time_s * 1e6))
 
 
@@ -107,7 +108,7 @@ def camera_frame_from_message(message: lcmt_image_array) -> CameraFrame:
     if colour.shape[:2] != depth.shape:
         raise MessageError(f"colour {colour.shape[1]}x{colour.shape[0]} and depth"
                            f" {depth.shape[1]}x{depth.shape[0]} differ")
-    return CameraFrame(capture_time_s=message.header.utime * 1e-6,
+    return CameraFrame(capture_time_s=message.header.utime / 1e6,
                        index=message.header.seq, colour=colour, depth_m=depth)
 
 
@@ -149,5 +150,5 @@ def radar_frame_from_message(message: lcmt_point_cloud) -> RadarFrame:
         raise MessageError(f"radar data of {len(message.data)} bytes for"
                            f" {message.width * message.height} points")
     values = np.frombuffer(bytes(message.data), dtype="<f8").reshape(-1, len(RADAR_FIELDS))
-    return RadarFrame(capture_time_s=message.utime * 1e-6, index=int(index),
+    return RadarFrame(capture_time_s=message.utime / 1e6, index=int(index),
                       points=tuple(RadarPoint(*map(float, row)) for row in values))

@@ -66,6 +66,10 @@ class GuardState:
     status_utime: int = -1
     status_received_s: float = -math.inf
 
+    def __deepcopy__(self, memo) -> GuardState:
+        # Immutable: Drake's copy of the state for every 1 kHz update can share it.
+        return self
+
 
 @dataclass(frozen=True)
 class JointLimits:

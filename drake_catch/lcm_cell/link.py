@@ -53,7 +53,7 @@ class LinkError(RuntimeError):
 
 def tick_index(utime: int, period_s: float = CONTROL_PERIOD_S) -> int:
     """The control tick a status stamped `utime` belongs to."""
-    return int(round(utime * 1e-6 / period_s))
+    return int(round(utime / 1e6 / period_s))
 
 
 def _encode_stream(stream: str, frame):

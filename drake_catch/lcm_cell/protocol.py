@@ -92,7 +92,7 @@ def frame_message(frame: CameraFrame | OutOfViewFrame) -> lcmt_image_array:
 
 def frame_from_message(message: lcmt_image_array) -> CameraFrame | OutOfViewFrame:
     if message.num_images == 0 and message.header.frame_name == OUT_OF_VIEW:
-        return OutOfViewFrame(capture_time_s=message.header.utime * 1e-6,
+        return OutOfViewFrame(capture_time_s=message.header.utime / 1e6,
                               index=message.header.seq)
     return camera_frame_from_message(message)
 
