@@ -297,3 +297,56 @@ def test_station_and_catcher_in_two_processes_end_a_throw_as_one_diagram(
     assert abs(result.outcome.miss_distance_m - direct.outcome.miss_distance_m) < 0.005
     assert result.link.summary()["missed_ticks"] == 0
     assert '"seed": 3' in out
+
+
+# Real time: the catcher against a driver that does not wait for it.
+
+class TickingClock:
+    """A wall clock that moves one millisecond each time it is read."""
+
+    def __init__(self):
+        self.now_s = 0.0
+
+    def __call__(self) -> float:
+        self.now_s += CONTROL_PERIOD_S
+        return self.now_s
+
+
+def home_status(robot_mode=lcmt_panda_status.kMove) -> lcmt_panda_status:
+    status = lcmt_panda_status()
+    status.utime, status.num_joints = 1_700_000_000_000_000, 7
+    for name in ("joint_velocity", "joint_position_desired", "joint_velocity_desired",
+                 "joint_acceleration_desired", "joint_torque", "joint_torque_desired",
+                 "joint_torque_external"):
+        setattr(status, name, [0.0] * 7)
+    status.joint_position = list(plan_arm(ekf_scenario()).q_home)
+    status.control_mode = lcmt_panda_status.CONTROL_MODE_VELOCITY
+    status.robot_mode = robot_mode
+    return status
+
+
+def realtime_run(status: lcmt_panda_status):
+    lcm = DrakeLcm("memq://")
+    commands = []
+    lcm.Subscribe("PANDA_COMMAND", lambda data: commands.append(
+        lcmt_panda_command.decode(data)))
+    catcher = build_catcher(ekf_scenario(), PandaGuardConfig(), lcm)
+    link = CatcherLink(catcher, lcm)
+    lcm.Publish("PANDA_STATUS", status.encode())
+    link.serve_realtime(seed=0, duration_s=0.02, clock=TickingClock())
+    lcm.HandleSubscriptions(0)
+    state = catcher.diagram.GetOutputPort("guard_state").Eval(catcher.simulator().get_context())
+    return state, commands
+
+
+def test_a_silent_driver_stops_the_arm_by_the_wall_clock():
+    state, commands = realtime_run(home_status())
+    assert state.mode.name == "STOPPED" and "no status for" in state.reason
+    assert len(commands) >= 10  # the ramp to zero is still sent
+    np.testing.assert_allclose(commands[-1].joint_velocity, 0.0, atol=1e-9)
+
+
+def test_a_robot_not_in_move_mode_gets_no_command_at_all():
+    state, commands = realtime_run(home_status(robot_mode=lcmt_panda_status.kIdle))
+    assert state.mode.name == "REFUSED" and "expected kMove" in state.reason
+    assert commands == []

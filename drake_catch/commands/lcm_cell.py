@@ -86,6 +86,11 @@ def add_commands(commands) -> None:
         "stop after this many throws (default: when the station says stop)"))
     catcher.add_argument("--idle-timeout-s", type=positive_number, help=(
         "give up after this long without a message (default: wait for ever)"))
+    catcher.add_argument("--realtime", type=positive_number, metavar="SECONDS", help=(
+        "drive a real cell (drake-franka-driver's PANDA_STATUS, the sensors' streams) for "
+        "this long: clocked by the newest status, stopped by the guard when none comes"))
+    catcher.add_argument("--seed", type=whole_number(0), default=0, help=(
+        "with --realtime: the seed of the catcher's own random draws (default 0)"))
     catcher.add_argument("--json", action="store_true",
                          help="print one JSON line per throw: its ticks' timing")
 
@@ -104,6 +109,10 @@ def run_catcher(args) -> int:
     config = guard_config(args)
     lcm = _open_lcm(url)
     link = CatcherLink(build_catcher(scenario, config, lcm), lcm)
+    if args.realtime is not None:
+        summary = link.serve_realtime(args.seed, args.realtime)
+        _print_catcher_throw(summary, args)
+        return 0
     try:
         link.serve(throws=args.throws, idle_timeout_s=args.idle_timeout_s,
                    on_throw=lambda summary: _print_catcher_throw(summary, args))
@@ -118,8 +127,8 @@ def _print_catcher_throw(summary: dict, args) -> None:
         print(json.dumps(summary), flush=True)
     elif not args.quiet:
         print(f"seed {summary['seed']}: {summary['ticks']} ticks, "
-              f"{summary['ticks_over_period']} over 1 ms (median "
-              f"{summary['tick_ms']['median']:.1f} ms), capture to command median "
+              f"{summary['cpu_ticks_over_period']} computed in over 1 ms (median "
+              f"{summary['tick_cpu_ms']['median']:.1f} ms CPU), capture to command median "
               f"{summary['capture_to_command_ms']['median']:.0f} ms", flush=True)
 
 
@@ -191,8 +200,8 @@ def _print_results(results, args, catcher_throws: list[dict] | None = None) -> N
     print(f"catch rate: {caught}/{len(results)} ({100 * caught / len(results):.0f} %)")
     if catcher_throws:
         ticks = sum(t["ticks"] for t in catcher_throws)
-        over = sum(t["ticks_over_period"] for t in catcher_throws)
-        print(f"catcher: {over} of {ticks} ticks took over 1 ms to compute")
+        over = sum(t["cpu_ticks_over_period"] for t in catcher_throws)
+        print(f"catcher: {over} of {ticks} ticks took over 1 ms of CPU to compute")
 
 
 def run_simulate_over_lcm(scenario: Scenario, args) -> int:

@@ -206,7 +206,8 @@ class CatcherTiming:
     """One throw at the catcher: each tick's compute and the frames' path to a command."""
 
     seed: int
-    tick_s: list[float] = field(default_factory=list)
+    tick_s: list[float] = field(default_factory=list)  # wall clock, status in to answer out
+    tick_cpu_s: list[float] = field(default_factory=list)  # this thread's CPU time of it
     frame_tick_s: list[float] = field(default_factory=list)  # ticks that took a new frame
     decode_s: list[float] = field(default_factory=list)
     # Per estimate: simulated time from the newest camera capture it used to the first
@@ -221,14 +222,24 @@ class CatcherTiming:
                     "max": float(1e3 * np.max(array))}
         return {"seed": self.seed, "ticks": len(self.tick_s),
                 "ticks_over_period": int(np.sum(np.array(self.tick_s) > period_s)),
-                "tick_ms": ms(self.tick_s), "frame_tick_ms": ms(self.frame_tick_s),
+                "cpu_ticks_over_period": int(np.sum(np.array(self.tick_cpu_s) > period_s)),
+                "tick_ms": ms(self.tick_s), "tick_cpu_ms": ms(self.tick_cpu_s),
+                "frame_tick_ms": ms(self.frame_tick_s),
                 "decode_ms": ms(self.decode_s),
                 "capture_to_command_ms": ms(self.capture_to_command_s),
+                "capture_to_command_s": list(self.capture_to_command_s),
                 "estimates": len(self.capture_to_command_s)}
 
 
 class CatcherLink:
-    """Serves the catcher on an LCM: resets it per throw, ticks it on every status."""
+    """Serves the catcher on an LCM, clocked by the robot's status.
+
+    In lockstep (a simulated station) every status is one tick and each throw is framed
+    by the station's messages. In real time (a real driver, `serve_realtime`) only the
+    newest status counts: the catcher advances to its time, running the ticks between,
+    and when no status comes it advances by the wall clock, so the guard finds the
+    status stale and stops the arm, as it does when the catcher falls behind the robot.
+    """
 
     def __init__(self, catcher: Catcher, lcm: DrakeLcmInterface,
                  period_s: float = CONTROL_PERIOD_S):
@@ -238,6 +249,8 @@ class CatcherLink:
         self._timing: CatcherTiming | None = None
         self._new_frame = False
         self._last_estimate_time_s = math.nan
+        self._realtime = False
+        self._newest_status: lcmt_panda_status | None = None
         self.stopped = False
         self.throws: list[dict] = []
         self._on_throw_done: Callable[[dict], None] | None = None
@@ -249,7 +262,7 @@ class CatcherLink:
 
     def serve(self, throws: int | None = None, idle_timeout_s: float | None = None,
               on_throw: Callable[[dict], None] | None = None) -> None:
-        """Handles messages until told to stop, `throws` throws are done, or idle too long.
+        """Lockstep: handles messages until told to stop, `throws` are done, or idle too long.
 
         `on_throw` is called with each finished throw's timing summary.
         """
@@ -264,6 +277,45 @@ class CatcherLink:
                 last_message = time.monotonic()
             elif idle_timeout_s is not None and time.monotonic() - last_message > idle_timeout_s:
                 raise LinkError(f"no message from a station for {idle_timeout_s:g} s")
+
+    def serve_realtime(self, seed: int, duration_s: float, clock=time.monotonic) -> dict:
+        """Real time: from the first status on, for `duration_s` of the robot's time.
+
+        The catcher's time is the status's utime from the first one; a stale status (none
+        new for a period of wall time) advances it by the wall clock instead.
+        """
+        self._realtime = True
+        self._catcher.reset(seed)
+        self._timing = CatcherTiming(seed=seed)
+        simulator = self._catcher.simulator()
+        context = simulator.get_mutable_context()
+        first_utime = last_wall = None
+        last_time_s = 0.0
+        while simulator.get_context().get_time() < duration_s and not self.stopped:
+            self._newest_status = None
+            self._lcm.HandleSubscriptions(1)
+            status, now = self._newest_status, clock()
+            if status is not None:
+                if first_utime is None:
+                    first_utime = status.utime
+                last_time_s = (status.utime - first_utime) / 1e6
+                last_wall = now
+                self._catcher.diagram.GetInputPort("panda_status").FixValue(
+                    context, AbstractValue.Make(status))
+                target_s = last_time_s
+            elif last_wall is not None and now - last_wall > self._period_s:
+                target_s = last_time_s + (now - last_wall)  # no status: the wall clock
+            else:
+                continue
+            started_cpu = time.thread_time()
+            k = int(math.floor(target_s / self._period_s + 1e-9))
+            if (k + 1) * self._period_s > simulator.get_context().get_time():
+                simulator.AdvanceTo((k + 1) * self._period_s)
+            self._timing.tick_cpu_s.append(time.thread_time() - started_cpu)
+        self._realtime = False
+        summary = self._timing.summary(self._period_s)
+        self._timing = None
+        return summary
 
     def _on_throw(self, data: bytes) -> None:
         message = lcmt_header.decode(data)
@@ -290,9 +342,12 @@ class CatcherLink:
         self._new_frame = True
 
     def _on_status(self, data: bytes) -> None:
+        if self._realtime:
+            self._newest_status = lcmt_panda_status.decode(data)
+            return
         if self._timing is None:
             return
-        started = time.perf_counter()
+        started, started_cpu = time.perf_counter(), time.thread_time()
         status = lcmt_panda_status.decode(data)
         catcher = self._catcher
         simulator = catcher.simulator()
@@ -305,6 +360,7 @@ class CatcherLink:
         self._lcm.Publish(INTERCEPT_CHANNEL, intercept_message(status.utime, estimate).encode())
         elapsed = time.perf_counter() - started
         self._timing.tick_s.append(elapsed)
+        self._timing.tick_cpu_s.append(time.thread_time() - started_cpu)
         if self._new_frame:
             self._timing.frame_tick_s.append(elapsed)
             self._new_frame = False
