@@ -350,3 +350,22 @@ def test_a_robot_not_in_move_mode_gets_no_command_at_all():
     state, commands = realtime_run(home_status(robot_mode=lcmt_panda_status.kIdle))
     assert state.mode.name == "REFUSED" and "expected kMove" in state.reason
     assert commands == []
+
+
+def test_in_real_time_the_streams_count_from_the_first_status():
+    from drake_catch.contracts import RadarFrame, RadarPoint
+    from drake_catch.hardware.messages import radar_frame_message
+    lcm = DrakeLcm("memq://")
+    catcher = build_catcher(ekf_scenario(), PandaGuardConfig(dry_run=True), lcm)
+    link = CatcherLink(catcher, lcm)
+    status = home_status()
+    early = radar_frame_message(RadarFrame(0.0, 4, (RadarPoint(0.1, 2.0, 0.3, -4.0, 20.0),)))
+    early.utime = status.utime - 3000  # before the robot's first status: dropped
+    late = radar_frame_message(RadarFrame(0.0, 5, (RadarPoint(0.1, 2.0, 0.3, -4.0, 20.0),)))
+    late.utime = status.utime + 5000
+    lcm.Publish("DRAKE_CATCH_IWR1443", early.encode())
+    lcm.Publish("PANDA_STATUS", status.encode())
+    lcm.Publish("DRAKE_CATCH_IWR1443", late.encode())
+    link.serve_realtime(seed=0, duration_s=0.003, clock=TickingClock())
+    frame = catcher.diagram.GetInputPort("radar").Eval(catcher.simulator().get_context())
+    assert (frame.index, frame.capture_time_s) == (5, 0.005)

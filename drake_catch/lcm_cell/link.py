@@ -18,7 +18,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from drake import lcmt_header, lcmt_panda_command, lcmt_panda_status, lcmt_scope
+from drake import (
+    lcmt_header,
+    lcmt_image_array,
+    lcmt_panda_command,
+    lcmt_panda_status,
+    lcmt_point_cloud,
+    lcmt_scope,
+)
 from pydrake.common.value import AbstractValue
 from pydrake.lcm import DrakeLcmInterface
 from pydrake.systems.analysis import SimulatorStatus
@@ -60,11 +67,17 @@ def _encode_stream(stream: str, frame):
     return (radar_frame_message(frame) if stream == "radar" else frame_message(frame)).encode()
 
 
-def _decode_stream(stream: str, data: bytes):
-    from drake import lcmt_image_array, lcmt_point_cloud  # noqa: PLC0415 - per stream
+def _decode_stream(stream: str, data: bytes, utime_origin: int = 0):
+    """A stream's frame, its time counted from `utime_origin` (microseconds)."""
     if stream == "radar":
-        return radar_frame_from_message(lcmt_point_cloud.decode(data))
-    return frame_from_message(lcmt_image_array.decode(data))
+        message = lcmt_point_cloud.decode(data)
+        message.utime -= utime_origin
+        return radar_frame_from_message(message)
+    message = lcmt_image_array.decode(data)
+    message.header.utime -= utime_origin
+    for image in message.images:
+        image.header.utime -= utime_origin
+    return frame_from_message(message)
 
 
 @dataclass
@@ -251,6 +264,9 @@ class CatcherLink:
         self._last_estimate_time_s = math.nan
         self._realtime = False
         self._newest_status: lcmt_panda_status | None = None
+        # In real time: the first status's utime, the catcher's t = 0 (every stream is
+        # stamped in the driver's clock, microseconds).
+        self._utime_origin: int | None = None
         self.stopped = False
         self.throws: list[dict] = []
         self._on_throw_done: Callable[[dict], None] | None = None
@@ -281,24 +297,24 @@ class CatcherLink:
     def serve_realtime(self, seed: int, duration_s: float, clock=time.monotonic) -> dict:
         """Real time: from the first status on, for `duration_s` of the robot's time.
 
-        The catcher's time is the status's utime from the first one; a stale status (none
-        new for a period of wall time) advances it by the wall clock instead.
+        The catcher's time is the status's utime from the first one, and the sensor
+        streams must be stamped in the same clock (frames before the first status are
+        dropped); a stale status (none new for a period of wall time) advances it by the
+        wall clock instead.
         """
         self._realtime = True
         self._catcher.reset(seed)
         self._timing = CatcherTiming(seed=seed)
         simulator = self._catcher.simulator()
         context = simulator.get_mutable_context()
-        first_utime = last_wall = None
+        self._utime_origin = last_wall = None
         last_time_s = 0.0
         while simulator.get_context().get_time() < duration_s and not self.stopped:
             self._newest_status = None
             self._lcm.HandleSubscriptions(1)
             status, now = self._newest_status, clock()
             if status is not None:
-                if first_utime is None:
-                    first_utime = status.utime
-                last_time_s = (status.utime - first_utime) / 1e6
+                last_time_s = (status.utime - self._utime_origin) / 1e6
                 last_wall = now
                 self._catcher.diagram.GetInputPort("panda_status").FixValue(
                     context, AbstractValue.Make(status))
@@ -312,7 +328,7 @@ class CatcherLink:
             if (k + 1) * self._period_s > simulator.get_context().get_time():
                 simulator.AdvanceTo((k + 1) * self._period_s)
             self._timing.tick_cpu_s.append(time.thread_time() - started_cpu)
-        self._realtime = False
+        self._realtime, self._utime_origin = False, None
         summary = self._timing.summary(self._period_s)
         self._timing = None
         return summary
@@ -332,10 +348,10 @@ class CatcherLink:
             self.stopped = True
 
     def _on_frame(self, stream: str, data: bytes) -> None:
-        if self._timing is None:
-            return
+        if self._timing is None or (self._realtime and self._utime_origin is None):
+            return  # between throws, or before a real robot's first status
         started = time.perf_counter()
-        frame = _decode_stream(stream, data)
+        frame = _decode_stream(stream, data, self._utime_origin or 0)
         context = self._catcher.simulator().get_mutable_context()
         self._catcher.diagram.GetInputPort(stream).FixValue(context, AbstractValue.Make(frame))
         self._timing.decode_s.append(time.perf_counter() - started)
@@ -344,6 +360,8 @@ class CatcherLink:
     def _on_status(self, data: bytes) -> None:
         if self._realtime:
             self._newest_status = lcmt_panda_status.decode(data)
+            if self._utime_origin is None:
+                self._utime_origin = self._newest_status.utime
             return
         if self._timing is None:
             return
