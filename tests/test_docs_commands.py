@@ -59,6 +59,8 @@ def _fast(argv: list[str]) -> bool:
         return True
     if argv[0] != "simulate" or "--html" in argv or "--scenario" in argv:
         return False
+    if "--lcm" in argv:  # a throw over LCM takes half a minute: tests/test_lcm_cell.py
+        return False
     throws = int(argv[argv.index("--throws") + 1]) if "--throws" in argv else 1
     return throws <= 2 and "cnn" not in argv
 

@@ -254,6 +254,26 @@ def test_a_station_with_no_catcher_says_so_and_exits_1():
     assert len(result.stderr.strip().splitlines()) == 1
 
 
+def short_scenario(tmp_path) -> str:
+    """colour + EKF, judged for 0.3 s only: the command's path, not a whole throw."""
+    path = tmp_path / "short.yaml"
+    path.write_text("predictor:\n  name: ekf\njudge:\n  timeout_s: 0.3\n")
+    return str(path)
+
+
+def test_simulate_over_an_in_memory_lcm_runs_both_in_this_process(tmp_path):
+    import json
+    result = run_main("simulate", "--lcm", "memq://", "--scenario", short_scenario(tmp_path),
+                      "--json")
+    assert result.returncode == 0, result.stderr
+    payload = json.loads(result.stdout)
+    (throw,) = payload["throws"]
+    assert throw["link"]["ticks"] >= 300 and throw["link"]["missed_ticks"] == 0
+    assert throw["outcome"] == "timeout"
+    (catcher,) = payload["catcher"]
+    assert catcher["ticks"] == throw["link"]["ticks"]
+
+
 # Two processes on the loopback interface.
 
 def multicast_loops_back(url: str) -> bool:
@@ -369,3 +389,17 @@ def test_in_real_time_the_streams_count_from_the_first_status():
     link.serve_realtime(seed=0, duration_s=0.003, clock=TickingClock())
     frame = catcher.diagram.GetInputPort("radar").Eval(catcher.simulator().get_context())
     assert (frame.index, frame.capture_time_s) == (5, 0.005)
+
+
+@pytest.mark.slow
+def test_simulate_over_udp_starts_its_catcher_in_a_second_process(tmp_path):
+    import json
+    if not multicast_loops_back(LOOPBACK_URL):
+        pytest.skip("UDP multicast does not loop back here (no route for 224.0.0.0/4): "
+                    "test_simulate_over_an_in_memory_lcm_runs_both_in_this_process covers it")
+    result = run_cli("simulate", "--lcm", LOOPBACK_URL.replace("20186", "20188"),
+                     "--scenario", short_scenario(tmp_path), "--json")
+    assert result.returncode == 0, result.stderr
+    payload = json.loads(result.stdout)
+    assert payload["throws"][0]["link"]["missed_ticks"] == 0
+    assert payload["catcher"][0]["ticks"] == payload["throws"][0]["link"]["ticks"]

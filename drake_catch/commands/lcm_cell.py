@@ -150,11 +150,16 @@ def run_station(args) -> int:
 
 
 def run_throws(link: StationLink, scenario: Scenario, first_seed: int | None, throws: int,
-               fixed_distance_m: float | None, args) -> list[tuple[int, float, StationThrow]]:
-    """Seeded throws through the link, the catcher stopped at the end."""
+               fixed_distance_m: float | None, args, catcher_elsewhere: bool = True
+               ) -> list[tuple[int, float, StationThrow]]:
+    """Seeded throws through the link, the catcher stopped at the end.
+
+    A catcher elsewhere (another process) is waited for; one in this process is ready.
+    """
     first = scenario.seed if first_seed is None else first_seed
     distances = scenario.throw.distances_m
-    link.wait_for_catcher()
+    if catcher_elsewhere:
+        link.wait_for_catcher()
     results = []
     try:
         for i in range(throws):
@@ -216,10 +221,12 @@ def run_simulate_over_lcm(scenario: Scenario, args) -> int:
         station = StationLink(build_station(scenario), lcm)
         catcher = CatcherLink(build_catcher(scenario, PandaGuardConfig(), lcm), lcm)
         try:
-            results = run_throws(station, scenario, args.seed, args.throws, args.distance, args)
+            results = run_throws(station, scenario, args.seed, args.throws, args.distance, args,
+                                 catcher_elsewhere=False)
         except LinkError as error:
             print(f"drake-catch: error: {error}", file=sys.stderr)
             return EXIT_LINK_FAILED
+        lcm.HandleSubscriptions(0)  # the last throw's end, to the catcher
         _print_results(results, args, catcher.throws)
         return 0
     with tempfile.TemporaryDirectory(prefix="drake_catch_lcm_") as folder:
