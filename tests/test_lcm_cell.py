@@ -219,6 +219,7 @@ def test_a_dry_run_sends_nothing_and_the_arm_stays_home():
     station = StationLink(build_station(scenario), lcm)
     result = station.run(station.station.sample_throw(DISTANCE_M, SEED))
     assert result.link.commands_received == 0
+    assert result.link.summary()["missed_ticks"] == result.link.ticks > 500
     context = station.station.simulator().get_context()
     status = station.station.diagram.GetOutputPort("panda_status").Eval(context)
     np.testing.assert_allclose(status.joint_position, plan_arm(scenario).q_home, atol=2e-3)

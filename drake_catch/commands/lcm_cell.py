@@ -11,12 +11,14 @@ import json
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from pydrake.lcm import DrakeLcm
 
 from drake_catch.arguments import UsageError, positive_number, whole_number
 from drake_catch.commands.parsing import distance, scenario_from
+from drake_catch.hardware.sensor_bridge import bridge
 from drake_catch.lcm_cell.catcher import build_catcher, check_catcher_scenario
 from drake_catch.lcm_cell.link import CatcherLink, LinkError, StationLink, StationThrow
 from drake_catch.lcm_cell.station import build_station
@@ -93,6 +95,65 @@ def add_commands(commands) -> None:
         "with --realtime: the seed of the catcher's own random draws (default 0)"))
     catcher.add_argument("--json", action="store_true",
                          help="print one JSON line per throw: its ticks' timing")
+
+
+def add_sensors_command(commands) -> None:
+    """Adds `sensors`: a lab's D435 and IWR1443 (live or recorded) onto the LCM."""
+    sensors = commands.add_parser("sensors", help=(
+        "publish a D435 and an IWR1443, live or from recordings, on the catcher's LCM "
+        "channels (needs the realsense / radar extras)"))
+    sensors.add_argument("--scenario", type=Path, help="scenario YAML: the camera's and "
+                         "the radar's settings (defaults built in)")
+    sensors.add_argument("--camera", metavar="live|FILE.db3", help=(
+        "the D435: 'live', or a librealsense recording"))
+    sensors.add_argument("--radar", metavar="PORT|FILE.mmw", help=(
+        "the IWR1443's data UART (a device path or a pyserial URL), or a recorded byte "
+        "stream (.mmw)"))
+    sensors.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
+                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
+    sensors.add_argument("--time-offset-s", type=float, default=0.0, help=(
+        "added to every stamp, to put the sensors in the driver's clock (default 0)"))
+
+
+def _sensor_sources(scenario: Scenario, args) -> dict:
+    from drake_catch.hardware import iwr1443  # noqa: PLC0415 - the extras load on use
+    from drake_catch.hardware.realsense import RealSenseReader  # noqa: PLC0415
+    sources = {}
+    if args.camera is not None:
+        path = None if args.camera == "live" else Path(args.camera)
+        if path is not None and not path.is_file():
+            raise UsageError(f"--camera {args.camera}: no such recording (or 'live')")
+        # A live D435 stamps in librealsense's global time, the host's clock.
+        sources["camera"] = lambda: RealSenseReader(scenario.camera, path, 0.0).frames()
+    if args.radar is not None:
+        if args.radar.endswith(".mmw"):
+            if not Path(args.radar).is_file():
+                raise UsageError(f"--radar {args.radar}: no such recording")
+            sources["radar"] = lambda: iwr1443.recorded_frames(Path(args.radar),
+                                                               scenario.radar)
+        else:
+            sources["radar"] = lambda: iwr1443.serial_frames(args.radar, scenario.radar,
+                                                             clock=time.time)
+    if not sources:
+        raise UsageError("sensors: give --camera, --radar or both")
+    return sources
+
+
+def run_sensors(args) -> int:
+    """`sensors`: publishes until every source ends (a recording) or Ctrl-C (live)."""
+    from drake_catch.hardware.iwr1443 import RadarSourceError  # noqa: PLC0415
+    from drake_catch.hardware.realsense import RealSenseError  # noqa: PLC0415
+    scenario = scenario_from(args.scenario)
+    sources = _sensor_sources(scenario, args)
+    lcm = _open_lcm(args.lcm)
+    try:
+        counts = bridge(lcm, sources, args.time_offset_s)
+    except (RealSenseError, RadarSourceError) as error:
+        print(f"drake-catch: error: {' '.join(str(error).split())}", file=sys.stderr)
+        return EXIT_LINK_FAILED
+    if not args.quiet:
+        print(", ".join(f"{name}: {count} frames" for name, count in counts.items()))
+    return 0
 
 
 def guard_config(args) -> PandaGuardConfig:

@@ -48,6 +48,7 @@ def make_parser() -> argparse.ArgumentParser:
     experiment.add_commands(commands)
     recorded.add_command(commands)
     lcm_cell.add_commands(commands)
+    lcm_cell.add_sensors_command(commands)
     return parser
 
 
@@ -79,7 +80,8 @@ def _runners() -> dict:
             "evaluate-localizers": learning.run_evaluate_localizers,
             "experiment": experiment.run_experiment, "report": experiment.run_report,
             "evaluate-predictors": recorded.run_evaluate_predictors,
-            "station": lcm_cell.run_station, "catcher": lcm_cell.run_catcher}
+            "station": lcm_cell.run_station, "catcher": lcm_cell.run_catcher,
+            "sensors": lcm_cell.run_sensors}
 
 
 def main(argv: list[str] | None = None) -> int:

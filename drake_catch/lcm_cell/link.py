@@ -89,12 +89,13 @@ class LinkTiming:
     frames_sent: int = 0
     frame_bytes: int = 0
     commands_received: int = 0
+    ticks_without_command: int = 0  # no command for the tick's status: the arm held
 
     def summary(self, period_s: float = CONTROL_PERIOD_S) -> dict:
         trips = np.array(self.round_trip_s) if self.round_trip_s else np.zeros(1)
         return {"ticks": self.ticks,
                 "late_ticks": int(np.sum(trips > period_s)),
-                "missed_ticks": self.ticks - len(self.round_trip_s),
+                "missed_ticks": self.ticks_without_command,
                 "commands_received": self.commands_received,
                 "round_trip_ms": {"median": float(1e3 * np.median(trips)),
                                   "p99": float(1e3 * np.percentile(trips, 99)),
@@ -200,8 +201,11 @@ class StationLink:
                        f"answer to the status of t = {now_s:.3f} s on {INTERCEPT_CHANNEL}")
             timing.round_trip_s.append(time.perf_counter() - started)
             estimate = intercept_from_message(self._answers.pop(status.utime), predictor)
+            # The driver follows only this tick's command; without one it holds the arm.
+            command = self._command if self._command.utime == status.utime else None
+            timing.ticks_without_command += command is None
             diagram.GetInputPort("panda_command").FixValue(
-                context, AbstractValue.Make(self._command))
+                context, AbstractValue.Make(command or lcmt_panda_command()))
             diagram.GetInputPort("intercept").FixValue(context, AbstractValue.Make(estimate))
             k += 1
         self._lcm.Publish(THROW_CHANNEL, throw_message("end", throw.seed).encode())
