@@ -194,6 +194,7 @@ class StationLink:
                     timing.frames_sent += 1
                     timing.frame_bytes += len(data)
             status = diagram.GetOutputPort("panda_status").Eval(context)
+            commands_before = self._commands
             started = time.perf_counter()
             self._lcm.Publish(PANDA_STATUS_CHANNEL, status.encode())
             timing.ticks += 1
@@ -201,8 +202,9 @@ class StationLink:
                        f"answer to the status of t = {now_s:.3f} s on {INTERCEPT_CHANNEL}")
             timing.round_trip_s.append(time.perf_counter() - started)
             estimate = intercept_from_message(self._answers.pop(status.utime), predictor)
-            # The driver follows only this tick's command; without one it holds the arm.
-            command = self._command if self._command.utime == status.utime else None
+            # The driver follows only a command sent for this status (the guard's publish
+            # event stamps it with the end of the tick); without one it holds the arm.
+            command = self._command if self._commands > commands_before else None
             timing.ticks_without_command += command is None
             diagram.GetInputPort("panda_command").FixValue(
                 context, AbstractValue.Make(command or lcmt_panda_command()))
