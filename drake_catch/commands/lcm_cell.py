@@ -7,6 +7,7 @@ the loopback interface by default; `memq://` only within one process).
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -18,6 +19,9 @@ from pydrake.lcm import DrakeLcm
 
 from drake_catch.arguments import UsageError, positive_number, whole_number
 from drake_catch.commands.parsing import distance, scenario_from
+from drake_catch.hardware import iwr1443
+from drake_catch.hardware.iwr1443 import RadarSourceError
+from drake_catch.hardware.realsense import RealSenseError, RealSenseReader
 from drake_catch.hardware.sensor_bridge import bridge
 from drake_catch.lcm_cell.catcher import build_catcher, check_catcher_scenario
 from drake_catch.lcm_cell.link import CatcherLink, LinkError, StationLink, StationThrow
@@ -34,7 +38,6 @@ EXIT_LINK_FAILED = 1
 def lcm_url(text: str) -> str:
     """An argparse type: an LCM URL drake-catch can use (udpm:// or memq://)."""
     if not text.startswith(("udpm://", "memq://")):
-        import argparse  # noqa: PLC0415 - only for the error
         raise argparse.ArgumentTypeError(
             f"expected an LCM URL udpm://GROUP:PORT?ttl=0 or memq://, got {text!r}")
     return text
@@ -116,8 +119,6 @@ def add_sensors_command(commands) -> None:
 
 
 def _sensor_sources(scenario: Scenario, args) -> dict:
-    from drake_catch.hardware import iwr1443  # noqa: PLC0415 - the extras load on use
-    from drake_catch.hardware.realsense import RealSenseReader  # noqa: PLC0415
     sources = {}
     if args.camera is not None:
         path = None if args.camera == "live" else Path(args.camera)
@@ -141,8 +142,6 @@ def _sensor_sources(scenario: Scenario, args) -> dict:
 
 def run_sensors(args) -> int:
     """`sensors`: publishes until every source ends (a recording) or Ctrl-C (live)."""
-    from drake_catch.hardware.iwr1443 import RadarSourceError  # noqa: PLC0415
-    from drake_catch.hardware.realsense import RealSenseError  # noqa: PLC0415
     scenario = scenario_from(args.scenario)
     sources = _sensor_sources(scenario, args)
     lcm = _open_lcm(args.lcm)
