@@ -1,8 +1,9 @@
 """`drake-catch identify-flight`: measure the toy's flight model from throws, for the EKF.
 
 Simulates throws through the scenario's sensors (colour filter and radar, as a lab
-records its throws), identifies the drag and the process noise from their tracks
-(lab/flight_identification.py) and writes the scenario with the EKF set to them.
+records its throws), or reads a lab's recorded throws (`--recordings`), identifies the
+drag and the process noise from their tracks (lab/flight_identification.py) and writes
+the scenario with the EKF set to them.
 """
 
 from __future__ import annotations
@@ -13,10 +14,13 @@ from pathlib import Path
 from drake_catch.arguments import UsageError, check_writable_file, whole_number
 from drake_catch.commands.parsing import scenario_from
 from drake_catch.files import write_text_atomically
+from drake_catch.hardware.realsense import RealSenseError
 from drake_catch.lab.calibration import calibration_tracks
 from drake_catch.lab.crossing_prior import measure_crossing_prior
 from drake_catch.lab.flight_identification import identify_flight, on_grid_edge
+from drake_catch.lab.recordings import recorded_tracks
 from drake_catch.scenario import dump_scenario
+from drake_catch.world.aerodynamics import nominal_drag_per_m
 
 DEFAULT_THROWS = 40
 DEFAULT_SEED = 1000  # the tuning block
@@ -35,6 +39,10 @@ def add_command(commands) -> None:
     command.add_argument("--seed", type=whole_number(0), default=DEFAULT_SEED,
                          help="first throw's seed (SEED, SEED+1, ...: keep them out of the "
                          "held-out block)")
+    command.add_argument("--recordings", type=Path, metavar="FOLDER", help=(
+        "identify from a lab's recorded throws instead: one librealsense recording "
+        "(*.db3, a D435's colour and depth) per throw, through the colour filter "
+        "(--throws and --seed are then unused)"))
     command.add_argument("--crossing-prior", action="store_true", help=(
         "also measure where the throws cross the plane (each track's whole-track EKF "
         "estimate, pooled) and set the EKF's crossing prior to it"))
@@ -44,7 +52,16 @@ def run_identify_flight(args) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
 
-    tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
+    if args.recordings is not None:
+        try:
+            tracks = recorded_tracks(scenario, args.recordings)
+        except RealSenseError as error:
+            raise UsageError(f"--recordings {args.recordings}: {error}") from None
+        nominal, args.throws = nominal_drag_per_m(scenario), len(tracks)
+        source = f"--recordings {args.recordings}"
+    else:
+        tracks, nominal = calibration_tracks(scenario, args.throws, args.seed)
+        source = f"--throws {args.throws} --seed {args.seed}"
     try:
         result = identify_flight(tracks, scenario.predictor.ekf, nominal)
     except ValueError as error:
@@ -72,8 +89,7 @@ def run_identify_flight(args) -> int:
               f"from {prior.throws} of {args.throws} throws")
         scenario.predictor.ekf = prior.apply(scenario.predictor.ekf)
         flags = " --crossing-prior"
-    header = (f"# predictor.ekf from `drake-catch identify-flight --throws {args.throws} "
-              f"--seed {args.seed}{flags}`\n")
+    header = f"# predictor.ekf from `drake-catch identify-flight {source}{flags}`\n"
     write_text_atomically(args.out, header + dump_scenario(scenario))
     print(f"wrote {args.out}")
     return 0
