@@ -74,24 +74,19 @@ from drake_catch.world.thrower_figure import ReleaseState, ThrowerFigure
 
 
 @dataclass
-class CatchCell:
-    """The built diagram and handles to the parts a caller needs."""
+class ThrownDiagram:
+    """A diagram with the plant, the thrower and the judge: what one seeded throw needs.
+
+    The in-process cell is one; so is the station of the cell split over LCM.
+    """
 
     scenario: Scenario
     diagram: Diagram
     plant: MultibodyPlant
     judge: CatchJudge
-    predictor: object
-    controller: VelocityController
-    q_home: np.ndarray
-    drag_constant_per_m: float
     figure: ThrowerFigure
-    track: TrackCollector | None = None
-    camera_model: CameraModel | None = None
-    meshcat: Meshcat | None = None
-    visualizer: MeshcatVisualizer | None = None
-    render_scene: RenderScene | None = None
-    _simulator: Simulator | None = field(default=None, repr=False)
+    drag_constant_per_m: float
+    _simulator: Simulator | None = field(default=None, init=False, repr=False)
 
     @property
     def piglet(self):
@@ -117,6 +112,20 @@ class CatchCell:
         self.diagram.SetDefaultContext(context)
         context.SetTime(0.0)
         place_throw(self.diagram, context, self.plant, self.figure, self.piglet, throw)
+
+
+@dataclass
+class CatchCell(ThrownDiagram):
+    """The built diagram and handles to the parts a caller needs."""
+
+    predictor: object = None
+    controller: VelocityController | None = None
+    q_home: np.ndarray | None = None
+    track: TrackCollector | None = None
+    camera_model: CameraModel | None = None
+    meshcat: Meshcat | None = None
+    visualizer: MeshcatVisualizer | None = None
+    render_scene: RenderScene | None = None
 
     def simulate(self, throw: Throw, record: bool = False,
                  observer: Callable[[Context], None] | None = None) -> ThrowResult:

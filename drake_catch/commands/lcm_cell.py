@@ -58,15 +58,20 @@ def _two_process_url(url: str, command: str) -> str:
     return url
 
 
+def _add_scenario_and_lcm(parser, scenario_help: str) -> None:
+    """The two options every LCM command takes: the scenario both ends read, the URL."""
+    parser.add_argument("--scenario", type=Path, help=scenario_help)
+    parser.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
+                        help=f"LCM URL (default {DEFAULT_LCM_URL})")
+
+
 def add_commands(commands) -> None:
     """Adds `station` and `catcher` to the CLI's sub-parsers."""
     station = commands.add_parser("station", help=(
         "simulate the cell's hardware (plant, sensors, simulated Panda driver, judge) and "
         "throw, in lockstep with a `drake-catch catcher` on the same LCM"))
-    station.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in); "
-                         "the catcher must read the same one")
-    station.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
-                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
+    _add_scenario_and_lcm(station, "scenario YAML (defaults built in); the catcher must "
+                          "read the same one")
     station.add_argument("--throws", type=whole_number(1), default=1, help="throws (default 1)")
     station.add_argument("--seed", type=whole_number(0), help=(
         "seed of the first throw; throw i uses seed + i (default: the scenario's)"))
@@ -79,9 +84,7 @@ def add_commands(commands) -> None:
     catcher = commands.add_parser("catcher", help=(
         "run the catcher (localisers, predictor, velocity controller, diff IK, the Panda "
         "guard) on an LCM: the simulated station's, or a real cell's"))
-    catcher.add_argument("--scenario", type=Path, help="scenario YAML (defaults built in)")
-    catcher.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
-                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
+    _add_scenario_and_lcm(catcher, "scenario YAML (defaults built in)")
     catcher.add_argument("--guard", type=Path, help=(
         "the Panda guard's settings, YAML: status_timeout_s, dry_run, limit_fraction "
         "(default: Franka's limits, 5 ms timeout, commands sent)"))
@@ -105,15 +108,13 @@ def add_sensors_command(commands) -> None:
     sensors = commands.add_parser("sensors", help=(
         "publish a D435 and an IWR1443, live or from recordings, on the catcher's LCM "
         "channels (needs the realsense / radar extras)"))
-    sensors.add_argument("--scenario", type=Path, help="scenario YAML: the camera's and "
-                         "the radar's settings (defaults built in)")
+    _add_scenario_and_lcm(sensors, "scenario YAML: the camera's and the radar's settings "
+                          "(defaults built in)")
     sensors.add_argument("--camera", metavar="live|FILE.db3", help=(
         "the D435: 'live', or a librealsense recording"))
     sensors.add_argument("--radar", metavar="PORT|FILE.mmw", help=(
         "the IWR1443's data UART (a device path or a pyserial URL), or a recorded byte "
         "stream (.mmw)"))
-    sensors.add_argument("--lcm", type=lcm_url, default=DEFAULT_LCM_URL,
-                         help=f"LCM URL (default {DEFAULT_LCM_URL})")
     sensors.add_argument("--time-offset-s", type=float, default=0.0, help=(
         "added to every stamp, to put the sensors in the driver's clock (default 0)"))
 

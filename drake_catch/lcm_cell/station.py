@@ -10,63 +10,28 @@ stream (`camera`, `side_camera`, `radar`: the sensor models' own values).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-import numpy as np
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import PassThrough
 
-from drake_catch.cell import place_throw
+from drake_catch.cell import ThrownDiagram
 from drake_catch.contracts import intercept_model_value
 from drake_catch.control.cell_control import add_joint_control, plan_arm
-from drake_catch.judge import CatchJudge, add_judge
+from drake_catch.judge import add_judge
 from drake_catch.lcm_cell.simulated_driver import SimulatedPandaDriver
 from drake_catch.lcm_cell.streams import sensor_streams
 from drake_catch.registry import LOCALIZERS
 from drake_catch.scenario import Scenario, resolve_localizer
 from drake_catch.sensors.cell_sensors import add_sensors
 from drake_catch.world.cell_world import add_world
-from drake_catch.world.thrower import Throw, sample_throw
-from drake_catch.world.thrower_figure import ThrowerFigure
 
 
 @dataclass
-class Station:
-    """The station's diagram and what its runner needs of it."""
+class Station(ThrownDiagram):
+    """The station's diagram and what its runner needs of it: its streams, by name."""
 
-    scenario: Scenario
-    diagram: Diagram
-    plant: MultibodyPlant
-    judge: CatchJudge
-    figure: ThrowerFigure
-    streams: tuple[str, ...]
-    drag_constant_per_m: float
-    _simulator: Simulator | None = field(default=None, repr=False)
-
-    @property
-    def thrown(self):
-        return self.plant.GetBodyByName(self.scenario.throw.object)
-
-    def sample_throw(self, distance_m: float, seed: int) -> Throw:
-        """The same throw the in-process cell samples for this seed and distance."""
-        return sample_throw(self.scenario.throw, distance_m,
-                            np.asarray(self.scenario.robot.home_xy_m),
-                            self.drag_constant_per_m, seed)
-
-    def simulator(self) -> Simulator:
-        if self._simulator is None:
-            self._simulator = Simulator(self.diagram)
-            self._simulator.set_monitor(self.judge.monitor)
-        return self._simulator
-
-    def reset(self, throw: Throw) -> None:
-        """The arm at home, the object at its release state, the catcher's inputs empty."""
-        context = self.simulator().get_mutable_context()
-        self.diagram.SetDefaultContext(context)
-        context.SetTime(0.0)
-        place_throw(self.diagram, context, self.plant, self.figure, self.thrown, throw)
+    streams: tuple[str, ...] = ()
 
 
 def build_station(scenario: Scenario) -> Station:
