@@ -88,3 +88,73 @@ def test_identify_flight_on_recordings_writes_the_flight_they_show(tmp_path):
     from drake_catch.world.aerodynamics import nominal_drag_per_m
     nominal = nominal_drag_per_m(scenario)
     assert abs(identified.predictor.ekf.drag_per_m - nominal) < 0.15 * nominal
+
+
+def record_stations(folder, scenario: Scenario, count: int = 12, frames: int = 3):
+    """Piglet on a stand at `count` surveyed stations, each recorded as a D435 records."""
+    import dataclasses
+
+    from pydrake.math import RigidTransform, RollPitchYaw
+    from pydrake.multibody.math import SpatialVelocity
+
+    from drake_catch.frames import X_WP
+    from drake_catch.hardware.realsense import write_recording
+    from drake_catch.lab.calibration import survey_stations
+    from drake_catch.seeding import seed_all
+    from drake_catch.world.mounting import camera_mount
+
+    cell = build_cell(scenario)
+    context = cell.diagram.CreateDefaultContext()
+    seed_all(cell.diagram, context, 5)
+    plant_context = cell.plant.GetMyMutableContextFromRoot(context)
+    camera_context = cell.camera_model.GetMyContextFromRoot(context)
+    rng = np.random.default_rng(5)
+    lines = ["station,x_m,y_m,z_m"]
+    for k, point in enumerate(survey_stations(camera_mount(scenario.camera), count, rng)):
+        cell.plant.SetFreeBodyPose(plant_context, cell.piglet, X_WP @ RigidTransform(
+            RollPitchYaw(rng.uniform(-np.pi, np.pi, 3)).ToRotationMatrix(), point))
+        cell.plant.SetFreeBodySpatialVelocity(plant_context, cell.piglet, SpatialVelocity.Zero())
+        write_recording(folder / f"s{k}.db3", [dataclasses.replace(
+            cell.camera_model.render_frame(camera_context, frames * k + i),
+            capture_time_s=i / 30, index=i) for i in range(frames)], scenario.camera)
+        lines.append(f"s{k},{point[0]:.4f},{point[1]:.4f},{point[2]:.4f}")
+    (folder / "stations.csv").write_text("\n".join(lines) + "\n")
+
+
+def test_calibrate_on_station_recordings_finds_the_cameras_true_pose(tmp_path):
+    from drake_catch.scenario import CalibrationErrorConfig
+    scenario = ekf_colour_no_radar()
+    scenario.camera.calibration_error = CalibrationErrorConfig(
+        translation_m=[0.03, -0.02, 0.015], rotation_deg=[0.8, -0.6, 0.4])
+    record_stations(tmp_path, scenario)
+    given = tmp_path / "given.yaml"
+    from drake_catch.scenario import dump_scenario
+    given.write_text(dump_scenario(scenario))
+    out = tmp_path / "calibrated.yaml"
+    result = run_main("calibrate", "--scenario", str(given), "--recordings", str(tmp_path),
+                      "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    used = int(result.stdout.split("fits ")[1].split(" stations")[0])
+    assert 8 <= used <= 12  # a station can fall out of the view or the depth range
+    # The stations were rendered from the true mount: the pose found is much nearer it
+    # than the believed one (3.9 cm, 0.8 deg off).
+    error = load_scenario(out).camera.calibration_error
+    assert np.linalg.norm(error.translation_m) < 0.5 * np.linalg.norm([0.03, -0.02, 0.015])
+    assert max(abs(v) for v in error.rotation_deg) < 0.5 * 0.8
+
+
+def test_station_files_that_do_not_fit_are_named(tmp_path):
+    out = str(tmp_path / "x.yaml")
+    assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out),
+                          "stations.csv: no such file")
+    (tmp_path / "stations.csv").write_text("name,x,y,z\n")
+    assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out),
+                          "expected station, x_m, y_m, z_m")
+    (tmp_path / "stations.csv").write_text("station,x_m,y_m,z_m\na,0,0.5,three\n")
+    assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out),
+                          "stations.csv:2: a station's x_m, y_m, z_m must be numbers")
+    (tmp_path / "stations.csv").write_text("station,x_m,y_m,z_m\na,0,0.5,3\n")
+    assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out),
+                          "no recording a.db3")
+    assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out,
+                                   "--radar-throws", "3"), "--radar-throws with --recordings")

@@ -8,7 +8,9 @@ from pathlib import Path
 from drake_catch.arguments import UsageError, check_writable_file, whole_number
 from drake_catch.commands.parsing import scenario_from
 from drake_catch.files import write_text_atomically
+from drake_catch.hardware.realsense import RealSenseError
 from drake_catch.lab.calibration import calibrate_camera, calibrate_radar
+from drake_catch.lab.recordings import calibrate_camera_from_recordings
 from drake_catch.scenario import dump_scenario
 
 
@@ -31,6 +33,11 @@ def add_command(commands) -> None:
                            help="also calibrate the radar against the camera over this many "
                            "throws (default 0: the radar keeps its pose; about 1 deg is "
                            "what 8-10 throws reach)")
+    calibrate.add_argument("--recordings", type=Path, metavar="FOLDER", help=(
+        "calibrate the camera from a lab's recordings instead: stations.csv (station, "
+        "x_m, y_m, z_m: each surveyed point, paper frame) and one D435 recording "
+        "<station>.db3 of Piglet on its stand per station; writes the pose found as "
+        "camera.calibration_error against the scenario's mount"))
 
 
 def _pose_error_text(error) -> str:
@@ -41,6 +48,8 @@ def _pose_error_text(error) -> str:
 def run_calibrate(args) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
+    if args.recordings is not None:
+        return _calibrate_from_recordings(scenario, args)
     before = scenario.camera.calibration_error
     result = calibrate_camera(scenario, stations=args.stations, seed=args.seed)
     scenario.camera.calibration_error = result.residual_error
@@ -60,6 +69,26 @@ def run_calibrate(args) -> int:
               f"({radar.points_used} points): {_pose_error_text(radar.residual_error)} (fit "
               f"residual {radar.rms_residual_m * 100:.1f} cm RMS)")
     write_text_atomically(args.out, dump_scenario(scenario))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _calibrate_from_recordings(scenario, args) -> int:
+    """The camera from a lab's station recordings; the radar is not (see docs/hardware.md)."""
+    if args.radar_throws:
+        raise UsageError("--radar-throws with --recordings: the radar is calibrated from "
+                         "simulated throws only (a recorded radar stream has no clock in "
+                         "common with the camera's)")
+    try:
+        result = calibrate_camera_from_recordings(scenario, args.recordings)
+    except RealSenseError as error:
+        raise UsageError(f"--recordings {args.recordings}: {error}") from None
+    scenario.camera.calibration_error = result.residual_error
+    print(f"camera: the pose that fits {result.stations_used} stations is "
+          f"{_pose_error_text(result.residual_error)} (largest angle) from the scenario's "
+          f"mount (fit residual {result.rms_residual_m * 100:.1f} cm RMS)")
+    write_text_atomically(args.out, f"# camera.calibration_error from `drake-catch calibrate "
+                          f"--recordings {args.recordings}`\n" + dump_scenario(scenario))
     print(f"wrote {args.out}")
     return 0
 

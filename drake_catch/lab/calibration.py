@@ -124,19 +124,36 @@ def calibrate_camera(scenario: Scenario, stations: int = 40, frames_per_station:
             index = station * frames_per_station + frame
             detection = localizer.locate(cell.camera_model.render_frame(camera_context, index))
             if isinstance(detection, Detection):
-                p_C = X_PC_believed.inverse() @ np.asarray(detection.position_m)
-                points_C.append(surface_to_centre(p_C, np.zeros(3), offset))
+                points_C.append(camera_point(detection, X_PC_believed, offset))
         if points_C:
             measured.append(np.mean(points_C, axis=0))
             surveyed.append(p_P + rng.normal(0.0, survey_noise_m, 3))
-    if len(measured) < 4:
-        raise ValueError(f"only {len(measured)} of {stations} stations were seen by the "
+    return fit_camera_pose(measured, surveyed, X_PC_true, stations)
+
+
+def camera_point(detection: Detection, X_PC_believed: RigidTransform,
+                 surface_offset_m: float) -> np.ndarray:
+    """A detection's toy centre in the camera frame (back through the believed pose)."""
+    p_C = X_PC_believed.inverse() @ np.asarray(detection.position_m)
+    return surface_to_centre(p_C, np.zeros(3), surface_offset_m)
+
+
+def fit_camera_pose(measured_C, surveyed_P, X_PC_reference: RigidTransform,
+                    stations: int) -> CameraCalibration:
+    """Kabsch's pose from the stations' camera-frame points onto their surveyed points.
+
+    The error is the fitted pose against `X_PC_reference` (the true mount in the
+    simulator; the scenario's nominal mount for a lab, where it is the new belief).
+    """
+    if len(measured_C) < 4:
+        raise ValueError(f"only {len(measured_C)} of {stations} stations were seen by the "
                          "camera; at least 4 are needed")
-    measured, surveyed = np.array(measured), np.array(surveyed)
+    measured, surveyed = np.array(measured_C), np.array(surveyed_P)
     X_PC_fitted = kabsch(measured, surveyed)
     residuals = np.linalg.norm((X_PC_fitted.rotation().matrix() @ measured.T).T
                                + X_PC_fitted.translation() - surveyed, axis=1)
-    return CameraCalibration(X_PC_fitted, calibration_error_between(X_PC_true, X_PC_fitted),
+    return CameraCalibration(X_PC_fitted,
+                             calibration_error_between(X_PC_reference, X_PC_fitted),
                              len(measured), float(np.sqrt(np.mean(residuals**2))))
 
 
