@@ -21,4 +21,4 @@ python3 -m venv .venv
 .venv/bin/pip install -q --upgrade pip >/dev/null
 # constraints.txt pins torch to the CPU build (a plain `torch` may pull a multi-GB
 # CUDA build); elsewhere set PIP_EXTRA_INDEX_URL=https://download.pytorch.org/whl/cpu.
-.venv/bin/pip install -q -c constraints.txt -e '.[test,ray,gym,realsense,radar]'
+.venv/bin/pip install -q -c constraints.txt -e '.[test,ray,gym,realsense,radar,lcmlog]'

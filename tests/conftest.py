@@ -37,6 +37,8 @@ _TOOLS = {
                   lambda: importlib.util.find_spec("pyrealsense2") is not None),
     "serial": ("the [radar] extra (pyserial)",
                lambda: importlib.util.find_spec("serial") is not None),
+    "lcmlog": ("the [lcmlog] extra (lcm)",
+               lambda: importlib.util.find_spec("lcm") is not None),
 }
 
 

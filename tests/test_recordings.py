@@ -158,3 +158,115 @@ def test_station_files_that_do_not_fit_are_named(tmp_path):
                           "no recording a.db3")
     assert_one_line_error(run_main("calibrate", "--recordings", str(tmp_path), "--out", out,
                                    "--radar-throws", "3"), "--radar-throws with --recordings")
+
+
+# The radar against the camera, from a lab's LCM log of throws.
+
+HOST_EPOCH_US = 1_760_000_000_000_000  # a host clock's microseconds, as a log holds them
+
+
+def log_throws(path, seeds, scenario: Scenario):
+    """Seeded throws' camera and radar frames as lcm-logger logs the bridge's channels."""
+    import dataclasses
+
+    import lcm
+
+    from drake_catch.hardware.messages import (
+        CAMERA_CHANNEL,
+        RADAR_CHANNEL,
+        camera_frame_message,
+        radar_frame_message,
+    )
+
+    cell = build_cell(scenario)
+    camera, radar = cell.camera_model, cell.diagram.GetSubsystemByName("radar")
+    log, tracks, start_s = lcm.EventLog(str(path), "w", overwrite=True), [], 0.0
+    for seed in seeds:
+        frames, radar_frames = {}, {}
+
+        def keep(root, frames=frames, radar_frames=radar_frames):
+            frame = camera.GetOutputPort("frame").Eval(camera.GetMyContextFromRoot(root))
+            if isinstance(frame, CameraFrame):
+                frames[frame.index] = frame
+            seen = radar.GetOutputPort("radar_frame").Eval(radar.GetMyContextFromRoot(root))
+            if seen.index >= 0:
+                radar_frames[seen.index] = seen
+
+        cell.simulate(cell.sample_throw(scenario.throw.distances_m[seed % 2], seed),
+                      observer=keep)
+        tracks.append(cell.final_track(cell.simulator().get_context()))
+        for frame in sorted([*frames.values(), *radar_frames.values()],
+                            key=lambda f: f.capture_time_s):
+            shifted = dataclasses.replace(frame, capture_time_s=start_s + frame.capture_time_s
+                                          + HOST_EPOCH_US / 1e6)
+            channel, encode = ((CAMERA_CHANNEL, camera_frame_message)
+                               if isinstance(frame, CameraFrame)
+                               else (RADAR_CHANNEL, radar_frame_message))
+            log.write_event(round(shifted.capture_time_s * 1e6), channel,
+                            encode(shifted).encode())
+        start_s += 10.0  # the next throw ten seconds later
+    log.close()
+    return tracks
+
+
+@pytest.mark.needs("lcmlog")
+def test_a_logged_throw_gives_both_filters_the_same_detections(tmp_path):
+    from drake_catch.lab.recordings import frames_from_lcm_log, tracks_from_frames
+
+    scenario = Scenario()
+    scenario.predictor.name = "ekf"
+    (live,) = log_throws(tmp_path / "throws.lcmlog", TUNING_SEEDS[:1], scenario)
+    camera_frames, radar_frames = frames_from_lcm_log(tmp_path / "throws.lcmlog")
+    replayed = max(tracks_from_frames(scenario, camera_frames, radar_frames),
+                   key=lambda track: len(track.detections))
+    first_s = min(f.capture_time_s for f in [*camera_frames, *radar_frames])
+    assert first_s == 0.0
+    for sensor in (Sensor.CAMERA, Sensor.RADAR):
+        seen = [d for d in live.detections if d.sensor == sensor]
+        again = [d for d in replayed.detections if d.sensor == sensor]
+        assert len(seen) > 5 and abs(len(again) - len(seen)) <= 1, sensor
+        offset = seen[0].capture_time_s - again[0].capture_time_s
+        for a, b in zip(seen, again):
+            assert math.isclose(a.capture_time_s - b.capture_time_s, offset, abs_tol=2e-6)
+            assert np.linalg.norm(np.subtract(a.position_m, b.position_m)) < 0.01
+
+
+@pytest.mark.needs("lcmlog")
+def test_logs_that_are_not_there_or_hold_no_sensors_are_named(tmp_path):
+    import lcm
+
+    out = str(tmp_path / "x.yaml")
+    assert_one_line_error(run_main("calibrate", "--radar-log", str(tmp_path / "no.lcmlog"),
+                                   "--out", out), "no.lcmlog: no such LCM log")
+    log = lcm.EventLog(str(tmp_path / "other.lcmlog"), "w", overwrite=True)
+    log.write_event(0, "SOMETHING_ELSE", b"x")
+    log.close()
+    assert_one_line_error(run_main("calibrate", "--radar-log", str(tmp_path / "other.lcmlog"),
+                                   "--out", out), "no DRAKE_CATCH_D435 or DRAKE_CATCH_IWR1443")
+
+
+@pytest.mark.slow
+@pytest.mark.needs("lcmlog")
+def test_calibrate_on_a_log_of_throws_finds_the_radars_true_pose(tmp_path):
+    from drake_catch.scenario import CalibrationErrorConfig, dump_scenario
+
+    scenario = Scenario()
+    scenario.predictor.name = "ekf"
+    scenario.camera.calibration_error = CalibrationErrorConfig()  # the camera calibrated
+    scenario.radar.calibration_error = CalibrationErrorConfig(
+        translation_m=[0.05, -0.03, 0.04], rotation_deg=[3.0, -2.0, 2.5])
+    log_throws(tmp_path / "throws.lcmlog", range(710, 718), scenario)
+    given = tmp_path / "given.yaml"
+    given.write_text(dump_scenario(scenario))
+    out = tmp_path / "calibrated.yaml"
+    result = run_cli("calibrate", "--scenario", str(given), "--radar-log",
+                     str(tmp_path / "throws.lcmlog"), "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    error = load_scenario(out).radar.calibration_error
+    # The same throws calibrated in the simulator, from the cell's own tracks: the log's
+    # replay gives the same fit, and both turn the radar 3 degrees nearer its true pose.
+    from drake_catch.lab.calibration import calibrate_radar
+    simulated = calibrate_radar(scenario, throws=8, seed=710).residual_error
+    np.testing.assert_allclose(error.translation_m, simulated.translation_m, atol=1e-3)
+    np.testing.assert_allclose(error.rotation_deg, simulated.rotation_deg, atol=0.01)
+    assert max(abs(v) for v in error.rotation_deg) < 1.0

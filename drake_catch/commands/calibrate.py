@@ -10,7 +10,10 @@ from drake_catch.commands.parsing import scenario_from
 from drake_catch.files import write_text_atomically
 from drake_catch.hardware.realsense import RealSenseError
 from drake_catch.lab.calibration import calibrate_camera, calibrate_radar
-from drake_catch.lab.recordings import calibrate_camera_from_recordings
+from drake_catch.lab.recordings import (
+    calibrate_camera_from_recordings,
+    calibrate_radar_from_log,
+)
 from drake_catch.scenario import dump_scenario
 
 
@@ -38,6 +41,10 @@ def add_command(commands) -> None:
         "x_m, y_m, z_m: each surveyed point, paper frame) and one D435 recording "
         "<station>.db3 of Piglet on its stand per station; writes the pose found as "
         "camera.calibration_error against the scenario's mount"))
+    calibrate.add_argument("--radar-log", type=Path, metavar="FILE", help=(
+        "calibrate the radar against the camera from a lab's LCM log of throws (lcm-logger"
+        " on `drake-catch sensors`' channels; needs the lcmlog extra), after --recordings "
+        "if given; writes radar.calibration_error against the scenario's radar mount"))
 
 
 def _pose_error_text(error) -> str:
@@ -48,8 +55,8 @@ def _pose_error_text(error) -> str:
 def run_calibrate(args) -> int:
     scenario = scenario_from(args.scenario)
     check_writable_file(args.out, "--out")
-    if args.recordings is not None:
-        return _calibrate_from_recordings(scenario, args)
+    if args.recordings is not None or args.radar_log is not None:
+        return _calibrate_from_lab(scenario, args)
     before = scenario.camera.calibration_error
     result = calibrate_camera(scenario, stations=args.stations, seed=args.seed)
     scenario.camera.calibration_error = result.residual_error
@@ -73,23 +80,31 @@ def run_calibrate(args) -> int:
     return 0
 
 
-def _calibrate_from_recordings(scenario, args) -> int:
-    """The camera from a lab's station recordings; the radar is not (see docs/hardware.md)."""
+def _calibrate_from_lab(scenario, args) -> int:
+    """The camera from station recordings and the radar from a log of throws, as given."""
     if args.radar_throws:
-        raise UsageError("--radar-throws with --recordings: the radar is calibrated from "
-                         "simulated throws only (a recorded radar stream has no clock in "
-                         "common with the camera's)")
-    try:
-        result = calibrate_camera_from_recordings(scenario, args.recordings)
-    except RealSenseError as error:
-        raise UsageError(f"--recordings {args.recordings}: {error}") from None
-    scenario.camera.calibration_error = result.residual_error
-    print(f"camera: the pose that fits {result.stations_used} stations is "
-          f"{_pose_error_text(result.residual_error)} (largest angle) from the scenario's "
-          f"mount (fit residual {result.rms_residual_m * 100:.1f} cm RMS)")
-    write_text_atomically(args.out, f"# camera.calibration_error from `drake-catch calibrate "
-                          f"--recordings {args.recordings}`\n" + dump_scenario(scenario))
+        raise UsageError("--radar-throws with --recordings or --radar-log: a lab's "
+                         "calibration reads its own throws (--radar-log), not simulated ones")
+    sources = []
+    if args.recordings is not None:
+        try:
+            camera = calibrate_camera_from_recordings(scenario, args.recordings)
+        except RealSenseError as error:
+            raise UsageError(f"--recordings {args.recordings}: {error}") from None
+        scenario.camera.calibration_error = camera.residual_error
+        print(f"camera: the pose that fits {camera.stations_used} stations is "
+              f"{_pose_error_text(camera.residual_error)} (largest angle) from the "
+              f"scenario's mount (fit residual {camera.rms_residual_m * 100:.1f} cm RMS)")
+        sources.append(f"--recordings {args.recordings}")
+    if args.radar_log is not None:
+        radar = calibrate_radar_from_log(scenario, args.radar_log)
+        scenario.radar.calibration_error = radar.residual_error
+        print(f"radar: the pose that fits the camera over {radar.throws_used} throws "
+              f"({radar.points_used} points) is {_pose_error_text(radar.residual_error)} "
+              f"from the scenario's mount (fit residual {radar.rms_residual_m * 100:.1f} cm"
+              " RMS)")
+        sources.append(f"--radar-log {args.radar_log}")
+    write_text_atomically(args.out, f"# calibration_error from `drake-catch calibrate "
+                          f"{' '.join(sources)}`\n" + dump_scenario(scenario))
     print(f"wrote {args.out}")
     return 0
-
-

@@ -250,11 +250,21 @@ def calibrate_radar(scenario: Scenario, throws: int = 20, seed: int = 0) -> Rada
     The scenario's camera calibration is the one the reference comes through, so
     calibrate the camera first.
     """
+    return fit_radar_from_tracks(scenario, calibration_tracks(scenario, throws, seed).tracks)
+
+
+def fit_radar_from_tracks(scenario: Scenario, tracks: list[Track]) -> RadarCalibration:
+    """The radar's pose from throws' tracks (each with camera and radar detections).
+
+    The error is the fitted pose against the scenario's radar mount (the truth in the
+    simulator; for a lab, the nominal mount, where it is the new belief).
+    """
+    throws = len(tracks)
     X_PR_true = radar_pose_in_paper(scenario.radar.position_m, scenario.radar.pitch_deg)
     X_PR_believed = believed_pose(X_PR_true, scenario.radar.calibration_error)
     offset = scenario.predictor.ekf.camera_surface_offset_m
     radar_points, camera_points, used = [], [], 0
-    for track in calibration_tracks(scenario, throws, seed).tracks:
+    for track in tracks:
         radar_R, camera_P = radar_to_camera_pairs(track, X_PR_believed, offset)
         if len(radar_R):
             radar_points.append(radar_R)

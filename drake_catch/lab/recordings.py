@@ -8,7 +8,8 @@ believed pose; the throw's track is the longest one. Times count from each recor
 first frame: a flight's fit needs only the times within it.
 
 The camera's calibration reads one recording per surveyed station (Piglet on a stand,
-as `lab.calibration` simulates it) and a `stations.csv` of their surveyed points.
+as `lab.calibration` simulates it) and a `stations.csv` of their surveyed points; the
+radar's reads an LCM log of throws (the sensors' bridge's channels, one clock for both).
 """
 
 from __future__ import annotations
@@ -18,13 +19,26 @@ import csv
 from pathlib import Path
 
 import numpy as np
+from drake import lcmt_image_array, lcmt_point_cloud
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_catch.contracts import CameraFrame, Detection, SensorOutputs, Track
+from drake_catch.contracts import CameraFrame, Detection, RadarFrame, SensorOutputs, Track
+from drake_catch.hardware.messages import (
+    CAMERA_CHANNEL,
+    RADAR_CHANNEL,
+    camera_frame_from_message,
+    radar_frame_from_message,
+)
 from drake_catch.hardware.realsense import RealSenseReader
-from drake_catch.hardware.replay import CameraReplay
-from drake_catch.lab.calibration import CameraCalibration, camera_point, fit_camera_pose
+from drake_catch.hardware.replay import CameraReplay, RadarReplay
+from drake_catch.lab.calibration import (
+    CameraCalibration,
+    RadarCalibration,
+    camera_point,
+    fit_camera_pose,
+    fit_radar_from_tracks,
+)
 from drake_catch.perception.cell_perception import add_perception
 from drake_catch.perception.colour_filter import ColourFilterLocalizer
 from drake_catch.scenario import Scenario, ScenarioError
@@ -45,25 +59,87 @@ def recording_paths(folder: Path) -> list[Path]:
     return paths
 
 
-def track_from_frames(scenario: Scenario, frames: list[CameraFrame]) -> Track:
-    """The colour filter's track of one throw's camera frames (the longest track)."""
+def tracks_from_frames(scenario: Scenario, frames: list[CameraFrame],
+                       radar_frames: list[RadarFrame] = ()) -> tuple[Track, ...]:
+    """Every track the colour filter (and the radar filter, given radar frames) makes."""
     perception_scenario = copy.deepcopy(scenario)
     perception_scenario.perception.localizer = "colour"
-    perception_scenario.perception.radar = False
+    perception_scenario.perception.radar = bool(radar_frames)
     perception_scenario.perception.side_camera = False
     camera = scenario.camera
     builder = DiagramBuilder()
     replay = builder.AddNamedSystem("camera_replay", CameraReplay(
         frames, latency_s=camera.capture_latency_s if camera.latency else 0.0))
+    radar = (builder.AddNamedSystem("radar_replay", RadarReplay(radar_frames))
+             if radar_frames else None)
     collector = add_perception(builder, SensorOutputs(
         camera_frame=replay.GetOutputPort("frame"), side_camera_frame=None,
-        radar_frame=None), perception_scenario)
+        radar_frame=None if radar is None else radar.GetOutputPort("radar_frame")),
+        perception_scenario)
     diagram = builder.Build()
     simulator = Simulator(diagram)
-    end_s = max((f.capture_time_s for f in frames), default=0.0)
+    end_s = max((f.capture_time_s for f in [*frames, *radar_frames]), default=0.0)
     simulator.AdvanceTo(end_s + camera.capture_latency_s + _SETTLE_S)
-    tracks = collector.all_tracks(collector.GetMyContextFromRoot(simulator.get_context()))
-    return max(tracks, key=lambda track: len(track.detections))
+    return collector.all_tracks(collector.GetMyContextFromRoot(simulator.get_context()))
+
+
+def track_from_frames(scenario: Scenario, frames: list[CameraFrame]) -> Track:
+    """The colour filter's track of one throw's camera frames (the longest track)."""
+    return max(tracks_from_frames(scenario, frames), key=lambda track: len(track.detections))
+
+
+def frames_from_lcm_log(path: Path) -> tuple[list[CameraFrame], list[RadarFrame]]:
+    """The camera and radar frames an LCM log holds (as `lcm-logger` writes one).
+
+    The log of `drake-catch sensors`' channels: both streams in one clock, counted here
+    from the first frame's stamp.
+    """
+    try:
+        import lcm  # noqa: PLC0415 - the lcmlog extra, only for a log
+    except ImportError as error:
+        raise ScenarioError("reading an LCM log needs the lcm package: pip install "
+                            "'drake-catch[lcmlog]'") from error
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"{path}: no such LCM log")
+    messages = []
+    try:
+        for event in lcm.EventLog(str(path), "r"):
+            if event.channel == CAMERA_CHANNEL:
+                messages.append(("camera", lcmt_image_array.decode(event.data)))
+            elif event.channel == RADAR_CHANNEL:
+                messages.append(("radar", lcmt_point_cloud.decode(event.data)))
+    except (OSError, ValueError) as error:
+        raise ScenarioError(f"{path}: not an LCM log of the sensors' channels ({error})"
+                            ) from None
+    if not messages:
+        raise ScenarioError(f"{path}: no {CAMERA_CHANNEL} or {RADAR_CHANNEL} messages in it")
+    origin = min(m.header.utime if kind == "camera" else m.utime for kind, m in messages)
+    camera_frames, radar_frames = [], []
+    for kind, message in messages:
+        if kind == "camera":
+            message.header.utime -= origin
+            camera_frames.append(camera_frame_from_message(message))
+        else:
+            message.utime -= origin
+            radar_frames.append(radar_frame_from_message(message))
+    return camera_frames, radar_frames
+
+
+def calibrate_radar_from_log(scenario: Scenario, path: Path,
+                             min_detections: int = 10) -> RadarCalibration:
+    """The radar's pose against the camera from a lab's log of thrown throws.
+
+    The throws are the tracks the camera and radar filters make of the whole log; the
+    camera's calibration is the reference, so calibrate it first.
+    """
+    camera_frames, radar_frames = frames_from_lcm_log(path)
+    tracks = [track for track in tracks_from_frames(scenario, camera_frames, radar_frames)
+              if len(track.detections) >= min_detections]
+    try:
+        return fit_radar_from_tracks(scenario, tracks)
+    except ValueError as error:
+        raise ScenarioError(f"{path}: {error}") from None
 
 
 def recorded_tracks(scenario: Scenario, folder: Path) -> list[Track]:
