@@ -120,8 +120,9 @@ def test_a_recording_gives_back_the_frames_to_the_d435s_depth_unit(simulated, tm
     reader = RealSenseReader(CAMERA, path)
     assert (reader.intrinsics.fx, reader.intrinsics.ppx) == (CAMERA.focal_px, CAMERA.cx_px)
     back = list(reader.frames())
-    assert [f.index for f in back] == [f.index for f in frames]
-    for mine, theirs in zip(frames, back):
+    # librealsense's playback may lose the first frame (RealSenseReader.frames).
+    assert [f.index for f in back] in ([15, 16, 17], [16, 17])
+    for mine, theirs in zip(frames[3 - len(back):], back):
         assert theirs.capture_time_s == pytest.approx(mine.capture_time_s, abs=1e-9)
         assert np.array_equal(theirs.colour, mine.colour)
         valid = mine.depth_m > 0
@@ -130,9 +131,27 @@ def test_a_recording_gives_back_the_frames_to_the_d435s_depth_unit(simulated, tm
             DEPTH_UNIT_M / 2 + 1e-6)
     # The colour filter on the replayed frames, through the same diagram as live ones:
     # the depth's millimetre steps move its median by at most a millimetre or so.
-    for live, again in zip(detections, run_colour_filter_on(back, 0.03, rig.X_PC)):
+    for live, again in zip(detections[3 - len(back):],
+                           run_colour_filter_on(back, 0.03, rig.X_PC)):
         assert isinstance(again, Detection)
         assert math.dist(again.position_m, live.position_m) < 0.002
+
+
+@pytest.mark.needs("realsense")
+def test_a_longer_recording_comes_back_frame_by_frame_colour_with_its_own_depth(tmp_path):
+    from drake_catch.hardware.realsense import RealSenseReader, write_recording
+
+    rng = np.random.default_rng(3)
+    frames = [CameraFrame(0.1 + k / 30, k, rng.integers(0, 256, (CAMERA.height, CAMERA.width, 3),
+                                                         dtype=np.uint8),
+                          rng.uniform(0.5, 5.0, (CAMERA.height, CAMERA.width)).astype(np.float32))
+              for k in range(20)]
+    write_recording(tmp_path / "long.db3", frames, CAMERA)
+    back = list(RealSenseReader(CAMERA, tmp_path / "long.db3").frames())
+    # librealsense's playback may lose the first frame; never a later one, none twice.
+    assert [f.index for f in back] in (list(range(20)), list(range(1, 20)))
+    for frame in back:
+        assert np.array_equal(frame.colour, frames[frame.index].colour), frame.index
 
 
 @pytest.mark.needs("realsense")

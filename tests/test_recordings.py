@@ -53,10 +53,16 @@ def test_a_recorded_throw_gives_the_colour_filter_the_same_track(tmp_path):
     (replayed,) = recorded_tracks(scenario, tmp_path)
     seen = [d for d in live.detections if d.sensor == Sensor.CAMERA]
     again = [d for d in replayed.detections if d.sensor == Sensor.CAMERA]
-    assert len(seen) > 15 and len(again) == len(seen)
-    for a, b in zip(seen, again):
-        # Times count from the recording's first frame; depth crosses in 1 mm steps.
-        assert math.isclose(b.capture_time_s, a.capture_time_s - first_s, abs_tol=2e-6)
+    # librealsense's playback may lose the recording's first frame (RealSenseReader).
+    assert len(seen) > 15 and len(seen) - 1 <= len(again) <= len(seen)
+    pairs = list(zip(seen[len(seen) - len(again):], again))
+    # Times count from the first frame read: the first recorded, or the second if lost.
+    shift_s = pairs[0][0].capture_time_s - first_s - pairs[0][1].capture_time_s
+    assert min(abs(shift_s), abs(shift_s - 1 / scenario.camera.fps)) < 2e-6
+    for a, b in pairs:
+        assert math.isclose(b.capture_time_s, a.capture_time_s - first_s - shift_s,
+                            abs_tol=2e-6)
+        # Depth crosses in 1 mm steps.
         assert np.linalg.norm(np.subtract(a.position_m, b.position_m)) < 0.005
 
 

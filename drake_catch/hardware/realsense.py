@@ -192,7 +192,12 @@ class RealSenseReader:
                                      " the scenario to the camera")
 
     def frames(self, timeout_s: float = 1.0) -> Iterator[CameraFrame]:
-        """Each frame pair in turn, until a recording ends (or a camera stops sending)."""
+        """Each frame pair in turn, until a recording ends (or a camera stops sending).
+
+        librealsense's playback sometimes loses a recording's first frame (1 of 15 reads
+        of a 20-frame recording here); every later one comes, once, colour with its depth.
+        """
+        last_number = None
         try:
             while True:
                 ok, frameset = self._pipeline.try_wait_for_frames(int(1e3 * timeout_s))
@@ -204,6 +209,13 @@ class RealSenseReader:
                     continue
                 # The depth imagers' global shutter is the frame's time (the camera model's).
                 stamp_s = depth.get_timestamp() / 1e3
+                # The syncer also pairs a new depth frame with the colour frame before
+                # it, then with its own: only a pair within half a frame is one frame,
+                # and each depth frame is served once.
+                if (abs(colour.get_timestamp() / 1e3 - stamp_s) > 0.5 / self._config.fps
+                        or depth.get_frame_number() == last_number):
+                    continue
+                last_number = depth.get_frame_number()
                 if self._origin_s is None:
                     self._origin_s = stamp_s
                 depth_m = np.asanyarray(depth.get_data()).astype(np.float32) * np.float32(
