@@ -27,7 +27,7 @@ import numpy as np
 from pydrake.lcm import DrakeLcm
 
 from drake_catch.cell import build_cell
-from drake_catch.commands.lcm_cell import DEFAULT_LCM_URL
+from drake_catch.commands.lcm_cell import DEFAULT_LCM_URL, stop_catcher_process
 from drake_catch.experiments.statistics import wilson_interval
 from drake_catch.lcm_cell.link import StationLink
 from drake_catch.lcm_cell.station import build_station
@@ -77,8 +77,7 @@ def main() -> None:
             split[seed] = link.run(link.station.sample_throw(distances[seed % len(distances)],
                                                              seed))
         split_s = time.perf_counter() - started
-        link.stop_catcher()
-        output, _ = catcher.communicate(timeout=300)
+        output = stop_catcher_process(link, catcher)
     catcher_throws = {t["seed"]: t for t in map(json.loads, output.splitlines())}
 
     print(f"{scenario.perception.localizer} + {scenario.predictor.name}, seeds {seeds[0]}-"

@@ -17,6 +17,7 @@ from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import Simulator
 
 from drake_catch.cell import build_cell
+from drake_catch.commands.lcm_cell import stop_catcher_process
 from drake_catch.contracts import InterceptEstimate, NoEstimate, OutOfViewFrame
 from drake_catch.control.cell_control import plan_arm
 from drake_catch.franka_limits import CONTROL_PERIOD_S
@@ -301,19 +302,18 @@ def test_station_and_catcher_in_two_processes_end_a_throw_as_one_diagram(
     catcher = subprocess.Popen(
         [sys.executable, "-m", "drake_catch", "catcher", "--scenario", str(scenario_path),
          "--lcm", LOOPBACK_URL, "--json", "--idle-timeout-s", "300"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, text=True)
     try:
         lcm = DrakeLcm(LOOPBACK_URL)
         station = StationLink(build_station(load_scenario(scenario_path)), lcm,
                               catcher_alive=lambda: catcher.poll() is None)
         station.wait_for_catcher()
         result = station.run(station.station.sample_throw(DISTANCE_M, SEED))
-        station.stop_catcher()
-        out, err = catcher.communicate(timeout=120)
+        out = stop_catcher_process(station, catcher)
     finally:
         if catcher.poll() is None:
             catcher.kill()
-    assert catcher.returncode == 0, err
+    assert catcher.returncode == 0
     assert result.outcome.outcome == direct.outcome.outcome
     assert abs(result.outcome.miss_distance_m - direct.outcome.miss_distance_m) < 0.005
     assert result.link.summary()["missed_ticks"] == 0

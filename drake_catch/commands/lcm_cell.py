@@ -295,7 +295,8 @@ def run_simulate_over_lcm(scenario: Scenario, args) -> int:
         scenario_path.write_text(dump_scenario(scenario), encoding="utf-8")
         child = subprocess.Popen(
             [sys.executable, "-m", "drake_catch", "-q", "catcher", "--scenario",
-             str(scenario_path), "--lcm", url, "--json", "--idle-timeout-s", "300"],
+             str(scenario_path), "--lcm", url, "--json", "--idle-timeout-s", "300",
+             "--throws", str(args.throws)],
             stdout=subprocess.PIPE, text=True)
         station = StationLink(build_station(scenario), lcm,
                               catcher_alive=lambda: child.poll() is None)
@@ -308,7 +309,28 @@ def run_simulate_over_lcm(scenario: Scenario, args) -> int:
                   " add 224.0.0.0/4 dev lo, or --lcm memq:// for one process)",
                   file=sys.stderr)
             return EXIT_LINK_FAILED
-        output, _ = child.communicate(timeout=120)
+        output = stop_catcher_process(station, child)
     catcher_throws = [json.loads(line) for line in output.splitlines() if line.strip()]
     _print_results(results, args, catcher_throws)
     return 0 if child.returncode == 0 else EXIT_LINK_FAILED
+
+
+def stop_catcher_process(link: StationLink, child: subprocess.Popen,
+                         timeout_s: float = 60.0) -> str:
+    """Tells a catcher process to stop until it does (UDP may lose one message); its stdout.
+
+    A catcher that has not ended within `timeout_s` is killed, and said so on stderr.
+    """
+    deadline = time.monotonic() + timeout_s
+    while True:
+        link.stop_catcher()
+        try:
+            output, _ = child.communicate(timeout=0.5)
+            return output or ""
+        except subprocess.TimeoutExpired:
+            if time.monotonic() > deadline:
+                child.kill()
+                output, _ = child.communicate()
+                print(f"drake-catch: the catcher process did not stop within {timeout_s:g} s"
+                      " and was killed", file=sys.stderr)
+                return output or ""
