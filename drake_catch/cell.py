@@ -111,7 +111,16 @@ class ThrownDiagram:
         context = simulator.get_mutable_context()
         self.diagram.SetDefaultContext(context)
         context.SetTime(0.0)
-        place_throw(self.diagram, context, self.plant, self.figure, self.piglet, throw)
+        seed_all(self.diagram, context, throw.seed)
+        self.figure.set_release(self.figure.GetMyMutableContextFromRoot(context),
+                                ReleaseState(tuple(throw.position_m), tuple(throw.velocity_m_s)))
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        X_PB = RigidTransform(_quaternion(throw.orientation_wxyz), throw.position_m)
+        self.plant.SetFreeBodyPose(plant_context, self.piglet, X_WP @ X_PB)
+        self.plant.SetFreeBodySpatialVelocity(
+            plant_context, self.piglet,
+            SpatialVelocity(w=paper_to_world_vector(throw.angular_velocity_rad_s),
+                            v=paper_to_world_vector(throw.velocity_m_s)))
 
 
 @dataclass
@@ -177,21 +186,6 @@ class CatchCell(ThrownDiagram):
     def final_estimate(self, root_context):
         return self.predictor.GetOutputPort("intercept").Eval(
             self.predictor.GetMyContextFromRoot(root_context))
-
-
-def place_throw(diagram: Diagram, root_context: Context, plant: MultibodyPlant,
-                figure: ThrowerFigure, thrown, throw: Throw) -> None:
-    """Seeds every random draw and sets the thrown body's release state, at t = 0."""
-    seed_all(diagram, root_context, throw.seed)
-    figure.set_release(figure.GetMyMutableContextFromRoot(root_context),
-                       ReleaseState(tuple(throw.position_m), tuple(throw.velocity_m_s)))
-    plant_context = plant.GetMyMutableContextFromRoot(root_context)
-    X_PB = RigidTransform(_quaternion(throw.orientation_wxyz), throw.position_m)
-    plant.SetFreeBodyPose(plant_context, thrown, X_WP @ X_PB)
-    plant.SetFreeBodySpatialVelocity(
-        plant_context, thrown,
-        SpatialVelocity(w=paper_to_world_vector(throw.angular_velocity_rad_s),
-                        v=paper_to_world_vector(throw.velocity_m_s)))
 
 
 def _quaternion(wxyz: np.ndarray) -> Quaternion:

@@ -40,6 +40,16 @@ def to_utime(time_s: float) -> int:
     return int(round(time_s * 1e6))
 
 
+def rebase_utime(message: lcmt_image_array | lcmt_point_cloud, origin_utime: int) -> None:
+    """Counts a stream message's stamps from `origin_utime` (whole microseconds, in place)."""
+    if isinstance(message, lcmt_point_cloud):
+        message.utime -= origin_utime
+        return
+    message.header.utime -= origin_utime
+    for image in message.images:
+        image.header.utime -= origin_utime
+
+
 def _image(pixels: np.ndarray, pixel_format: int, channel_type: int, utime: int,
            seq: int) -> lcmt_image:
     image = lcmt_image()

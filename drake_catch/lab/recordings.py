@@ -29,6 +29,7 @@ from drake_catch.hardware.messages import (
     RADAR_CHANNEL,
     camera_frame_from_message,
     radar_frame_from_message,
+    rebase_utime,
 )
 from drake_catch.hardware.realsense import RealSenseReader
 from drake_catch.hardware.replay import CameraReplay, RadarReplay
@@ -69,7 +70,7 @@ def tracks_from_frames(scenario: Scenario, frames: list[CameraFrame],
     camera = scenario.camera
     builder = DiagramBuilder()
     replay = builder.AddNamedSystem("camera_replay", CameraReplay(
-        frames, latency_s=camera.capture_latency_s if camera.latency else 0.0))
+        frames, latency_s=camera.delivery_latency_s))
     radar = (builder.AddNamedSystem("radar_replay", RadarReplay(radar_frames))
              if radar_frames else None)
     collector = add_perception(builder, SensorOutputs(
@@ -79,7 +80,7 @@ def tracks_from_frames(scenario: Scenario, frames: list[CameraFrame],
     diagram = builder.Build()
     simulator = Simulator(diagram)
     end_s = max((f.capture_time_s for f in [*frames, *radar_frames]), default=0.0)
-    simulator.AdvanceTo(end_s + camera.capture_latency_s + _SETTLE_S)
+    simulator.AdvanceTo(end_s + camera.delivery_latency_s + _SETTLE_S)
     return collector.all_tracks(collector.GetMyContextFromRoot(simulator.get_context()))
 
 
@@ -117,11 +118,10 @@ def frames_from_lcm_log(path: Path) -> tuple[list[CameraFrame], list[RadarFrame]
     origin = min(m.header.utime if kind == "camera" else m.utime for kind, m in messages)
     camera_frames, radar_frames = [], []
     for kind, message in messages:
+        rebase_utime(message, origin)
         if kind == "camera":
-            message.header.utime -= origin
             camera_frames.append(camera_frame_from_message(message))
         else:
-            message.utime -= origin
             radar_frames.append(radar_frame_from_message(message))
     return camera_frames, radar_frames
 

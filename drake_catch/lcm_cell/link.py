@@ -32,7 +32,11 @@ from pydrake.systems.analysis import SimulatorStatus
 
 from drake_catch.contracts import InterceptEstimate, NoEstimate, Track
 from drake_catch.franka_limits import CONTROL_PERIOD_S
-from drake_catch.hardware.messages import radar_frame_from_message, radar_frame_message
+from drake_catch.hardware.messages import (
+    radar_frame_from_message,
+    radar_frame_message,
+    rebase_utime,
+)
 from drake_catch.hardware.panda_guard import PANDA_COMMAND_CHANNEL, PANDA_STATUS_CHANNEL
 from drake_catch.lcm_cell.catcher import Catcher
 from drake_catch.lcm_cell.protocol import (
@@ -69,15 +73,16 @@ def _encode_stream(stream: str, frame):
 
 def _decode_stream(stream: str, data: bytes, utime_origin: int = 0):
     """A stream's frame, its time counted from `utime_origin` (microseconds)."""
-    if stream == "radar":
-        message = lcmt_point_cloud.decode(data)
-        message.utime -= utime_origin
-        return radar_frame_from_message(message)
-    message = lcmt_image_array.decode(data)
-    message.header.utime -= utime_origin
-    for image in message.images:
-        image.header.utime -= utime_origin
-    return frame_from_message(message)
+    message = (lcmt_point_cloud if stream == "radar" else lcmt_image_array).decode(data)
+    rebase_utime(message, utime_origin)
+    return (radar_frame_from_message if stream == "radar" else frame_from_message)(message)
+
+
+def _ms_stats(values_s, empty_s: float = math.nan) -> dict:
+    """Median, 99th percentile and maximum of durations, in milliseconds."""
+    array = np.array(values_s) if len(values_s) else np.full(1, empty_s)
+    return {"median": float(1e3 * np.median(array)),
+            "p99": float(1e3 * np.percentile(array, 99)), "max": float(1e3 * np.max(array))}
 
 
 @dataclass
@@ -97,9 +102,7 @@ class LinkTiming:
                 "late_ticks": int(np.sum(trips > period_s)),
                 "missed_ticks": self.ticks_without_command,
                 "commands_received": self.commands_received,
-                "round_trip_ms": {"median": float(1e3 * np.median(trips)),
-                                  "p99": float(1e3 * np.percentile(trips, 99)),
-                                  "max": float(1e3 * trips.max())},
+                "round_trip_ms": _ms_stats(self.round_trip_s, empty_s=0.0),
                 "frames_sent": self.frames_sent,
                 "frame_megabytes": self.frame_bytes / 1e6}
 
@@ -234,11 +237,7 @@ class CatcherTiming:
     capture_to_command_s: list[float] = field(default_factory=list)
 
     def summary(self, period_s: float = CONTROL_PERIOD_S) -> dict:
-        def ms(values):
-            array = np.array(values) if values else np.full(1, math.nan)
-            return {"median": float(1e3 * np.median(array)),
-                    "p99": float(1e3 * np.percentile(array, 99)),
-                    "max": float(1e3 * np.max(array))}
+        ms = _ms_stats
         return {"seed": self.seed, "ticks": len(self.tick_s),
                 "ticks_over_period": int(np.sum(np.array(self.tick_s) > period_s)),
                 "cpu_ticks_over_period": int(np.sum(np.array(self.tick_cpu_s) > period_s)),

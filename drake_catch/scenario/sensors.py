@@ -99,6 +99,11 @@ class DepthCameraConfig:
     render_every_frame: bool = False
     calibration_error: CalibrationErrorConfig = field(default_factory=_camera_calibration_error)
 
+    @property
+    def delivery_latency_s(self) -> float:
+        """When a frame reaches the localisers after its capture [s] (0 with latency off)."""
+        return self.capture_latency_s if self.latency else 0.0
+
     def depth_rms_m(self, depth_m):
         """The RMS depth error at each depth [m], z^2 subpixel / (f B) (docs/sources.md).
 

@@ -237,7 +237,7 @@ class CameraModel(SeededSystem):
 
     @property
     def latency_s(self) -> float:
-        return self._config.capture_latency_s if self._config.latency else 0.0
+        return self._config.delivery_latency_s
 
     def piglet_may_be_in_view(self, context) -> bool:
         """False only when no pixel can see Piglet during this frame's exposure."""
